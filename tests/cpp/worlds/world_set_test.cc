@@ -1,0 +1,67 @@
+#include "worlds/world_set.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/cpp/test_data.h"
+
+namespace barn {
+namespace {
+
+TEST(WorldSetTest, BarnSplitsHaveTheChallengeIndices) {
+  BARN_REQUIRE_DATASET(data);
+  const WorldSet test = WorldSet::Parse("barn:test", data);
+  ASSERT_EQ(test.size(), 50);
+  EXPECT_EQ(test.WorldId(0), "barn:0");
+  EXPECT_EQ(test.WorldId(1), "barn:6");
+  EXPECT_EQ(test.WorldId(49), "barn:294");
+  const WorldSet train = WorldSet::Parse("barn:train", data);
+  ASSERT_EQ(train.size(), 250);
+  EXPECT_EQ(train.WorldId(0), "barn:1");
+  EXPECT_EQ(train.WorldId(5), "barn:7");
+  EXPECT_EQ(WorldSet::Parse("barn:all", data).size(), 300);
+  const WorldSet listed = WorldSet::Parse("barn:3,17", data);
+  ASSERT_EQ(listed.size(), 2);
+  EXPECT_EQ(listed.Load(1).id, "barn:17");
+}
+
+TEST(WorldSetTest, GeneratedSetsArePrefixesOfEachOther) {
+  const WorldSet small = WorldSet::Parse("gen:7:3", std::nullopt);
+  const WorldSet large = WorldSet::Parse("gen:7:30", std::nullopt);
+  EXPECT_EQ(small.size(), 3);
+  EXPECT_EQ(small.WorldId(2), "gen:7:2");
+  const World a = small.Load(2), b = large.Load(2);
+  EXPECT_EQ(a.grid, b.grid);
+  EXPECT_EQ(a.id, b.id);
+}
+
+TEST(WorldSetTest, DefaultIsTheEmbeddedGeneratedSet) {
+  const WorldSet set = WorldSet::Parse("default", std::nullopt);
+  EXPECT_EQ(set.size(), kDefaultWorldCount);
+  EXPECT_EQ(set.Load(0).grid, WorldSet::Parse("gen:0:1", std::nullopt).Load(0).grid);
+}
+
+void ExpectInvalid(const std::string& name, const std::string& needle,
+                   const std::optional<std::string>& data = std::nullopt) {
+  try {
+    WorldSet::Parse(name, data);
+    FAIL() << name << " should be rejected";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();
+  }
+}
+
+TEST(WorldSetTest, BadNamesAreRejectedWithTheReason) {
+  ExpectInvalid("barn:all", "BARN_DATA_DIR");
+  ExpectInvalid("barn:300", "outside 0..299");
+  ExpectInvalid("barn:x", "'x'");
+  ExpectInvalid("gen:1", "gen:SEED:COUNT");
+  ExpectInvalid("gen:-1:5", "SEED");
+  ExpectInvalid("gen:1:0", "COUNT");
+  ExpectInvalid("gen:1:abc", "COUNT");
+  ExpectInvalid("worlds", "unknown set");
+  EXPECT_THROW(WorldSet::Parse("barn:all", std::string("/nonexistent")), std::runtime_error);
+  EXPECT_THROW(WorldSet::Parse("gen:1:2", std::nullopt).Load(2), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace barn

@@ -1,0 +1,208 @@
+// barn-worlds: inspect, draw, generate and measure world sets.
+//   barn-worlds [--worlds SET] [--data DIR] list
+//   barn-worlds [--worlds SET] [--data DIR] show N [--png FILE]
+//   barn-worlds generate --seed S --count K --out DIR
+//   barn-worlds [--worlds SET] [--data DIR] metrics
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "worlds/barn_dataset.h"
+#include "worlds/difficulty_metrics.h"
+#include "worlds/sdf_world_file.h"
+#include "worlds/world_generator.h"
+#include "worlds/world_render.h"
+#include "worlds/world_set.h"
+
+namespace barn {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: barn-worlds [--worlds SET] [--data DIR] COMMAND\n"
+    "  list                         one line per world of SET\n"
+    "  show N [--png FILE]          world N of SET as text (and a picture)\n"
+    "  generate --seed S --count K --out DIR\n"
+    "                               write K generated worlds in the BARN layout\n"
+    "  metrics                      the five BARN difficulty metrics per world\n"
+    "SET: default (embedded generated worlds, the default), barn:all, barn:test, barn:train,\n"
+    "     barn:N[,M...], gen:SEED:COUNT. DIR: the BARN dataset (default $BARN_DATA_DIR).\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Arguments {
+  std::string worlds = "default";
+  std::string data_dir;
+  std::string command;
+  std::vector<std::string> positional;
+  std::string png, out;
+  std::string seed, count;
+};
+
+Arguments ParseArguments(int argc, char** argv) {
+  Arguments args;
+  auto value = [&](int& i) -> std::string {
+    if (i + 1 >= argc) throw UsageError(std::string(argv[i]) + " needs a value");
+    return argv[++i];
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--worlds") args.worlds = value(i);
+    else if (arg == "--data") args.data_dir = value(i);
+    else if (arg == "--png") args.png = value(i);
+    else if (arg == "--out") args.out = value(i);
+    else if (arg == "--seed") args.seed = value(i);
+    else if (arg == "--count") args.count = value(i);
+    else if (arg == "-h" || arg == "--help") args.command = "help";
+    else if (arg.rfind("--", 0) == 0) throw UsageError("unknown option " + arg);
+    else if (args.command.empty()) args.command = arg;
+    else args.positional.push_back(arg);
+  }
+  if (args.command.empty()) throw UsageError("no command given");
+  return args;
+}
+
+long ParseInteger(const std::string& text, const std::string& what, long min, long max) {
+  size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::logic_error&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || value < min || value > max) {
+    throw UsageError(what + " must be an integer in [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "], got '" + text + "'");
+  }
+  return value;
+}
+
+WorldSet OpenSet(const Arguments& args) {
+  return WorldSet::Parse(args.worlds, BarnDataDirFromEnvironment(args.data_dir));
+}
+
+int List(const Arguments& args) {
+  const WorldSet set = OpenSet(args);
+  std::printf("%-12s %9s %14s %10s\n", "world", "cylinders", "path_length_m", "t_opt_s");
+  for (int i = 0; i < set.size(); ++i) {
+    const World world = set.Load(i);
+    std::printf("%-12s %9zu %14.3f %10.3f\n", world.id.c_str(), world.cylinders.size(),
+                world.path.length, world.path.optimal_time);
+  }
+  return 0;
+}
+
+int Show(const Arguments& args) {
+  if (args.positional.size() != 1) throw UsageError("show takes one world number");
+  const WorldSet set = OpenSet(args);
+  const int position = static_cast<int>(ParseInteger(args.positional[0], "world number", 0, set.size() - 1));
+  const World world = set.Load(position);
+  std::printf("world %s (position %d of set %s)\n", world.id.c_str(), position, set.name().c_str());
+  std::printf("start (%.3f, %.3f) m, yaw %.3f rad; goal (%.3f, %.3f) m, radius %.2f m\n",
+              world.start.x, world.start.y, world.start.yaw, world.goal.x, world.goal.y,
+              world.goal_radius);
+  std::printf("cylinders %zu, wall faces %zu\n", world.cylinders.size(), world.walls.size());
+  std::printf("reference path: %zu cells, length %.3f m, optimal time %.3f s\n",
+              world.path.cells.size(), world.path.length, world.path.optimal_time);
+  if (world.grid) {
+    // The grid drawn as seen from above with +y (travel) up: rows of the picture are
+    // columns c from 29 down to 0, characters are rows r. '#' obstacle, '*' path, '.' free.
+    std::vector<std::string> picture(world.grid->cols(), std::string(world.grid->rows(), '.'));
+    for (int r = 0; r < world.grid->rows(); ++r) {
+      for (int c = 0; c < world.grid->cols(); ++c) {
+        if (world.grid->Occupied(r, c)) picture[world.grid->cols() - 1 - c][r] = '#';
+      }
+    }
+    for (const GridCell& cell : world.path.cells) {
+      if (world.grid->InBounds(cell.r, cell.c)) picture[world.grid->cols() - 1 - cell.c][cell.r] = '*';
+    }
+    std::printf("grid (goal side up; '#' obstacle, '*' path):\n");
+    for (const std::string& line : picture) std::printf("  %s\n", line.c_str());
+    const DifficultyMetrics m = ComputeDifficultyMetrics(world.grid->Dilated(2), world.path.cells);
+    const auto values = m.AsArray();
+    std::printf("difficulty:");
+    for (size_t k = 0; k < values.size(); ++k) std::printf(" %s=%.5f", kDifficultyMetricNames[k], values[k]);
+    std::printf("\n");
+  }
+  std::printf("path cells (r, c):");
+  for (const GridCell& cell : world.path.cells) std::printf(" (%d,%d)", cell.r, cell.c);
+  std::printf("\n");
+  if (!args.png.empty()) {
+    RenderWorld(world).WritePng(args.png);
+    std::printf("wrote %s\n", args.png.c_str());
+  }
+  return 0;
+}
+
+int Generate(const Arguments& args) {
+  if (args.seed.empty() || args.count.empty() || args.out.empty()) {
+    throw UsageError("generate needs --seed S --count K --out DIR");
+  }
+  const long seed = ParseInteger(args.seed, "--seed", 0, 9007199254740991L);
+  const long count = ParseInteger(args.count, "--count", 1, 1000000);
+  namespace fs = std::filesystem;
+  fs::create_directories(fs::path(args.out) / "path_files");
+  fs::create_directories(fs::path(args.out) / "grid_files");
+  for (long i = 0; i < count; ++i) {
+    const GeneratedWorld generated = GenerateBarnWorld(static_cast<uint64_t>(seed), static_cast<uint64_t>(i));
+    const World world = MakeBarnWorld("gen", generated.grid, generated.path);
+    const std::string n = std::to_string(i);
+    WriteSdfWorldFile((fs::path(args.out) / ("world_" + n + ".world")).string(), world.cylinders);
+    WritePathCells((fs::path(args.out) / "path_files" / ("path_" + n + ".npy")).string(), world.path.cells);
+    generated.grid.WriteNpy((fs::path(args.out) / "grid_files" / ("grid_" + n + ".npy")).string());
+    std::printf("world_%s: fill_pct %.2f smooth_iter %d, %zu cylinders, path %.3f m (%d grids drawn)\n",
+                n.c_str(), generated.params.fill_pct, generated.params.smooth_iter,
+                world.cylinders.size(), world.path.length, generated.attempts);
+  }
+  std::printf("wrote %ld worlds to %s (BARN layout: world_N.world, path_files/, grid_files/)\n",
+              count, args.out.c_str());
+  return 0;
+}
+
+int Metrics(const Arguments& args) {
+  const WorldSet set = OpenSet(args);
+  std::printf("%-12s", "world");
+  for (const char* name : kDifficultyMetricNames) std::printf(" %24s", name);
+  std::printf("\n");
+  for (int i = 0; i < set.size(); ++i) {
+    const World world = set.Load(i);
+    if (!world.grid) throw std::runtime_error(world.id + " has no grid file: metrics need grid_N.npy");
+    const auto values = ComputeDifficultyMetrics(world.grid->Dilated(2), world.path.cells).AsArray();
+    std::printf("%-12s", world.id.c_str());
+    for (double v : values) std::printf(" %24.5f", v);
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  const Arguments args = ParseArguments(argc, argv);
+  if (args.command == "help") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (args.command == "list") return List(args);
+  if (args.command == "show") return Show(args);
+  if (args.command == "generate") return Generate(args);
+  if (args.command == "metrics") return Metrics(args);
+  throw UsageError("unknown command '" + args.command + "'");
+}
+
+}  // namespace
+}  // namespace barn
+
+int main(int argc, char** argv) {
+  try {
+    return barn::Main(argc, argv);
+  } catch (const barn::UsageError& error) {
+    std::fprintf(stderr, "barn-worlds: %s\n%s", error.what(), barn::kUsage);
+    return 2;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "barn-worlds: %s\n", error.what());
+    return 1;
+  }
+}

@@ -1,0 +1,39 @@
+#include "worlds/world_render.h"
+
+namespace barn {
+
+Image RenderWorld(const World& world, const WorldView& view) {
+  const int width = static_cast<int>((view.max_x - view.min_x) * view.pixels_per_meter);
+  const int height = static_cast<int>((view.max_y - view.min_y) * view.pixels_per_meter);
+  Image image(width, height, {245, 245, 245});
+  // Goal region first, so everything else draws over it.
+  image.FillCircle(view.PixelX(world.goal.x), view.PixelY(world.goal.y),
+                   world.goal_radius * view.pixels_per_meter, {205, 235, 205});
+  for (const Cylinder& cylinder : world.cylinders) {
+    image.FillCircle(view.PixelX(cylinder.center.x), view.PixelY(cylinder.center.y),
+                     cylinder.radius * view.pixels_per_meter, {39, 97, 184});
+  }
+  for (const WallSegment& wall : world.walls) {
+    image.DrawLine(view.PixelX(wall.a.x), view.PixelY(wall.a.y), view.PixelX(wall.b.x),
+                   view.PixelY(wall.b.y), 3, {39, 97, 184});
+  }
+  // The path is drawn through the cylinder-cell centres, where it lies among the
+  // obstacles (the scoring frame of run.py is offset by one cell and only sets the length).
+  std::vector<Point2> path{{world.start.x, world.start.y}};
+  for (const GridCell& cell : world.path.cells) path.push_back(BarnCellCenter(cell.r, cell.c));
+  path.push_back(world.goal);
+  DrawPolyline(image, view, path, 2, {230, 150, 20});
+  image.FillCircle(view.PixelX(world.start.x), view.PixelY(world.start.y), 6, {40, 160, 40});
+  image.FillCircle(view.PixelX(world.goal.x), view.PixelY(world.goal.y), 6, {200, 40, 40});
+  return image;
+}
+
+void DrawPolyline(Image& image, const WorldView& view, const std::vector<Point2>& points,
+                  double width_px, Rgb color) {
+  for (size_t i = 1; i < points.size(); ++i) {
+    image.DrawLine(view.PixelX(points[i - 1].x), view.PixelY(points[i - 1].y),
+                   view.PixelX(points[i].x), view.PixelY(points[i].y), width_px, color);
+  }
+}
+
+}  // namespace barn

@@ -1,0 +1,101 @@
+#include "worlds/world_set.h"
+
+#include <stdexcept>
+
+#include "worlds/barn_dataset.h"
+#include "worlds/world_generator.h"
+
+namespace barn {
+namespace {
+
+[[noreturn]] void Invalid(const std::string& name, const std::string& what) {
+  throw std::invalid_argument("world set '" + name + "': " + what);
+}
+
+uint64_t ParseUnsigned(const std::string& text, const std::string& name, const std::string& what) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+      text.size() > 19) {
+    Invalid(name, what + " must be a non-negative integer, got '" + text + "'");
+  }
+  return std::stoull(text);
+}
+
+}  // namespace
+
+WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::string>& data_dir) {
+  WorldSet set;
+  set.name_ = name;
+  if (name == "default") {
+    set.gen_seed_ = kDefaultWorldSeed;
+    set.gen_count_ = kDefaultWorldCount;
+    return set;
+  }
+  if (name.rfind("gen:", 0) == 0) {
+    const std::string rest = name.substr(4);
+    const size_t colon = rest.find(':');
+    if (colon == std::string::npos) Invalid(name, "expected gen:SEED:COUNT");
+    set.gen_seed_ = ParseUnsigned(rest.substr(0, colon), name, "SEED");
+    const uint64_t count = ParseUnsigned(rest.substr(colon + 1), name, "COUNT");
+    if (count < 1 || count > 1000000) Invalid(name, "COUNT must be in [1, 1000000]");
+    set.gen_count_ = static_cast<int>(count);
+    return set;
+  }
+  if (name.rfind("barn:", 0) == 0) {
+    set.is_barn_ = true;
+    const std::string which = name.substr(5);
+    if (which == "all") {
+      for (int i = 0; i < kBarnWorldCount; ++i) set.barn_indices_.push_back(i);
+    } else if (which == "test") {
+      for (int i = 0; i < kBarnWorldCount; i += 6) set.barn_indices_.push_back(i);
+    } else if (which == "train") {
+      for (int i = 0; i < kBarnWorldCount; ++i) {
+        if (i % 6 != 0) set.barn_indices_.push_back(i);
+      }
+    } else {
+      size_t start = 0;
+      while (start <= which.size()) {
+        const size_t comma = std::min(which.find(',', start), which.size());
+        const uint64_t index = ParseUnsigned(which.substr(start, comma - start), name,
+                                             "a BARN world index (or all, test, train)");
+        if (index >= static_cast<uint64_t>(kBarnWorldCount)) {
+          Invalid(name, "BARN world index " + std::to_string(index) + " is outside 0..299");
+        }
+        set.barn_indices_.push_back(static_cast<int>(index));
+        start = comma + 1;
+      }
+    }
+    if (!data_dir) {
+      Invalid(name, "needs the BARN dataset: set BARN_DATA_DIR (or pass --data DIR) to the "
+                    "folder with world_N.world files (jackal_helper/worlds/BARN of the BARN "
+                    "challenge repository)");
+    }
+    BarnDataset check(*data_dir);  // fails early, naming the directory, if it is not a dataset
+    set.data_dir_ = *data_dir;
+    return set;
+  }
+  Invalid(name, "unknown set; expected barn:all, barn:test, barn:train, barn:N[,M...], "
+                "gen:SEED:COUNT or default");
+}
+
+std::string WorldSet::WorldId(int position) const {
+  if (position < 0 || position >= size()) {
+    throw std::out_of_range("world " + std::to_string(position) + " is outside set '" + name_ +
+                            "' of " + std::to_string(size()) + " worlds");
+  }
+  if (is_barn_) return "barn:" + std::to_string(barn_indices_[position]);
+  return "gen:" + std::to_string(gen_seed_) + ":" + std::to_string(position);
+}
+
+World WorldSet::Load(int position) const {
+  WorldId(position);  // bounds check with a clear message
+  if (is_barn_) return BarnDataset(data_dir_).Load(barn_indices_[position]);
+  return GeneratedWorldModel(gen_seed_, position);
+}
+
+World GeneratedWorldModel(uint64_t seed, int index) {
+  const GeneratedWorld generated = GenerateBarnWorld(seed, static_cast<uint64_t>(index));
+  return MakeBarnWorld("gen:" + std::to_string(seed) + ":" + std::to_string(index), generated.grid,
+                       generated.path);
+}
+
+}  // namespace barn

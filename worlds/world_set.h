@@ -1,0 +1,45 @@
+// Named world sets: what `--worlds SET` accepts everywhere.
+//   barn:all    the 300 BARN worlds          barn:test   0, 6, ..., 294 (BARN's local test set)
+//   barn:train  the other 250                barn:N[,M...] listed BARN worlds
+//   gen:SEED:COUNT  COUNT generated worlds   default     the embedded default (gen:0:50)
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "worlds/world.h"
+
+namespace barn {
+
+// The embedded default set: generated, so the project runs without the dataset.
+inline constexpr uint64_t kDefaultWorldSeed = 0;
+inline constexpr int kDefaultWorldCount = 50;
+
+class WorldSet {
+ public:
+  // Parses a set name. Throws std::invalid_argument naming what is wrong. `data_dir` is
+  // needed only for barn:* sets (a clear error says how to provide it otherwise).
+  static WorldSet Parse(const std::string& name, const std::optional<std::string>& data_dir);
+
+  const std::string& name() const { return name_; }
+  int size() const { return static_cast<int>(is_barn_ ? barn_indices_.size() : gen_count_); }
+  // The world's id without loading it, e.g. "barn:6" or "gen:0:3".
+  std::string WorldId(int position) const;
+  // Loads or generates the world at `position` (0-based within the set).
+  World Load(int position) const;
+
+ private:
+  std::string name_;
+  bool is_barn_ = false;
+  std::string data_dir_;
+  std::vector<int> barn_indices_;
+  uint64_t gen_seed_ = 0;
+  int gen_count_ = 0;
+};
+
+// World `index` of generated set `seed` as a full world (id "gen:SEED:INDEX").
+World GeneratedWorldModel(uint64_t seed, int index);
+
+}  // namespace barn
