@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+project(barn_gym VERSION 0.1.0 LANGUAGES CXX)
+
+# Options are prefixed; tests and benchmarks are on only when this is the top-level project.
+option(BARN_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(BARN_BUILD_BENCHMARKS "Build barn-bench (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(BARN_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# Determinism: no fused multiply-add contraction, so results do not depend on how the
+# compiler schedules floating-point arithmetic.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(BARN_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(box2d REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(ZLIB REQUIRED)
+
+# World model, BARN dataset loader, generator, difficulty metrics.
+add_library(barn_worlds STATIC
+  worlds/npy.cc
+  worlds/occupancy_grid.cc
+  worlds/world.cc
+  worlds/sdf_world_file.cc
+  worlds/reference_path.cc
+  worlds/barn_dataset.cc
+  worlds/astar_path.cc
+  worlds/world_generator.cc
+  worlds/difficulty_metrics.cc
+  worlds/world_set.cc
+  worlds/image.cc
+  worlds/world_render.cc
+)
+target_include_directories(barn_worlds PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(barn_worlds PUBLIC tinyxml2::tinyxml2 ZLIB::ZLIB)
+
+# Robot, physics and sensors.
+add_library(barn_envs STATIC
+  envs/robot_params.cc
+  envs/drive_model.cc
+  envs/physics_world.cc
+  envs/laser_scanner.cc
+)
+target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d)
+
+add_executable(barn-worlds worlds/barn_worlds_main.cc)
+target_link_libraries(barn-worlds PRIVATE barn_worlds)
+
+if(BARN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BARN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,51 @@
+// The Hokuyo UST-10 on the Jackal as BARN runs it: 720 beams over 270 degrees, 0.1-30 m,
+// mounted 0.055 m ahead of the centre. Ranges are exact ray-circle and ray-segment
+// intersections with the world's obstacles.
+#pragma once
+
+#include <vector>
+
+#include "worlds/geometry.h"
+#include "worlds/random.h"
+#include "worlds/world.h"
+
+namespace barn {
+
+struct LaserParams {
+  int beams = 720;
+  double angle_min = -2.35619;  // rad, first beam, robot frame (0 = straight ahead)
+  double angle_max = 2.35619;   // rad, last beam
+  double range_min = 0.1;       // m; closer hits read range_min
+  double range_max = 30.0;      // m; beams that hit nothing read range_max
+  double mount_x = 0.055;       // m, sensor position in the robot frame
+  double mount_y = 0.0;         // m
+  double noise_stddev = 0.001;  // m, Gaussian noise of ScanWithNoise
+
+  double angle_increment() const { return (angle_max - angle_min) / (beams - 1); }  // rad
+  // Throws std::invalid_argument naming the first bad field.
+  void Validate() const;
+};
+
+class LaserScanner {
+ public:
+  // Keeps its own copy of the obstacles; the world may go away afterwards.
+  LaserScanner(const World& world, const LaserParams& params);
+
+  const LaserParams& params() const { return params_; }
+
+  // Exact ranges (m) for the robot at `robot_pose`, beam i at angle_min + i * increment.
+  // `ranges` is resized to params().beams.
+  void Scan(const Pose2& robot_pose, std::vector<float>& ranges) const;
+  // The same plus N(0, noise_stddev) per beam drawn from `random`, clipped to the limits.
+  void ScanWithNoise(const Pose2& robot_pose, Random& random, std::vector<float>& ranges) const;
+
+ private:
+  LaserParams params_;
+  std::vector<Cylinder> cylinders_;
+  std::vector<WallSegment> walls_;
+  std::vector<double> beam_cos_, beam_sin_;  // beam directions in the sensor frame
+  // Scratch ranges in double; mutable so that Scan stays const (one scanner per thread).
+  mutable std::vector<double> scratch_;
+};
+
+}  // namespace barn

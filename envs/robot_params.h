@@ -1,0 +1,53 @@
+// The simulated Jackal: geometry, mass, drive-controller limits and wheel-ground traction.
+// Defaults come from jackal_description / jackal_control (reference/barn.md).
+#pragma once
+
+#include <string>
+
+namespace barn {
+
+enum class DriveKind {
+  kSkidSteer,      // four fixed wheels with traction and lateral slip (the real Jackal)
+  kIdealUnicycle,  // the rate-limited command is the body velocity exactly (for tests)
+};
+
+struct JackalParams {
+  // Geometry (robot frame: +x forward, +y left, origin at the centre of mass).
+  double chassis_length = 0.420;  // m
+  double chassis_width = 0.310;   // m
+  double wheel_radius = 0.098;    // m
+  double wheel_width = 0.040;     // m
+  double wheelbase = 0.262;       // m, front to rear axle
+  double track = 0.37559;         // m, left to right wheel centres
+  double mass = 19.5;             // kg, chassis + 4 wheels + laser
+
+  // diff_drive_controller (jackal_control/config/control.yaml).
+  double wheel_separation_multiplier = 1.5;  // compensates the turning slip of 4 fixed wheels
+  double max_linear_velocity = 2.0;          // m/s
+  double max_linear_acceleration = 20.0;     // m/s^2
+  double max_angular_velocity = 4.0;         // rad/s
+  double max_angular_acceleration = 25.0;    // rad/s^2
+  double cmd_vel_timeout = 0.25;             // s without a command before the robot brakes
+
+  // Wheel-ground contact: regularised Coulomb friction with an ellipse of coefficients.
+  // With equal coefficients an in-place turn of this wheel layout reaches
+  // b^2 / (a^2 + b^2) = 0.67 of the commanded yaw rate (a, b: half wheelbase, half track),
+  // which the default 1.5 multiplier brings back to about 1
+  // (tests/cpp/envs/drive_model_test.cc).
+  double longitudinal_friction = 1.0;  // 1 (mu along the wheel)
+  double lateral_friction = 1.0;       // 1 (mu across the wheel)
+  double traction_slip_velocity = 0.02;  // m/s, slip below which friction fades to zero
+  double gravity = 9.81;                 // m/s^2
+
+  DriveKind drive = DriveKind::kSkidSteer;
+  double physics_step = 0.005;  // s (200 Hz), independent of the control rates
+
+  // Inertia of the chassis box about the vertical axis.
+  double YawInertia() const;  // kg m^2
+  // Throws std::invalid_argument naming the first field that is out of range.
+  void Validate() const;
+};
+
+JackalParams DefaultJackalParams();
+
+}  // namespace barn

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file; the file mirrors a source file (worlds/x.cc <->
+# tests/cpp/worlds/x_test.cc) or names what it proves (*_align_test, *_deterministic_test).
+function(barn_add_test source library)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE BARN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(test IN ITEMS
+    npy_test occupancy_grid_test sdf_world_file_test reference_path_test barn_dataset_test
+    astar_path_test world_generator_test difficulty_metrics_align_test world_align_test
+    world_set_test image_test)
+  barn_add_test(cpp/worlds/${test}.cc barn_worlds)
+endforeach()
+foreach(test IN ITEMS drive_model_test physics_world_test physics_deterministic_test laser_scanner_test)
+  barn_add_test(cpp/envs/${test}.cc barn_envs)
+endforeach()
