@@ -16,6 +16,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # Determinism: no fused multiply-add contraction, so results do not depend on how the
 # compiler schedules floating-point arithmetic.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# sqrt need not set errno and floating-point operations raise no user-visible traps: this
+# lets the hot loops (laser) compile to branch-free vector code. Unlike -ffast-math it
+# changes no result: every operation stays IEEE-exact and in source order.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 if(BARN_WARNINGS_AS_ERRORS)
   add_compile_options(-Werror)
 endif()

@@ -1,10 +1,9 @@
 #include "envs/drive_model.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 namespace barn {
 namespace {
@@ -36,7 +35,8 @@ void DriveModel::Step(double time, double dt, double yaw, PlanarBodyVelocity& bo
   const double target_linear = stale ? 0.0 : Clamp(command_linear_, params_.max_linear_velocity);
   const double target_angular = stale ? 0.0 : Clamp(command_angular_, params_.max_angular_velocity);
   limited_linear_ = RateLimit(limited_linear_, target_linear, params_.max_linear_acceleration * dt);
-  limited_angular_ = RateLimit(limited_angular_, target_angular, params_.max_angular_acceleration * dt);
+  limited_angular_ =
+      RateLimit(limited_angular_, target_angular, params_.max_angular_acceleration * dt);
 
   const double separation = params_.track * params_.wheel_separation_multiplier;
   left_speed_ = limited_linear_ - limited_angular_ * separation / 2;
@@ -77,7 +77,8 @@ void DriveModel::ApplyTraction(double dt, double yaw, PlanarBodyVelocity& body) 
   const double wheel_y[4] = {half_track, half_track, -half_track, -half_track};
   const double wheel_speed[4] = {left_speed_, left_speed_, right_speed_, right_speed_};
 
-  Eigen::Matrix3d lhs = Eigen::Vector3d(params_.mass, params_.mass, params_.YawInertia()).asDiagonal();
+  Eigen::Matrix3d lhs =
+      Eigen::Vector3d(params_.mass, params_.mass, params_.YawInertia()).asDiagonal();
   Eigen::Vector3d rhs = lhs * x;
   for (int k = 0; k < 4; ++k) {
     Eigen::Matrix<double, 2, 3> a;
@@ -86,7 +87,8 @@ void DriveModel::ApplyTraction(double dt, double yaw, PlanarBodyVelocity& body) 
     const Eigen::Vector2d wheel(wheel_speed[k], 0);
     const Eigen::Vector2d slip = a * x - wheel;
     const double scale = normal_load / std::max(slip.norm(), params_.traction_slip_velocity);
-    const Eigen::Vector2d damping(params_.longitudinal_friction * scale, params_.lateral_friction * scale);
+    const Eigen::Vector2d damping(params_.longitudinal_friction * scale,
+                                  params_.lateral_friction * scale);
     const Eigen::Matrix<double, 3, 2> a_t_d = a.transpose() * damping.asDiagonal();
     lhs += dt * a_t_d * a;
     rhs += dt * a_t_d * wheel;

@@ -8,28 +8,36 @@
 namespace barn {
 namespace {
 
-// atan2 within 1e-5 rad (a 9th-order minimax polynomial on [0, 1]); only used to pick
-// which beams a shape can touch, with a margin, never for a range.
-double FastAtan2(double y, double x) {
-  const double ax = std::abs(x), ay = std::abs(y);
-  const double big = std::max(ax, ay);
-  if (big == 0) return 0;
-  const double a = std::min(ax, ay) / big;
-  const double s = a * a;
-  double r = ((((0.0208351 * s - 0.085133) * s + 0.180141) * s - 0.3302995) * s + 0.999866) * a;
-  if (ay > ax) r = M_PI_2 - r;
-  if (x < 0) r = M_PI - r;
-  return y < 0 ? -r : r;
+// atan2 within 1e-5 rad (a minimax polynomial on [0, 1]), branch-free so the culling pass
+// vectorises. It only picks which beams a cylinder can touch, with a margin; ranges come
+// from the exact intersection.
+inline float FastAtan2(float y, float x) {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const bool steep = ay > ax;
+  const float big = steep ? ay : ax, small = steep ? ax : ay;
+  const float a = small / (big + 1e-30f);
+  const float s = a * a;
+  float r = ((((0.0208351f * s - 0.085133f) * s + 0.180141f) * s - 0.3302995f) * s + 0.999866f) * a;
+  r = steep ? static_cast<float>(M_PI_2) - r : r;
+  r = x < 0 ? static_cast<float>(M_PI) - r : r;
+  return std::copysign(r, y);
 }
 
-// The margin covers FastAtan2's error and the rounding of beam indices.
+// Covers FastAtan2's error, float rounding and the conservative beam-index rounding.
 constexpr double kAngleMargin = 2e-3;  // rad
+// Cylinders that span more than this half-angle (the sensor is within ~1.5 radii) take
+// the general path that handles intervals wrapping past +-pi.
+constexpr float kWideHalfAngle = 0.7f;  // rad
+constexpr double kNoHit = 1e300;        // m, larger than any range
 
 }  // namespace
 
 void LaserParams::Validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("laser parameter " + what); };
-  if (beams < 2 || beams > 100000) fail("beams must be in [2, 100000], got " + std::to_string(beams));
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("laser parameter " + what);
+  };
+  if (beams < 2 || beams > 100000)
+    fail("beams must be in [2, 100000], got " + std::to_string(beams));
   if (!(angle_max > angle_min) || angle_max - angle_min > 2 * M_PI) {
     fail("angle_max - angle_min must be in (0, 2 pi] rad");
   }
@@ -44,8 +52,13 @@ void LaserParams::Validate() const {
 }
 
 LaserScanner::LaserScanner(const World& world, const LaserParams& params)
-    : params_(params), cylinders_(world.cylinders), walls_(world.walls) {
+    : params_(params), walls_(world.walls) {
   params_.Validate();
+  for (const Cylinder& cylinder : world.cylinders) {
+    cx_.push_back(cylinder.center.x);
+    cy_.push_back(cylinder.center.y);
+    radius_.push_back(cylinder.radius);
+  }
   const double increment = params_.angle_increment();
   for (int i = 0; i < params_.beams; ++i) {
     const double angle = params_.angle_min + i * increment;
@@ -54,72 +67,122 @@ LaserScanner::LaserScanner(const World& world, const LaserParams& params)
   }
 }
 
-// Each obstacle covers an interval of bearings seen from the sensor; only the beams in
-// that interval are intersected with it, so the cost is the number of (beam, obstacle)
-// pairs that can hit rather than beams x obstacles.
 void LaserScanner::Scan(const Pose2& robot_pose, std::vector<float>& ranges) const {
-  const int beams = params_.beams;
   const double c = std::cos(robot_pose.yaw), s = std::sin(robot_pose.yaw);
   const double sensor_x = robot_pose.x + c * params_.mount_x - s * params_.mount_y;
   const double sensor_y = robot_pose.y + s * params_.mount_x + c * params_.mount_y;
+  scratch_.assign(params_.beams, params_.range_max);
+  IntersectCylinders(sensor_x, sensor_y, robot_pose.yaw, scratch_.data());
+  if (!walls_.empty()) IntersectWalls(sensor_x, sensor_y, robot_pose.yaw, scratch_.data());
+  ranges.resize(params_.beams);
+  for (int i = 0; i < params_.beams; ++i) {
+    ranges[i] = static_cast<float>(std::clamp(scratch_[i], params_.range_min, params_.range_max));
+  }
+}
+
+// Each cylinder covers an interval of bearings seen from the sensor; only the beams in
+// that interval are intersected with it, so the cost is the number of (beam, cylinder)
+// pairs that can hit (about 1,500 per scan in BARN) rather than beams x cylinders.
+// Pass 1 (vectorised, float) finds each cylinder's bearing and angular half-width; pass 2
+// (double) intersects the beams of each interval exactly.
+void LaserScanner::IntersectCylinders(double sensor_x, double sensor_y, double yaw,
+                                      double* out) const {
+  const int n = static_cast<int>(cx_.size());
+  const int beams = params_.beams;
+  bearing_.resize(n);
+  half_width_.resize(n);
+  const float yaw_f = static_cast<float>(yaw);
+  const float sx = static_cast<float>(sensor_x), sy = static_cast<float>(sensor_y);
+  float* bearing = bearing_.data();
+  float* half_width = half_width_.data();
+  for (int k = 0; k < n; ++k) {
+    const float dx = static_cast<float>(cx_[k]) - sx, dy = static_cast<float>(cy_[k]) - sy;
+    const float r = static_cast<float>(radius_[k]);
+    const float d2 = dx * dx + dy * dy - r * r;
+    const float c2 = d2 > 1e-12f ? d2 : 1e-12f;
+    bearing[k] = FastAtan2(dy, dx);
+    // asin(r / d) <= r / sqrt(d^2 - r^2) = tan of the tangent angle.
+    half_width[k] = r / std::sqrt(c2);
+  }
+
+  const double c = std::cos(yaw), s = std::sin(yaw);
   const double increment = params_.angle_increment();
   const double inverse_increment = 1.0 / increment;
-  const double reach = params_.range_max;
-  scratch_.assign(beams, reach);
-  double* out = scratch_.data();
+  const double reach2 = params_.range_max * params_.range_max;
+  candidates_.clear();
+  auto add_interval = [&](int k, double dx, double dy, double r2, double lo, double hi) {
+    // lo, hi: bearings relative to the first beam (rad).
+    if (hi < 0 || lo > (beams - 1) * increment) return;
+    const int first = std::max(0, static_cast<int>(std::floor(lo * inverse_increment)));
+    const int last = std::min(beams - 1, static_cast<int>(hi * inverse_increment) + 1);
+    candidates_.push_back({first, last, dx, dy, r2});
+    (void)k;
+  };
+  for (int k = 0; k < n; ++k) {
+    const double wx = cx_[k] - sensor_x, wy = cy_[k] - sensor_y;
+    const double dx = c * wx + s * wy, dy = -s * wx + c * wy;
+    const double r2 = radius_[k] * radius_[k];
+    const double dist2 = dx * dx + dy * dy;
+    if (dist2 <= r2) {  // the sensor is inside a cylinder: every beam starts in it
+      std::fill(out, out + beams, 0.0);
+      return;
+    }
+    const double r = radius_[k];
+    if (dist2 > reach2 + 2 * params_.range_max * r + r2) continue;  // beyond range_max + r
+    // Bearing in the sensor frame, wrapped to [-pi, pi].
+    double center = bearing[k] - yaw_f;
+    center -= 2 * M_PI * std::floor((center + M_PI) / (2 * M_PI));
+    const double half = half_width[k] + kAngleMargin;
+    if (half_width[k] < kWideHalfAngle) {
+      add_interval(k, dx, dy, r2, center - half - params_.angle_min,
+                   center + half - params_.angle_min);
+    } else {
+      for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
+        add_interval(k, dx, dy, r2, center + shift - std::min(half, M_PI) - params_.angle_min,
+                     center + shift + std::min(half, M_PI) - params_.angle_min);
+      }
+    }
+  }
+
   const double* bc = beam_cos_.data();
   const double* bs = beam_sin_.data();
-
-  // Calls hit(first, last) for the beams whose bearing lies in [center - half, center + half]
-  // (sensor frame, unwrapped), trying the interval shifted by -2 pi, 0 and +2 pi.
-  auto for_beam_range = [&](double center, double half, auto&& hit) {
-    for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
-      const double lo = center + shift - half - params_.angle_min;
-      const double hi = center + shift + half - params_.angle_min;
-      if (hi < 0 || lo > (beams - 1) * increment) continue;
-      const int first = std::max(0, static_cast<int>(std::ceil(lo * inverse_increment)));
-      const int last = std::min(beams - 1, static_cast<int>(std::floor(hi * inverse_increment)));
-      if (first <= last) hit(first, last);
+  for (const Candidate& cand : candidates_) {
+    for (int i = cand.first; i <= cand.last; ++i) {
+      // Along-beam distance to the closest approach and the perpendicular miss distance.
+      const double along = bc[i] * cand.dx + bs[i] * cand.dy;
+      const double miss = bc[i] * cand.dy - bs[i] * cand.dx;
+      const double disc = cand.r2 - miss * miss;
+      const double t = along - std::sqrt(disc > 0 ? disc : 0.0);
+      // Selects and min instead of branches, so that the loop vectorises.
+      const double range = ((disc >= 0) & (along > 0)) ? t : kNoHit;
+      out[i] = range < out[i] ? range : out[i];
     }
-  };
-
-  for (const Cylinder& cylinder : cylinders_) {
-    // Obstacle centre in the sensor frame.
-    const double wx = cylinder.center.x - sensor_x, wy = cylinder.center.y - sensor_y;
-    const double dx = c * wx + s * wy, dy = -s * wx + c * wy;
-    const double r = cylinder.radius;
-    const double dist2 = dx * dx + dy * dy;
-    const double r2 = r * r;
-    if (dist2 <= r2) {  // the sensor is inside: every beam starts in the obstacle
-      scratch_.assign(beams, 0.0);
-      out = scratch_.data();
-      break;
-    }
-    if (dist2 > (reach + r) * (reach + r)) continue;
-    // Half-width of the bearing interval: asin(r / d) <= (r / d) / sqrt(1 - (r / d)^2).
-    const double ratio2 = r2 / dist2;
-    const double half = std::sqrt(ratio2 / (1.0 - ratio2)) + kAngleMargin;
-    const double c2 = dist2 - r2;
-    for_beam_range(FastAtan2(dy, dx), std::min(half, M_PI), [&](int first, int last) {
-      for (int i = first; i <= last; ++i) {
-        const double b = bc[i] * dx + bs[i] * dy;  // distance along the beam to the closest approach
-        const double disc = b * b - c2;
-        if (disc >= 0 && b > 0) out[i] = std::min(out[i], b - std::sqrt(disc));
-      }
-    });
   }
+}
+
+void LaserScanner::IntersectWalls(double sensor_x, double sensor_y, double yaw, double* out) const {
+  const int beams = params_.beams;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double increment = params_.angle_increment();
+  const double* bc = beam_cos_.data();
+  const double* bs = beam_sin_.data();
   for (const WallSegment& wall : walls_) {
     const double ax = c * (wall.a.x - sensor_x) + s * (wall.a.y - sensor_y);
     const double ay = -s * (wall.a.x - sensor_x) + c * (wall.a.y - sensor_y);
     const double bx = c * (wall.b.x - sensor_x) + s * (wall.b.y - sensor_y);
     const double by = -s * (wall.b.x - sensor_x) + c * (wall.b.y - sensor_y);
     const double ex = bx - ax, ey = by - ay;
-    // Bearing interval of the segment: from a to b the short way round (< pi, since the
-    // segment does not pass through the sensor unless it touches it).
+    // Bearing interval of the segment: from a to b the short way round.
     const double angle_a = std::atan2(ay, ax);
     const double sweep = WrapAngle(std::atan2(by, bx) - angle_a);
     const double center = angle_a + sweep / 2;
-    for_beam_range(center, std::abs(sweep) / 2 + kAngleMargin, [&](int first, int last) {
+    const double half = std::abs(sweep) / 2 + kAngleMargin;
+    for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
+      const double lo = center + shift - half - params_.angle_min;
+      const double hi = center + shift + half - params_.angle_min;
+      if (hi < 0 || lo > (beams - 1) * increment) continue;
+      const int first = std::max(0, static_cast<int>(std::floor(lo / increment)));
+      const int last = std::min(beams - 1, static_cast<int>(std::ceil(hi / increment)));
       for (int i = first; i <= last; ++i) {
         // Solve t * u = a + q * e for the beam u: t along the beam, q in [0, 1] on the wall.
         const double denom = bc[i] * ey - bs[i] * ex;
@@ -128,11 +191,7 @@ void LaserScanner::Scan(const Pose2& robot_pose, std::vector<float>& ranges) con
         const double q = (ax * bs[i] - ay * bc[i]) / denom;
         if (t >= 0 && q >= 0 && q <= 1) out[i] = std::min(out[i], t);
       }
-    });
-  }
-  ranges.resize(beams);
-  for (int i = 0; i < beams; ++i) {
-    ranges[i] = static_cast<float>(std::clamp(out[i], params_.range_min, params_.range_max));
+    }
   }
 }
 
@@ -140,9 +199,17 @@ void LaserScanner::ScanWithNoise(const Pose2& robot_pose, Random& random,
                                  std::vector<float>& ranges) const {
   Scan(robot_pose, ranges);
   if (params_.noise_stddev == 0) return;
-  for (float& range : ranges) {
-    const double noisy = range + params_.noise_stddev * random.Normal();
-    range = static_cast<float>(std::clamp(noisy, params_.range_min, params_.range_max));
+  // Box-Muller gives two independent normals per draw; use both.
+  const size_t n = ranges.size();
+  for (size_t i = 0; i < n; i += 2) {
+    double first, second;
+    random.NormalPair(&first, &second);
+    const double noisy[2] = {ranges[i] + params_.noise_stddev * first,
+                             i + 1 < n ? ranges[i + 1] + params_.noise_stddev * second : 0.0};
+    for (size_t j = 0; j < 2 && i + j < n; ++j) {
+      ranges[i + j] =
+          static_cast<float>(std::clamp(noisy[j], params_.range_min, params_.range_max));
+    }
   }
 }
 

@@ -40,12 +40,24 @@ class LaserScanner {
   void ScanWithNoise(const Pose2& robot_pose, Random& random, std::vector<float>& ranges) const;
 
  private:
+  // Per-scan working data of one cylinder that the beams in [first, last] may hit.
+  struct Candidate {
+    int first, last;
+    double dx, dy;  // m, centre in the sensor frame
+    double r2;      // m^2
+  };
+  void IntersectCylinders(double sensor_x, double sensor_y, double yaw, double* out) const;
+  void IntersectWalls(double sensor_x, double sensor_y, double yaw, double* out) const;
+
   LaserParams params_;
-  std::vector<Cylinder> cylinders_;
+  // Cylinders as structure-of-arrays so the per-cylinder culling pass vectorises.
+  std::vector<double> cx_, cy_, radius_;
   std::vector<WallSegment> walls_;
   std::vector<double> beam_cos_, beam_sin_;  // beam directions in the sensor frame
-  // Scratch ranges in double; mutable so that Scan stays const (one scanner per thread).
+  // Scratch space; mutable so that Scan stays const (use one scanner per thread).
   mutable std::vector<double> scratch_;
+  mutable std::vector<float> bearing_, half_width_;
+  mutable std::vector<Candidate> candidates_;
 };
 
 }  // namespace barn

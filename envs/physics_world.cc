@@ -18,7 +18,7 @@ void AddBox(b2Body* body, double center_x, double center_y, double half_x, doubl
                b2Vec2(static_cast<float>(center_x), static_cast<float>(center_y)), 0.0f);
   b2FixtureDef fixture;
   fixture.shape = &box;
-  fixture.density = 1.0f;  // mass data is overridden below
+  fixture.density = 1.0f;   // mass data is overridden below
   fixture.friction = 0.0f;  // contact is a collision: no sliding along obstacles matters
   body->CreateFixture(&fixture);
 }
@@ -99,7 +99,8 @@ void PhysicsWorld::Step() {
   const b2Vec2 linear = robot_->GetLinearVelocity();
   PlanarBodyVelocity velocity{linear.x, linear.y, robot_->GetAngularVelocity()};
   drive_.Step(time_ + dt, dt, robot_->GetAngle(), velocity);
-  robot_->SetLinearVelocity(b2Vec2(static_cast<float>(velocity.vx), static_cast<float>(velocity.vy)));
+  robot_->SetLinearVelocity(
+      b2Vec2(static_cast<float>(velocity.vx), static_cast<float>(velocity.vy)));
   robot_->SetAngularVelocity(static_cast<float>(velocity.omega));
   world_->Step(static_cast<float>(dt), 8, 3);
   ++steps_;

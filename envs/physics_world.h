@@ -22,9 +22,9 @@ struct CollisionEvent {
 
 // Body-frame velocity of the robot.
 struct BodyTwist {
-  double forward = 0;  // m/s
-  double lateral = 0;  // m/s, +left (non-zero means the wheels are scrubbing sideways)
-  double yaw_rate = 0; // rad/s
+  double forward = 0;   // m/s
+  double lateral = 0;   // m/s, +left (non-zero means the wheels are scrubbing sideways)
+  double yaw_rate = 0;  // rad/s
 };
 
 class PhysicsWorld {

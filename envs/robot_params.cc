@@ -8,8 +8,8 @@ namespace {
 
 void RequirePositive(double value, const char* name) {
   if (!(value > 0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("robot parameter ") + name + " must be a positive number, got " +
-                                std::to_string(value));
+    throw std::invalid_argument(std::string("robot parameter ") + name +
+                                " must be a positive number, got " + std::to_string(value));
   }
 }
 

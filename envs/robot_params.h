@@ -34,8 +34,8 @@ struct JackalParams {
   // b^2 / (a^2 + b^2) = 0.67 of the commanded yaw rate (a, b: half wheelbase, half track),
   // which the default 1.5 multiplier brings back to about 1
   // (tests/cpp/envs/drive_model_test.cc).
-  double longitudinal_friction = 1.0;  // 1 (mu along the wheel)
-  double lateral_friction = 1.0;       // 1 (mu across the wheel)
+  double longitudinal_friction = 1.0;    // 1 (mu along the wheel)
+  double lateral_friction = 1.0;         // 1 (mu across the wheel)
   double traction_slip_velocity = 0.02;  // m/s, slip below which friction fades to zero
   double gravity = 9.81;                 // m/s^2
 

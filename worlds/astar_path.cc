@@ -27,9 +27,12 @@ std::vector<double> ObstacleDistanceField(const OccupancyGrid& grid) {
                             std::numeric_limits<double>::infinity());
   for (int r = 0; r < grid.rows(); ++r) {
     for (int c = 0; c < grid.cols(); ++c) {
-      double best = std::numeric_limits<double>::infinity();
-      for (const GridCell& o : occupied) best = std::min(best, std::hypot(o.r - r, o.c - c));
-      field[static_cast<size_t>(r) * grid.cols() + c] = best;
+      if (occupied.empty()) continue;
+      int best = std::numeric_limits<int>::max();  // squared, in cells^2: exact integers
+      for (const GridCell& o : occupied) {
+        best = std::min(best, (o.r - r) * (o.r - r) + (o.c - c) * (o.c - c));
+      }
+      field[static_cast<size_t>(r) * grid.cols() + c] = std::sqrt(static_cast<double>(best));
     }
   }
   return field;

@@ -51,7 +51,8 @@ std::string BarnDataset::GridFile(int index) const {
 }
 
 World BarnDataset::Load(int index) const {
-  if (index < 0) throw std::runtime_error("BARN world index must be >= 0, got " + std::to_string(index));
+  if (index < 0)
+    throw std::runtime_error("BARN world index must be >= 0, got " + std::to_string(index));
   const std::string world_file = WorldFile(index);
   if (world_file.empty()) {
     throw std::runtime_error("BARN dataset '" + root_ + "' has no world_" + std::to_string(index) +
@@ -69,7 +70,8 @@ World BarnDataset::Load(int index) const {
   world.walls = std::move(obstacles.walls);
   const std::string grid_file = GridFile(index);
   if (!grid_file.empty()) world.grid = OccupancyGrid::FromNpyFile(grid_file);
-  world.path = MakeReferencePath(ReadPathCells(path_file), {world.start.x, world.start.y}, world.goal);
+  world.path =
+      MakeReferencePath(ReadPathCells(path_file), {world.start.x, world.start.y}, world.goal);
   if (world.path.cells.size() < 2) {
     throw std::runtime_error(path_file + ": a reference path needs at least 2 points");
   }

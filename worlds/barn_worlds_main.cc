@@ -51,16 +51,26 @@ Arguments ParseArguments(int argc, char** argv) {
   };
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--worlds") args.worlds = value(i);
-    else if (arg == "--data") args.data_dir = value(i);
-    else if (arg == "--png") args.png = value(i);
-    else if (arg == "--out") args.out = value(i);
-    else if (arg == "--seed") args.seed = value(i);
-    else if (arg == "--count") args.count = value(i);
-    else if (arg == "-h" || arg == "--help") args.command = "help";
-    else if (arg.rfind("--", 0) == 0) throw UsageError("unknown option " + arg);
-    else if (args.command.empty()) args.command = arg;
-    else args.positional.push_back(arg);
+    if (arg == "--worlds")
+      args.worlds = value(i);
+    else if (arg == "--data")
+      args.data_dir = value(i);
+    else if (arg == "--png")
+      args.png = value(i);
+    else if (arg == "--out")
+      args.out = value(i);
+    else if (arg == "--seed")
+      args.seed = value(i);
+    else if (arg == "--count")
+      args.count = value(i);
+    else if (arg == "-h" || arg == "--help")
+      args.command = "help";
+    else if (arg.rfind("--", 0) == 0)
+      throw UsageError("unknown option " + arg);
+    else if (args.command.empty())
+      args.command = arg;
+    else
+      args.positional.push_back(arg);
   }
   if (args.command.empty()) throw UsageError("no command given");
   return args;
@@ -99,7 +109,8 @@ int List(const Arguments& args) {
 int Show(const Arguments& args) {
   if (args.positional.size() != 1) throw UsageError("show takes one world number");
   const WorldSet set = OpenSet(args);
-  const int position = static_cast<int>(ParseInteger(args.positional[0], "world number", 0, set.size() - 1));
+  const int position =
+      static_cast<int>(ParseInteger(args.positional[0], "world number", 0, set.size() - 1));
   const World world = set.Load(position);
   std::printf("world %s (position %d of set %s)\n", world.id.c_str(), position, set.name().c_str());
   std::printf("start (%.3f, %.3f) m, yaw %.3f rad; goal (%.3f, %.3f) m, radius %.2f m\n",
@@ -118,14 +129,16 @@ int Show(const Arguments& args) {
       }
     }
     for (const GridCell& cell : world.path.cells) {
-      if (world.grid->InBounds(cell.r, cell.c)) picture[world.grid->cols() - 1 - cell.c][cell.r] = '*';
+      if (world.grid->InBounds(cell.r, cell.c))
+        picture[world.grid->cols() - 1 - cell.c][cell.r] = '*';
     }
     std::printf("grid (goal side up; '#' obstacle, '*' path):\n");
     for (const std::string& line : picture) std::printf("  %s\n", line.c_str());
     const DifficultyMetrics m = ComputeDifficultyMetrics(world.grid->Dilated(2), world.path.cells);
     const auto values = m.AsArray();
     std::printf("difficulty:");
-    for (size_t k = 0; k < values.size(); ++k) std::printf(" %s=%.5f", kDifficultyMetricNames[k], values[k]);
+    for (size_t k = 0; k < values.size(); ++k)
+      std::printf(" %s=%.5f", kDifficultyMetricNames[k], values[k]);
     std::printf("\n");
   }
   std::printf("path cells (r, c):");
@@ -148,15 +161,18 @@ int Generate(const Arguments& args) {
   fs::create_directories(fs::path(args.out) / "path_files");
   fs::create_directories(fs::path(args.out) / "grid_files");
   for (long i = 0; i < count; ++i) {
-    const GeneratedWorld generated = GenerateBarnWorld(static_cast<uint64_t>(seed), static_cast<uint64_t>(i));
+    const GeneratedWorld generated =
+        GenerateBarnWorld(static_cast<uint64_t>(seed), static_cast<uint64_t>(i));
     const World world = MakeBarnWorld("gen", generated.grid, generated.path);
     const std::string n = std::to_string(i);
     WriteSdfWorldFile((fs::path(args.out) / ("world_" + n + ".world")).string(), world.cylinders);
-    WritePathCells((fs::path(args.out) / "path_files" / ("path_" + n + ".npy")).string(), world.path.cells);
+    WritePathCells((fs::path(args.out) / "path_files" / ("path_" + n + ".npy")).string(),
+                   world.path.cells);
     generated.grid.WriteNpy((fs::path(args.out) / "grid_files" / ("grid_" + n + ".npy")).string());
-    std::printf("world_%s: fill_pct %.2f smooth_iter %d, %zu cylinders, path %.3f m (%d grids drawn)\n",
-                n.c_str(), generated.params.fill_pct, generated.params.smooth_iter,
-                world.cylinders.size(), world.path.length, generated.attempts);
+    std::printf(
+        "world_%s: fill_pct %.2f smooth_iter %d, %zu cylinders, path %.3f m (%d grids drawn)\n",
+        n.c_str(), generated.params.fill_pct, generated.params.smooth_iter, world.cylinders.size(),
+        world.path.length, generated.attempts);
   }
   std::printf("wrote %ld worlds to %s (BARN layout: world_N.world, path_files/, grid_files/)\n",
               count, args.out.c_str());
@@ -170,8 +186,10 @@ int Metrics(const Arguments& args) {
   std::printf("\n");
   for (int i = 0; i < set.size(); ++i) {
     const World world = set.Load(i);
-    if (!world.grid) throw std::runtime_error(world.id + " has no grid file: metrics need grid_N.npy");
-    const auto values = ComputeDifficultyMetrics(world.grid->Dilated(2), world.path.cells).AsArray();
+    if (!world.grid)
+      throw std::runtime_error(world.id + " has no grid file: metrics need grid_N.npy");
+    const auto values =
+        ComputeDifficultyMetrics(world.grid->Dilated(2), world.path.cells).AsArray();
     std::printf("%-12s", world.id.c_str());
     for (double v : values) std::printf(" %24.5f", v);
     std::printf("\n");
@@ -200,6 +218,9 @@ int main(int argc, char** argv) {
     return barn::Main(argc, argv);
   } catch (const barn::UsageError& error) {
     std::fprintf(stderr, "barn-worlds: %s\n%s", error.what(), barn::kUsage);
+    return 2;
+  } catch (const std::invalid_argument& error) {  // a bad value in an argument, e.g. a set name
+    std::fprintf(stderr, "barn-worlds: %s\n", error.what());
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "barn-worlds: %s\n", error.what());

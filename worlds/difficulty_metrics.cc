@@ -44,9 +44,9 @@ double Visibility(const OccupancyGrid& grid, int r, int c) {
 // within a step budget of 3 (a step costs 2 when a ray component is +2, else 1; leaving the
 // grid first means open); the value counts blocked/open changes between neighbouring rays.
 double Dispersion(const OccupancyGrid& grid, int r, int c) {
-  static const int kRays[16][2] = {{0, 1},  {1, 2},   {1, 1},   {2, 1},   {1, 0},  {2, -1},
-                                   {1, -1}, {1, -2},  {0, -1},  {-2, -1}, {-1, -1}, {-1, -2},
-                                   {-1, 0}, {-2, 1},  {-1, 1},  {-1, 2}};
+  static const int kRays[16][2] = {{0, 1},  {1, 2},  {1, 1},  {2, 1},   {1, 0},   {2, -1},
+                                   {1, -1}, {1, -2}, {0, -1}, {-2, -1}, {-1, -1}, {-1, -2},
+                                   {-1, 0}, {-2, 1}, {-1, 1}, {-1, 2}};
   bool blocked[16];
   for (int k = 0; k < 16; ++k) {
     const int dr = kRays[k][0], dc = kRays[k][1];
@@ -119,7 +119,8 @@ DifficultyMetrics ComputeDifficultyMetrics(const OccupancyGrid& cspace,
   for (size_t i = 1; i < path.size(); ++i) {
     arc += std::hypot(path[i].r - path[i - 1].r, path[i].c - path[i - 1].c);
   }
-  const double straight = std::hypot(path.back().r - path.front().r, path.back().c - path.front().c);
+  const double straight =
+      std::hypot(path.back().r - path.front().r, path.back().c - path.front().c);
   m.tortuosity = straight > 0 ? arc / straight : 1.0;
   return m;
 }

@@ -20,8 +20,7 @@ struct DifficultyMetrics {
   double tortuosity = 0;                // path arc length / straight distance
 
   std::array<double, 5> AsArray() const {
-    return {closest_obstacle, average_visibility, dispersion, characteristic_dimension,
-            tortuosity};
+    return {closest_obstacle, average_visibility, dispersion, characteristic_dimension, tortuosity};
   }
 };
 

@@ -21,8 +21,8 @@ void AppendChunk(std::string& out, const char* type, const std::string& data) {
   AppendU32(out, static_cast<uint32_t>(data.size()));
   const std::string body = std::string(type, 4) + data;
   out += body;
-  AppendU32(out, static_cast<uint32_t>(
-                     crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size()))));
+  AppendU32(out, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(body.data()),
+                                             static_cast<uInt>(body.size()))));
 }
 
 }  // namespace
@@ -33,12 +33,15 @@ Image::Image(int width, int height, Rgb background)
 }
 
 void Image::Set(int x, int y, Rgb color) {
-  if (x >= 0 && x < width_ && y >= 0 && y < height_) pixels_[static_cast<size_t>(y) * width_ + x] = color;
+  if (x >= 0 && x < width_ && y >= 0 && y < height_)
+    pixels_[static_cast<size_t>(y) * width_ + x] = color;
 }
 
 void Image::FillCircle(double cx, double cy, double radius, Rgb color) {
-  const int x0 = static_cast<int>(std::floor(cx - radius)), x1 = static_cast<int>(std::ceil(cx + radius));
-  const int y0 = static_cast<int>(std::floor(cy - radius)), y1 = static_cast<int>(std::ceil(cy + radius));
+  const int x0 = static_cast<int>(std::floor(cx - radius)),
+            x1 = static_cast<int>(std::ceil(cx + radius));
+  const int y0 = static_cast<int>(std::floor(cy - radius)),
+            y1 = static_cast<int>(std::ceil(cy + radius));
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const double dx = x + 0.5 - cx, dy = y + 0.5 - cy;
@@ -57,8 +60,10 @@ void Image::DrawLine(double x0, double y0, double x1, double y1, double width, R
 }
 
 void Image::FillRect(double x0, double y0, double x1, double y1, Rgb color) {
-  for (int y = static_cast<int>(std::floor(std::min(y0, y1))); y < std::ceil(std::max(y0, y1)); ++y) {
-    for (int x = static_cast<int>(std::floor(std::min(x0, x1))); x < std::ceil(std::max(x0, x1)); ++x) {
+  for (int y = static_cast<int>(std::floor(std::min(y0, y1))); y < std::ceil(std::max(y0, y1));
+       ++y) {
+    for (int x = static_cast<int>(std::floor(std::min(x0, x1))); x < std::ceil(std::max(x0, x1));
+         ++x) {
       Set(x, y, color);
     }
   }
@@ -79,7 +84,8 @@ std::string Image::EncodePng() const {
   uLongf compressed_size = compressBound(static_cast<uLong>(raw.size()));
   std::string compressed(compressed_size, '\0');
   if (compress2(reinterpret_cast<Bytef*>(compressed.data()), &compressed_size,
-                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()), 6) != Z_OK) {
+                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()),
+                6) != Z_OK) {
     throw std::runtime_error("PNG compression failed");
   }
   compressed.resize(compressed_size);

@@ -68,8 +68,8 @@ void WriteNpy(const std::string& path, const std::vector<int64_t>& shape, const 
   for (int64_t d : shape) dims += std::to_string(d) + ", ";
   if (shape.size() > 1) dims.resize(dims.size() - 2);
   if (shape.size() == 1) dims.resize(dims.size() - 1);
-  std::string header = std::string("{'descr': '") + descr +
-                       "', 'fortran_order': False, 'shape': (" + dims + "), }";
+  std::string header =
+      std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" + dims + "), }";
   // The magic, version, length and header together are padded to a multiple of 64 bytes.
   const size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
@@ -139,10 +139,14 @@ NpyArray ParseNpy(const std::string& bytes, const std::string& source) {
   }
 
   size_t item = 0;
-  if (descr == "<i8" || descr == "<f8" || descr == "<u8") item = 8;
-  else if (descr == "<i4" || descr == "<f4" || descr == "<u4") item = 4;
-  else if (descr == "|u1" || descr == "|i1" || descr == "|b1") item = 1;
-  else Fail(source, "unsupported dtype '" + descr + "' (expected int64, float64 or similar)");
+  if (descr == "<i8" || descr == "<f8" || descr == "<u8")
+    item = 8;
+  else if (descr == "<i4" || descr == "<f4" || descr == "<u4")
+    item = 4;
+  else if (descr == "|u1" || descr == "|i1" || descr == "|b1")
+    item = 1;
+  else
+    Fail(source, "unsupported dtype '" + descr + "' (expected int64, float64 or similar)");
 
   const size_t count = static_cast<size_t>(array.size());
   const size_t data_start = header_start + header_len;
@@ -154,14 +158,22 @@ NpyArray ParseNpy(const std::string& bytes, const std::string& source) {
   const char* p = bytes.data() + data_start;
   for (size_t i = 0; i < count; ++i, p += item) {
     double v = 0;
-    if (descr == "<i8") v = static_cast<double>(LoadLittleEndian<int64_t>(p));
-    else if (descr == "<u8") v = static_cast<double>(LoadLittleEndian<uint64_t>(p));
-    else if (descr == "<f8") v = LoadLittleEndian<double>(p);
-    else if (descr == "<i4") v = LoadLittleEndian<int32_t>(p);
-    else if (descr == "<u4") v = LoadLittleEndian<uint32_t>(p);
-    else if (descr == "<f4") v = LoadLittleEndian<float>(p);
-    else if (descr == "|i1") v = static_cast<signed char>(*p);
-    else v = static_cast<unsigned char>(*p);
+    if (descr == "<i8")
+      v = static_cast<double>(LoadLittleEndian<int64_t>(p));
+    else if (descr == "<u8")
+      v = static_cast<double>(LoadLittleEndian<uint64_t>(p));
+    else if (descr == "<f8")
+      v = LoadLittleEndian<double>(p);
+    else if (descr == "<i4")
+      v = LoadLittleEndian<int32_t>(p);
+    else if (descr == "<u4")
+      v = LoadLittleEndian<uint32_t>(p);
+    else if (descr == "<f4")
+      v = LoadLittleEndian<float>(p);
+    else if (descr == "|i1")
+      v = static_cast<signed char>(*p);
+    else
+      v = static_cast<unsigned char>(*p);
     array.values[i] = v;
   }
   return array;

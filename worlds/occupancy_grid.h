@@ -11,9 +11,9 @@
 namespace barn {
 
 // Grid geometry of BARN worlds. Row r is Gazebo x, column c is Gazebo y (travel direction).
-inline constexpr int kBarnGridSize = 30;           // cells per side
-inline constexpr double kBarnCellSize = 0.15;      // m
-inline constexpr double kBarnCylinderRadius = 0.075;  // m
+inline constexpr int kBarnGridSize = 30;                // cells per side
+inline constexpr double kBarnCellSize = 0.15;           // m
+inline constexpr double kBarnCylinderRadius = 0.075;    // m
 inline constexpr double kBarnCylinderOriginX = -4.425;  // m, x of row 0's cylinders
 inline constexpr double kBarnCylinderOriginY = 5.175;   // m, y of column 0's cylinders
 

@@ -24,9 +24,17 @@ class Random {
   uint64_t Below(uint64_t n) { return NextU64() % n; }
   // Standard normal by Box-Muller (no cached second value: one draw per call).
   double Normal() {
+    double first, second;
+    NormalPair(&first, &second);
+    return first;
+  }
+  // Two independent standard normals from one Box-Muller draw.
+  void NormalPair(double* first, double* second) {
     const double u1 = 1.0 - Uniform();  // (0, 1]
     const double u2 = Uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+    const double radius = std::sqrt(-2.0 * std::log(u1));
+    *first = radius * std::cos(2.0 * M_PI * u2);
+    *second = radius * std::sin(2.0 * M_PI * u2);
   }
 
  private:

@@ -7,9 +7,7 @@
 
 namespace barn {
 
-Point2 BarnPathCellToWorld(GridCell cell) {
-  return {0.15 * cell.r - 4.575, 0.15 * cell.c + 5.075};
-}
+Point2 BarnPathCellToWorld(GridCell cell) { return {0.15 * cell.r - 4.575, 0.15 * cell.c + 5.075}; }
 
 ReferencePath MakeReferencePath(std::vector<GridCell> cells, Point2 start, Point2 goal) {
   ReferencePath path;

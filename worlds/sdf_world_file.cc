@@ -64,7 +64,8 @@ std::string GunzipBytes(const std::string& compressed, const std::string& source
     status = inflate(&stream, Z_NO_FLUSH);
     if (status != Z_OK && status != Z_STREAM_END) {
       inflateEnd(&stream);
-      Fail(source, std::string("corrupt gzip data (") + (stream.msg ? stream.msg : "truncated") + ")");
+      Fail(source,
+           std::string("corrupt gzip data (") + (stream.msg ? stream.msg : "truncated") + ")");
     }
     out.append(buffer, sizeof(buffer) - stream.avail_out);
     if (status == Z_OK && stream.avail_in == 0 && stream.avail_out != 0) {
@@ -97,10 +98,9 @@ SdfObstacles ParseSdfWorld(const std::string& xml, const std::string& source) {
     const Pose2 pose = ParsePose(pose_element ? pose_element->GetText() : "0 0", source, name);
     if (const auto* cylinder = geometry->FirstChildElement("cylinder")) {
       const auto* radius = cylinder->FirstChildElement("radius");
-      obstacles.cylinders.push_back(
-          {{pose.x, pose.y},
-           ParsePositive(radius ? radius->GetText() : nullptr, source,
-                         "model '" + name + "' cylinder radius")});
+      obstacles.cylinders.push_back({{pose.x, pose.y},
+                                     ParsePositive(radius ? radius->GetText() : nullptr, source,
+                                                   "model '" + name + "' cylinder radius")});
     } else if (const auto* box = geometry->FirstChildElement("box")) {
       const auto* size = box->FirstChildElement("size");
       std::istringstream stream(size && size->GetText() ? size->GetText() : "");
@@ -118,7 +118,8 @@ SdfObstacles ParseSdfWorld(const std::string& xml, const std::string& source) {
       }
       for (int i = 0; i < 4; ++i) obstacles.walls.push_back({corners[i], corners[(i + 1) % 4]});
     } else {
-      Fail(source, "model '" + name + "' has a collision geometry other than cylinder, box or plane");
+      Fail(source,
+           "model '" + name + "' has a collision geometry other than cylinder, box or plane");
     }
   }
   return obstacles;
@@ -139,7 +140,8 @@ void WriteSdfWorldFile(const std::string& path, const std::vector<Cylinder>& cyl
   out << "<sdf version='1.6'>\n  <world name='default'>\n"
          "    <model name='ground_plane'>\n      <static>1</static>\n"
          "      <link name='link'>\n        <collision name='collision'>\n"
-         "          <geometry><plane><normal>0 0 1</normal><size>100 100</size></plane></geometry>\n"
+         "          <geometry><plane><normal>0 0 1</normal><size>100 "
+         "100</size></plane></geometry>\n"
          "        </collision>\n      </link>\n    </model>\n";
   char pose[128];
   for (size_t k = 0; k < cylinders.size(); ++k) {

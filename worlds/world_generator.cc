@@ -93,13 +93,18 @@ OccupancyGrid CellularAutomatonGrid(const CellularAutomatonParams& params, Rando
           for (int dc = -1; dc <= 1; ++dc) {
             if (dr == 0 && dc == 0) continue;
             const int nr = r + dr, nc = c + dc;
-            if (nr < 0 || nr >= n) ++occupied;  // beyond the side walls: occupied
-            else if (nc < 0 || nc >= n) continue;  // beyond start/goal side: free
-            else occupied += grid.Occupied(nr, nc);
+            if (nr < 0 || nr >= n)
+              ++occupied;  // beyond the side walls: occupied
+            else if (nc < 0 || nc >= n)
+              continue;  // beyond start/goal side: free
+            else
+              occupied += grid.Occupied(nr, nc);
           }
         }
-        if (occupied >= 5) next.Set(r, c, true);
-        else if (occupied <= 1) next.Set(r, c, false);
+        if (occupied >= 5)
+          next.Set(r, c, true);
+        else if (occupied <= 1)
+          next.Set(r, c, false);
       }
     }
     grid = next;
@@ -135,8 +140,8 @@ GeneratedWorld GenerateBarnWorld(uint64_t seed, uint64_t index) {
       return world;
     }
   }
-  throw std::runtime_error("generator found no connected world in " +
-                           std::to_string(kMaxAttempts) + " attempts");
+  throw std::runtime_error("generator found no connected world in " + std::to_string(kMaxAttempts) +
+                           " attempts");
 }
 
 }  // namespace barn

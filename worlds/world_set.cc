@@ -65,16 +65,18 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
       }
     }
     if (!data_dir) {
-      Invalid(name, "needs the BARN dataset: set BARN_DATA_DIR (or pass --data DIR) to the "
-                    "folder with world_N.world files (jackal_helper/worlds/BARN of the BARN "
-                    "challenge repository)");
+      Invalid(name,
+              "needs the BARN dataset: set BARN_DATA_DIR (or pass --data DIR) to the "
+              "folder with world_N.world files (jackal_helper/worlds/BARN of the BARN "
+              "challenge repository)");
     }
     BarnDataset check(*data_dir);  // fails early, naming the directory, if it is not a dataset
     set.data_dir_ = *data_dir;
     return set;
   }
-  Invalid(name, "unknown set; expected barn:all, barn:test, barn:train, barn:N[,M...], "
-                "gen:SEED:COUNT or default");
+  Invalid(name,
+          "unknown set; expected barn:all, barn:test, barn:train, barn:N[,M...], "
+          "gen:SEED:COUNT or default");
 }
 
 std::string WorldSet::WorldId(int position) const {

@@ -3,17 +3,18 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 namespace barn::testing {
 
 inline std::string BarnDataDirForTests() {
   if (const char* env = std::getenv("BARN_DATA_DIR"); env && *env) return env;
-  const std::filesystem::path beside = std::filesystem::path(BARN_SOURCE_DIR) / ".." / "shared" / "barn";
+  const std::filesystem::path beside =
+      std::filesystem::path(BARN_SOURCE_DIR) / ".." / "shared" / "barn";
   std::error_code error;
   if (std::filesystem::is_directory(beside / "worlds", error)) return beside.string();
   return "";
@@ -41,6 +42,6 @@ class TempDir {
 
 }  // namespace barn::testing
 
-#define BARN_REQUIRE_DATASET(dir)                                                    \
-  const std::string dir = ::barn::testing::BarnDataDirForTests();                    \
+#define BARN_REQUIRE_DATASET(dir)                                 \
+  const std::string dir = ::barn::testing::BarnDataDirForTests(); \
   if (dir.empty()) GTEST_SKIP() << "BARN dataset not found (set BARN_DATA_DIR)"

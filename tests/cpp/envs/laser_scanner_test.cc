@@ -12,9 +12,12 @@ namespace barn {
 namespace {
 
 // Brute force: every beam against every obstacle, solving the quadratic directly.
-std::vector<double> ReferenceScan(const World& world, const LaserParams& params, const Pose2& pose) {
-  const double sx = pose.x + std::cos(pose.yaw) * params.mount_x - std::sin(pose.yaw) * params.mount_y;
-  const double sy = pose.y + std::sin(pose.yaw) * params.mount_x + std::cos(pose.yaw) * params.mount_y;
+std::vector<double> ReferenceScan(const World& world, const LaserParams& params,
+                                  const Pose2& pose) {
+  const double sx =
+      pose.x + std::cos(pose.yaw) * params.mount_x - std::sin(pose.yaw) * params.mount_y;
+  const double sy =
+      pose.y + std::sin(pose.yaw) * params.mount_x + std::cos(pose.yaw) * params.mount_y;
   std::vector<double> ranges(params.beams);
   for (int i = 0; i < params.beams; ++i) {
     const double angle = pose.yaw + params.angle_min + i * params.angle_increment();
@@ -62,7 +65,8 @@ double MaxErrorAtRandomPoses(const World& world, Random& random, int poses) {
     ++k;
     scanner.Scan(pose, ranges);
     const std::vector<double> reference = ReferenceScan(world, params, pose);
-    for (int i = 0; i < params.beams; ++i) worst = std::max(worst, std::abs(ranges[i] - reference[i]));
+    for (int i = 0; i < params.beams; ++i)
+      worst = std::max(worst, std::abs(ranges[i] - reference[i]));
   }
   return worst;
 }

@@ -100,7 +100,8 @@ TEST(PhysicsWorldTest, SkidSteerPathDepartsFromTheCommandedArc) {
     a.Advance(0.02);
     b.Advance(0.02);
   }
-  const double gap = std::hypot(a.robot_pose().x - b.robot_pose().x, a.robot_pose().y - b.robot_pose().y);
+  const double gap =
+      std::hypot(a.robot_pose().x - b.robot_pose().x, a.robot_pose().y - b.robot_pose().y);
   EXPECT_GT(gap, 0.02);
   EXPECT_LT(gap, 1.0);
 }

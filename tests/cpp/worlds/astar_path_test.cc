@@ -13,7 +13,8 @@ namespace {
 constexpr int kMoveR[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 constexpr int kMoveC[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 
-double StepCost(const OccupancyGrid& grid, const std::vector<double>& distance, int r, int c, int move) {
+double StepCost(const OccupancyGrid& grid, const std::vector<double>& distance, int r, int c,
+                int move) {
   const int nr = r + kMoveR[move], nc = c + kMoveC[move];
   if (!grid.InBounds(nr, nc) || grid.Occupied(nr, nc)) return -1;
   const bool diagonal = kMoveR[move] != 0 && kMoveC[move] != 0;
@@ -101,7 +102,9 @@ TEST(AStarPathTest, HeadingChangesAtMostFortyFiveDegrees) {
   for (size_t i = 1; i < path->size(); ++i) {
     int move = -1;
     for (int m = 0; m < 8; ++m) {
-      if ((*path)[i].r - (*path)[i - 1].r == kMoveR[m] && (*path)[i].c - (*path)[i - 1].c == kMoveC[m]) move = m;
+      if ((*path)[i].r - (*path)[i - 1].r == kMoveR[m] &&
+          (*path)[i].c - (*path)[i - 1].c == kMoveC[m])
+        move = m;
     }
     ASSERT_GE(move, 0) << "not a king move at " << i;
     if (previous >= 0) {

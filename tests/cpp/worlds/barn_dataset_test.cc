@@ -20,7 +20,8 @@ void WriteChallengeLayout(const fs::path& root, int index, World* written) {
   const GeneratedWorld generated = GenerateBarnWorld(5, 0);
   *written = MakeBarnWorld("gen", generated.grid, generated.path);
   fs::create_directories(root / "path_files");
-  WriteSdfWorldFile((root / ("world_" + std::to_string(index) + ".world")).string(), written->cylinders);
+  WriteSdfWorldFile((root / ("world_" + std::to_string(index) + ".world")).string(),
+                    written->cylinders);
   WritePathCells((root / "path_files" / ("path_" + std::to_string(index) + ".npy")).string(),
                  written->path.cells);
 }

@@ -29,7 +29,8 @@ TEST(DifficultyMetricsAlignTest, AllThreeHundredWorldsMatchThePublishedValues) {
 TEST(DifficultyMetricsAlignTest, WorldZeroHasTheReadmeValues) {
   BARN_REQUIRE_DATASET(data);
   const OccupancyGrid grid = OccupancyGrid::FromNpyFile(data + "/grids/grid_0.npy");
-  const auto m = ComputeDifficultyMetrics(grid.Dilated(2), ReadPathCells(data + "/paths/path_0.npy"));
+  const auto m =
+      ComputeDifficultyMetrics(grid.Dilated(2), ReadPathCells(data + "/paths/path_0.npy"));
   EXPECT_NEAR(m.closest_obstacle, 3.67595, 1e-5);
   EXPECT_NEAR(m.average_visibility, 6.16279, 1e-5);
   EXPECT_NEAR(m.dispersion, 3.44186, 1e-5);

@@ -56,8 +56,9 @@ TEST(NpyTest, TruncatedDataIsRejected) {
 
 TEST(NpyTest, UnsupportedDtypeAndHugeShapeAreRejected) {
   std::string header = "{'descr': '<c16', 'fortran_order': False, 'shape': (2,), }";
-  std::string bytes = std::string("\x93NUMPY\x01\x00", 8) + std::string(1, static_cast<char>(header.size())) +
-                      std::string(1, '\0') + header;
+  std::string bytes = std::string("\x93NUMPY\x01\x00", 8) +
+                      std::string(1, static_cast<char>(header.size())) + std::string(1, '\0') +
+                      header;
   EXPECT_THROW(ParseNpy(bytes, "c.npy"), std::runtime_error);
   header = "{'descr': '<i8', 'fortran_order': False, 'shape': (99999999999, 99999999999), }";
   bytes = std::string("\x93NUMPY\x01\x00", 8) + std::string(1, static_cast<char>(header.size())) +

@@ -87,11 +87,14 @@ TEST(SdfWorldFileTest, MalformedFilesNameTheProblem) {
   ExpectErrorMentions("<sdf version='1.6'></sdf>", "no <sdf><world>");
   ExpectErrorMentions(
       "<sdf><world><model name='unit_cylinder_3'><pose>a b</pose><link><collision><geometry>"
-      "<cylinder><radius>0.075</radius></cylinder></geometry></collision></link></model></world></sdf>",
+      "<cylinder><radius>0.075</radius></cylinder></geometry></collision></link></model></world></"
+      "sdf>",
       "unit_cylinder_3");
   ExpectErrorMentions(
-      "<sdf><world><model name='unit_cylinder_4'><pose>0 0 0 0 0 0</pose><link><collision><geometry>"
-      "<cylinder><radius>-1</radius></cylinder></geometry></collision></link></model></world></sdf>",
+      "<sdf><world><model name='unit_cylinder_4'><pose>0 0 0 0 0 "
+      "0</pose><link><collision><geometry>"
+      "<cylinder><radius>-1</radius></cylinder></geometry></collision></link></model></world></"
+      "sdf>",
       "radius");
   ExpectErrorMentions("<sdf><world><model name='m'><pose>0 0 0 0 0 0</pose></model></world></sdf>",
                       "no link/collision/geometry");

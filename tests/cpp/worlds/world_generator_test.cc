@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "worlds/difficulty_metrics.h"
 #include "worlds/world.h"
 
 namespace barn {
@@ -16,7 +17,7 @@ TEST(WorldGeneratorTest, SameSeedAndIndexGiveTheSameWorld) {
   EXPECT_FALSE(a.grid == other.grid);
 }
 
-TEST(WorldGeneratorTest, EdgeRowsStayOccupiedAndSmoothingReachesAFixedRule) {
+TEST(WorldGeneratorTest, EdgeRowsAreWallsAndFillFollowsFillPct) {
   Random random(3);
   for (const CellularAutomatonParams& params : BarnGeneratorParamSets()) {
     const OccupancyGrid grid = CellularAutomatonGrid(params, random);
@@ -48,9 +49,12 @@ TEST(WorldGeneratorTest, OneSmoothingPassAppliesTheNeighbourRule) {
     for (int c = 1; c < n - 1; ++c) {
       int neighbours = 0;
       for (int dr = -1; dr <= 1; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) neighbours += (dr || dc) && before.Occupied(r + dr, c + dc);
+        for (int dc = -1; dc <= 1; ++dc)
+          neighbours += (dr || dc) && before.Occupied(r + dr, c + dc);
       }
-      const bool expected = neighbours >= 5 ? true : neighbours <= 1 ? false : before.Occupied(r, c);
+      const bool expected = neighbours >= 5   ? true
+                            : neighbours <= 1 ? false
+                                              : before.Occupied(r, c);
       EXPECT_EQ(after.Occupied(r, c), expected) << r << "," << c;
     }
   }
@@ -87,6 +91,22 @@ TEST(WorldGeneratorTest, GeneratedWorldsLookLikeBarnWorlds) {
     in_range += cylinders_ok && path_ok;
   }
   EXPECT_GE(in_range, count * 9 / 10);
+}
+
+// The mean difficulty of generated worlds is close to the dataset's (its README gives the
+// means over the 300 worlds): the generator reproduces BARN's distribution, not just its rules.
+TEST(WorldGeneratorTest, MeanDifficultyMatchesTheDataset) {
+  const double barn_mean[5] = {2.371, 4.420, 4.346, 4.053, 1.207};
+  double sum[5] = {0, 0, 0, 0, 0};
+  const int count = 120;
+  for (int index = 0; index < count; ++index) {
+    const GeneratedWorld world = GenerateBarnWorld(8, index);
+    const auto m = ComputeDifficultyMetrics(world.grid.Dilated(2), world.path).AsArray();
+    for (int k = 0; k < 5; ++k) sum[k] += m[k] / count;
+  }
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(sum[k], barn_mean[k], 0.12 * barn_mean[k]) << kDifficultyMetricNames[k];
+  }
 }
 
 }  // namespace
