@@ -23,8 +23,9 @@ inline float FastAtan2(float y, float x) {
   return std::copysign(r, y);
 }
 
-// Covers FastAtan2's error, float rounding and the conservative beam-index rounding.
-constexpr double kAngleMargin = 2e-3;  // rad
+// Covers FastAtan2's error (1e-5 rad) and the float rounding of the bearing (< 1e-6 rad);
+// the half-width is already an upper bound.
+constexpr double kAngleMargin = 1e-4;  // rad
 // Cylinders that span more than this half-angle (the sensor is within ~1.5 radii) take
 // the general path that handles intervals wrapping past +-pi.
 constexpr float kWideHalfAngle = 0.7f;  // rad
@@ -85,6 +86,12 @@ void LaserScanner::Scan(const Pose2& robot_pose, std::vector<float>& ranges) con
 // pairs that can hit (about 1,500 per scan in BARN) rather than beams x cylinders.
 // Pass 1 (vectorised, float) finds each cylinder's bearing and angular half-width; pass 2
 // (double) intersects the beams of each interval exactly.
+//
+// On x86-64 the function is also compiled for AVX2 and picked at load time: 4-wide double
+// vectors instead of SSE2's 2. The results are identical (no FMA contraction, IEEE ops).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void LaserScanner::IntersectCylinders(double sensor_x, double sensor_y, double yaw,
                                       double* out) const {
   const int n = static_cast<int>(cx_.size());
@@ -113,8 +120,9 @@ void LaserScanner::IntersectCylinders(double sensor_x, double sensor_y, double y
   auto add_interval = [&](int k, double dx, double dy, double r2, double lo, double hi) {
     // lo, hi: bearings relative to the first beam (rad).
     if (hi < 0 || lo > (beams - 1) * increment) return;
-    const int first = std::max(0, static_cast<int>(std::floor(lo * inverse_increment)));
-    const int last = std::min(beams - 1, static_cast<int>(hi * inverse_increment) + 1);
+    const int first = std::max(0, static_cast<int>(std::ceil(lo * inverse_increment)));
+    const int last = std::min(beams - 1, static_cast<int>(std::floor(hi * inverse_increment)));
+    if (first > last) return;
     candidates_.push_back({first, last, dx, dy, r2});
     (void)k;
   };
