@@ -53,6 +53,13 @@ add_library(barn_envs STATIC
   envs/drive_model.cc
   envs/physics_world.cc
   envs/laser_scanner.cc
+  envs/costmap.cc
+  envs/global_planner.cc
+  envs/teb_params.cc
+  envs/banded_cholesky.cc
+  envs/timed_elastic_band.cc
+  envs/teb_optimizer.cc
+  envs/teb_planner.cc
 )
 target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d)
 

@@ -18,6 +18,7 @@ foreach(test IN ITEMS
     world_set_test image_test)
   barn_add_test(cpp/worlds/${test}.cc barn_worlds)
 endforeach()
-foreach(test IN ITEMS drive_model_test physics_world_test physics_deterministic_test laser_scanner_test)
+foreach(test IN ITEMS drive_model_test physics_world_test physics_deterministic_test laser_scanner_test
+    teb_planner_test)
   barn_add_test(cpp/envs/${test}.cc barn_envs)
 endforeach()

@@ -1,0 +1,41 @@
+// The TEB optimisation problem and its Levenberg-Marquardt solver: every cost term of the
+// reference planner (velocity, acceleration with start and goal edges, non-holonomic
+// kinematics, forward drive, time optimal, shortest path, obstacles with the left/right
+// association and inflation, via points), numeric Jacobians as g2o uses for most edges,
+// and a banded Cholesky solve of the damped normal equations.
+#pragma once
+
+#include <vector>
+
+#include "envs/teb_params.h"
+#include "envs/timed_elastic_band.h"
+#include "worlds/geometry.h"
+
+namespace barn {
+
+struct TebProblem {
+  double start_linear_velocity = 0;   // m/s, measured: the start acceleration edge uses it
+  double start_angular_velocity = 0;  // rad/s
+  std::vector<Point2> obstacles;      // point obstacles (world frame)
+  std::vector<Point2> via_points;     // attracted to the closest pose
+};
+
+struct TebOptimizerStats {
+  int lm_iterations = 0;
+  int rejected_steps = 0;
+  int obstacle_edges = 0;
+  double final_cost = 0;
+};
+
+// Signed distance from the robot footprint at `pose` to `point` (negative inside).
+double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 point);
+
+// Runs TEB's optimizeTEB: no_outer_iterations times (auto-resize, fresh obstacle and
+// via-point association, no_inner_iterations LM iterations, obstacle weight multiplier *=
+// weight_adapt_factor). The first and last poses stay fixed.
+TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem, const TebParams& params);
+
+// The weighted squared cost of the band under the problem (all edges, multiplier 1).
+double TebCost(const TimedElasticBand& band, const TebProblem& problem, const TebParams& params);
+
+}  // namespace barn
