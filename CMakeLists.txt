@@ -60,6 +60,9 @@ add_library(barn_envs STATIC
   envs/timed_elastic_band.cc
   envs/teb_optimizer.cc
   envs/teb_planner.cc
+  envs/navigation_config.cc
+  envs/controller.cc
+  envs/navigation_episode.cc
 )
 target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d)
 

@@ -15,21 +15,27 @@ void BandedMatrix::SetZero() { std::fill(data_.begin(), data_.end(), 0.0); }
 
 void BandedMatrix::AddSymmetric(int row, int col, double value) {
   if (row < col) std::swap(row, col);
-  if (row - col > w_) return;
+  if (row - col > w_) throw std::logic_error("banded matrix: entry outside the band");  // an invariant
   At(row, col) += value;
 }
 
 bool BandedMatrix::Factorize() {
   for (int j = 0; j < n_; ++j) {
     // Diagonal: L_jj = sqrt(A_jj - sum_k L_jk^2) over k in the band left of j.
+    const int first_j = std::max(0, j - w_);
+    const double* row_j = Row(j, first_j);
     double diagonal = At(j, j);
-    for (int k = std::max(0, j - w_); k < j; ++k) diagonal -= At(j, k) * At(j, k);
+    for (int k = 0; k < j - first_j; ++k) diagonal -= row_j[k] * row_j[k];
     if (!(diagonal > 0)) return false;
     const double l_jj = std::sqrt(diagonal);
     At(j, j) = l_jj;
     for (int i = j + 1; i <= std::min(n_ - 1, j + w_); ++i) {
+      // L_ij = (A_ij - sum_k L_ik L_jk) / L_jj, k from max(i - w, 0) to j - 1.
+      const int first = std::max(0, i - w_);
+      const double* row_i = Row(i, first);
+      const double* row_jk = Row(j, first);
       double value = At(i, j);
-      for (int k = std::max(0, i - w_); k < j; ++k) value -= At(i, k) * At(j, k);
+      for (int k = 0; k < j - first; ++k) value -= row_i[k] * row_jk[k];
       At(i, j) = value / l_jj;
     }
   }
@@ -39,8 +45,10 @@ bool BandedMatrix::Factorize() {
 void BandedMatrix::Solve(std::vector<double>& b) const {
   // L y = b
   for (int i = 0; i < n_; ++i) {
+    const int first = std::max(0, i - w_);
+    const double* row = Row(i, first);
     double value = b[i];
-    for (int k = std::max(0, i - w_); k < i; ++k) value -= At(i, k) * b[k];
+    for (int k = 0; k < i - first; ++k) value -= row[k] * b[first + k];
     b[i] = value / At(i, i);
   }
   // L^T x = y

@@ -16,10 +16,10 @@ class BandedMatrix {
   int size() const { return n_; }
   int bandwidth() const { return w_; }
   // Lower triangle access: row >= col, row - col <= bandwidth.
-  double& At(int row, int col) { return data_[static_cast<size_t>(col) * (w_ + 1) + (row - col)]; }
-  double At(int row, int col) const { return data_[static_cast<size_t>(col) * (w_ + 1) + (row - col)]; }
-  // Adds `value` to (row, col) and its mirror; ignores pairs outside the band (callers
-  // only add in-band pairs; this keeps it safe).
+  double& At(int row, int col) { return data_[Offset(row, col)]; }
+  double At(int row, int col) const { return data_[Offset(row, col)]; }
+  // Adds `value` to (row, col) and its mirror; a pair outside the band is a programming
+  // error (std::logic_error).
   void AddSymmetric(int row, int col, double value);
 
   // In-place Cholesky factorisation A = L L^T. Returns false if A is not positive definite.
@@ -28,8 +28,13 @@ class BandedMatrix {
   void Solve(std::vector<double>& b) const;
 
  private:
+  // Row-major lower band: row i holds columns i - w .. i, so the dot products of the
+  // factorisation run over contiguous memory.
+  size_t Offset(int row, int col) const { return static_cast<size_t>(row) * (w_ + 1) + (w_ - (row - col)); }
+  const double* Row(int row, int first_col) const { return &data_[Offset(row, first_col)]; }
+
   int n_, w_;
-  std::vector<double> data_;  // column-major lower band: (w + 1) per column
+  std::vector<double> data_;
 };
 
 }  // namespace barn

@@ -159,44 +159,88 @@ void Costmap::UpdateFromScan(const Pose2& sensor, const LaserParams& laser, cons
   const double increment = laser.angle_increment();
   int sx, sy;
   if (!WorldToCell(sensor.x, sensor.y, &sx, &sy)) return;  // the robot left the map
-  const double fx0 = (sensor.x - origin_x_) / res, fy0 = (sensor.y - origin_y_) / res;
   std::vector<int> marks;
-  for (size_t i = 0; i < ranges.size(); ++i) {
-    const double range = ranges[i];
-    const double angle = sensor.yaw + laser.angle_min + static_cast<double>(i) * increment;
-    const double ux = std::cos(angle), uy = std::sin(angle);
-    const bool hit = range < laser.range_max;
-    // Clear from the sensor to the hit (exclusive) or to raytrace_range. Amanatides-Woo
-    // traversal over the cells the beam passes through.
-    const double clear_length = std::min(hit ? range : laser.range_max, params_.raytrace_range) / res;
-    // The hit's own cell is not cleared (it is marked below).
-    int hx = -1, hy = -1;
-    const bool marks_hit = hit && range <= params_.obstacle_range &&
-                           WorldToCell(sensor.x + ux * range, sensor.y + uy * range, &hx, &hy);
-    int cx = sx, cy = sy;
-    const int step_x = ux > 0 ? 1 : -1, step_y = uy > 0 ? 1 : -1;
-    const double t_delta_x = ux != 0 ? std::abs(1.0 / ux) : 1e300;
-    const double t_delta_y = uy != 0 ? std::abs(1.0 / uy) : 1e300;
-    double t_max_x = ux != 0 ? ((ux > 0 ? (cx + 1 - fx0) : (fx0 - cx)) * t_delta_x) : 1e300;
-    double t_max_y = uy != 0 ? ((uy > 0 ? (cy + 1 - fy0) : (fy0 - cy)) * t_delta_y) : 1e300;
-    double t = 0;
-    while (t < clear_length) {
-      if (cx == hx && cy == hy) break;
-      const int index = Index(cx, cy);
-      if (obstacle_[index]) ClearLethal(index);
-      if (t_max_x < t_max_y) {
-        t = t_max_x;
-        t_max_x += t_delta_x;
-        cx += step_x;
-      } else {
-        t = t_max_y;
-        t_max_y += t_delta_y;
-        cy += step_y;
-      }
-      if (cx < 0 || cy < 0 || cx >= size_x_ || cy >= size_y_) break;
+  // Beam directions: the sensor-frame ones (computed once per laser layout) rotated by yaw.
+  if (beam_cos_.size() != ranges.size() || beam_angle_min_ != laser.angle_min || beam_increment_ != increment) {
+    beam_cos_.resize(ranges.size());
+    beam_sin_.resize(ranges.size());
+    for (size_t i = 0; i < ranges.size(); ++i) {
+      beam_cos_[i] = std::cos(laser.angle_min + static_cast<double>(i) * increment);
+      beam_sin_[i] = std::sin(laser.angle_min + static_cast<double>(i) * increment);
     }
-    if (marks_hit) marks.push_back(Index(hx, hy));
+    beam_angle_min_ = laser.angle_min;
+    beam_increment_ = increment;
   }
+  const double cos_yaw = std::cos(sensor.yaw), sin_yaw = std::sin(sensor.yaw);
+  const int beams = static_cast<int>(ranges.size());
+  // The cell each marking beam hits: that beam does not clear it.
+  hit_cell_.assign(beams, -1);
+  for (int i = 0; i < beams; ++i) {
+    const double range = ranges[i];
+    if (!(range < laser.range_max) || range > params_.obstacle_range) continue;
+    const double ux = cos_yaw * beam_cos_[i] - sin_yaw * beam_sin_[i];
+    const double uy = sin_yaw * beam_cos_[i] + cos_yaw * beam_sin_[i];
+    int hx, hy;
+    if (WorldToCell(sensor.x + ux * range, sensor.y + uy * range, &hx, &hy)) {
+      hit_cell_[i] = Index(hx, hy);
+      marks.push_back(hit_cell_[i]);
+    }
+  }
+  // Clearing, as a raytrace would do it: a cell is cleared when a beam passes through it
+  // before the beam's hit and within raytrace_range. Only lethal cells can change, so
+  // instead of walking every beam through ~60 cells, each lethal cell in reach is tested
+  // against the few beams whose bearings cross it (ray-box slab test).
+  const double half = res / 2;
+  const double half_diagonal = half * std::sqrt(2.0);
+  const double reach = params_.raytrace_range + half_diagonal;
+  const int sensor_cell = Index(sx, sy);
+  clear_.clear();
+  for (int index : lethal_cells_) {
+    const Point2 center = CellCenter(index % size_x_, index / size_x_);
+    const double dx = center.x - sensor.x, dy = center.y - sensor.y;
+    const double distance2 = dx * dx + dy * dy;
+    if (distance2 > reach * reach) continue;
+    if (index == sensor_cell) {  // every beam starts in it
+      clear_.push_back(index);
+      continue;
+    }
+    // Bearing interval of the cell (sensor frame) and the beams in it.
+    double bearing = std::atan2(dy, dx) - sensor.yaw;
+    bearing -= 2 * M_PI * std::floor((bearing + M_PI) / (2 * M_PI));
+    const double width = distance2 > half_diagonal * half_diagonal
+                             ? half_diagonal / std::sqrt(distance2 - half_diagonal * half_diagonal) + 1e-6
+                             : M_PI;
+    bool cleared = false;
+    for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
+      const double lo = (bearing + shift - width - laser.angle_min) / increment;
+      const double hi = (bearing + shift + width - laser.angle_min) / increment;
+      if (hi < 0 || lo > beams - 1) continue;
+      const int first = std::max(0, static_cast<int>(std::ceil(lo)));
+      const int last = std::min(beams - 1, static_cast<int>(std::floor(hi)));
+      for (int i = first; i <= last && !cleared; ++i) {
+        if (hit_cell_[i] == index) continue;
+        const double ux = cos_yaw * beam_cos_[i] - sin_yaw * beam_sin_[i];
+        const double uy = sin_yaw * beam_cos_[i] + cos_yaw * beam_sin_[i];
+        // Slab test of the ray against the cell's box.
+        double enter = 0, exit = 1e300;
+        for (auto [u, offset] : {std::pair{ux, dx}, {uy, dy}}) {
+          if (u == 0) {
+            if (std::abs(offset) > half) enter = 1e300;
+            continue;
+          }
+          const double t1 = (offset - half) / u, t2 = (offset + half) / u;
+          enter = std::max(enter, std::min(t1, t2));
+          exit = std::min(exit, std::max(t1, t2));
+        }
+        const double length = std::min(ranges[i] < laser.range_max ? static_cast<double>(ranges[i]) : laser.range_max,
+                                       params_.raytrace_range);
+        cleared = enter <= exit && enter < length;
+      }
+      if (cleared) break;
+    }
+    if (cleared) clear_.push_back(index);
+  }
+  for (int index : clear_) ClearLethal(index);
   // Marking after clearing, as costmap_2d's obstacle layer does for one observation.
   for (int index : marks) MarkLethal(index);
 }

@@ -88,6 +88,9 @@ class Costmap {
     uint8_t cost;
   };
   std::vector<KernelCell> kernel_;
+  std::vector<double> beam_cos_, beam_sin_;  // sensor-frame beam directions
+  double beam_angle_min_ = 0, beam_increment_ = 0;
+  std::vector<int> hit_cell_, clear_;  // scratch of UpdateFromScan
   int kernel_radius_cells_ = 0;
 };
 

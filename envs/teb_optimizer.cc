@@ -15,9 +15,11 @@ using teb::PenaltyBoundFromBelow;
 using teb::PenaltyBoundToInterval;
 
 constexpr double kMinDt = 1e-3;          // s, time steps are kept positive
-constexpr int kBandwidth = 11;           // see VarIndex: an acceleration edge spans 11 slots
-constexpr double kJacobianStep = 1e-6;   // central differences
+constexpr int kBandwidth = 10;  // see Variables: an acceleration edge spans 11 slots
+constexpr double kJacobianStep = 1e-6;   // forward differences
+const double kCosStep = std::cos(kJacobianStep), kSinStep = std::sin(kJacobianStep);
 constexpr int kMaxLmRetries = 10;
+constexpr double kConvergedGradient = 1e-9;  // cost units per variable unit
 
 enum class EdgeKind { kVelocity, kAcceleration, kAccelerationStart, kAccelerationGoal, kTimeOptimal,
                       kShortestPath, kKinematics, kObstacle, kViaPoint };
@@ -39,6 +41,43 @@ class Variables {
       x_[PoseIndex(j)] = band.poses[j].x;
       x_[PoseIndex(j) + 1] = band.poses[j].y;
       x_[PoseIndex(j) + 2] = band.poses[j].yaw;
+    }
+    cos_.resize(n_);
+    sin_.resize(n_);
+    RefreshTrig();
+  }
+  // Cosine and sine of each pose's heading, kept in step with the variables: the
+  // residuals need them many times per linearisation.
+  double Cos(int j) const { return cos_[j]; }
+  double Sin(int j) const { return sin_[j]; }
+  static bool IsHeading(int index) { return index % 4 == 3; }  // PoseIndex(j) + 2 = 4j - 1
+  // Adds `step` to one variable for a finite difference, updating the cached trigonometry
+  // by the angle-addition identity (cos_step, sin_step = cos and sin of the step).
+  void Perturb(int index, double step, double cos_step, double sin_step) {
+    x_[index] += step;
+    if (IsHeading(index)) {
+      const int j = (index + 1) / 4;
+      const double c = cos_[j], s = sin_[j];
+      cos_[j] = c * cos_step - s * sin_step;
+      sin_[j] = s * cos_step + c * sin_step;
+    }
+  }
+  // Undoes Perturb exactly: the saved value and trigonometry come back.
+  void Restore(int index, double value, double saved_cos, double saved_sin) {
+    x_[index] = value;
+    if (IsHeading(index)) {
+      const int j = (index + 1) / 4;
+      cos_[j] = saved_cos;
+      sin_[j] = saved_sin;
+    }
+  }
+  double CosOfVariable(int index) const { return IsHeading(index) ? cos_[(index + 1) / 4] : 0.0; }
+  double SinOfVariable(int index) const { return IsHeading(index) ? sin_[(index + 1) / 4] : 0.0; }
+  void RefreshTrig() {
+    for (int j = 0; j < n_; ++j) {
+      const double yaw = PoseAt(j).yaw;
+      cos_[j] = std::cos(yaw);
+      sin_[j] = std::sin(yaw);
     }
   }
   static int DtIndex(int k) { return 4 * k; }
@@ -62,21 +101,32 @@ class Variables {
   void Normalize() {
     for (int k = 0; k + 1 < n_; ++k) x_[DtIndex(k)] = std::max(kMinDt, x_[DtIndex(k)]);
     for (int j = 1; j + 1 < n_; ++j) x_[PoseIndex(j) + 2] = WrapAngle(x_[PoseIndex(j) + 2]);
+    RefreshTrig();
   }
 
  private:
   int n_;
   Pose2 start_, goal_;
   std::vector<double> x_;
+  std::vector<double> cos_, sin_;
 };
+
+// Angle wrap for values within a few turns of zero, without a libm call.
+inline double Wrap(double angle) {
+  if (angle > M_PI) angle -= 2 * M_PI;
+  else if (angle <= -M_PI) angle += 2 * M_PI;
+  return (angle > M_PI || angle <= -M_PI) ? WrapAngle(angle) : angle;
+}
+
+inline double Norm(double x, double y) { return std::sqrt(x * x + y * y); }
 
 // Signed linear velocity of a segment: |ds| / dT with the sign of the motion along the
 // first pose's heading (smoothly, as TEB does), and the angular velocity.
-void SegmentVelocity(const Pose2& a, const Pose2& b, double dt, double* v, double* w) {
+void SegmentVelocity(const Variables& vars, int i, double dt, double* v, double* w) {
+  const Pose2 a = vars.PoseAt(i), b = vars.PoseAt(i + 1);
   const double dx = b.x - a.x, dy = b.y - a.y;
-  const double distance = std::hypot(dx, dy);
-  *v = distance / dt * FastSigmoid(100.0 * (dx * std::cos(a.yaw) + dy * std::sin(a.yaw)));
-  *w = WrapAngle(b.yaw - a.yaw) / dt;
+  *v = Norm(dx, dy) / dt * FastSigmoid(100.0 * (dx * vars.Cos(i) + dy * vars.Sin(i)));
+  *w = Wrap(b.yaw - a.yaw) / dt;
 }
 
 class TebGraph {
@@ -109,7 +159,7 @@ class TebGraph {
     switch (e.kind) {
       case EdgeKind::kVelocity: {
         double v, omega;
-        SegmentVelocity(vars.PoseAt(e.i), vars.PoseAt(e.i + 1), vars.Dt(e.i), &v, &omega);
+        SegmentVelocity(vars, e.i, vars.Dt(e.i), &v, &omega);
         r[0] = PenaltyBoundToInterval(v, -p.max_vel_x_backwards, p.max_vel_x, eps);
         r[1] = PenaltyBoundToInterval(omega, p.max_vel_theta, eps);
         w[0] = p.weight_max_vel_x;
@@ -119,8 +169,8 @@ class TebGraph {
       case EdgeKind::kAcceleration: {
         double v1, w1, v2, w2;
         const double dt1 = vars.Dt(e.i), dt2 = vars.Dt(e.i + 1);
-        SegmentVelocity(vars.PoseAt(e.i), vars.PoseAt(e.i + 1), dt1, &v1, &w1);
-        SegmentVelocity(vars.PoseAt(e.i + 1), vars.PoseAt(e.i + 2), dt2, &v2, &w2);
+        SegmentVelocity(vars, e.i, dt1, &v1, &w1);
+        SegmentVelocity(vars, e.i + 1, dt2, &v2, &w2);
         r[0] = PenaltyBoundToInterval(2 * (v2 - v1) / (dt1 + dt2), p.acc_lim_x, eps);
         r[1] = PenaltyBoundToInterval(2 * (w2 - w1) / (dt1 + dt2), p.acc_lim_theta, eps);
         w[0] = p.weight_acc_lim_x;
@@ -130,7 +180,7 @@ class TebGraph {
       case EdgeKind::kAccelerationStart: {
         double v, omega;
         const double dt = vars.Dt(0);
-        SegmentVelocity(vars.PoseAt(0), vars.PoseAt(1), dt, &v, &omega);
+        SegmentVelocity(vars, 0, dt, &v, &omega);
         r[0] = PenaltyBoundToInterval((v - problem_.start_linear_velocity) / dt, p.acc_lim_x, eps);
         r[1] = PenaltyBoundToInterval((omega - problem_.start_angular_velocity) / dt, p.acc_lim_theta, eps);
         w[0] = p.weight_acc_lim_x;
@@ -140,7 +190,7 @@ class TebGraph {
       case EdgeKind::kAccelerationGoal: {
         double v, omega;
         const double dt = vars.Dt(e.i);
-        SegmentVelocity(vars.PoseAt(e.i), vars.PoseAt(e.i + 1), dt, &v, &omega);
+        SegmentVelocity(vars, e.i, dt, &v, &omega);
         r[0] = PenaltyBoundToInterval((0.0 - v) / dt, p.acc_lim_x, eps);
         r[1] = PenaltyBoundToInterval((0.0 - omega) / dt, p.acc_lim_theta, eps);
         w[0] = p.weight_acc_lim_x;
@@ -153,22 +203,22 @@ class TebGraph {
         return 1;
       case EdgeKind::kShortestPath: {
         const Pose2 a = vars.PoseAt(e.i), b = vars.PoseAt(e.i + 1);
-        r[0] = std::hypot(b.x - a.x, b.y - a.y);
+        r[0] = Norm(b.x - a.x, b.y - a.y);
         w[0] = p.weight_shortest_path;
         return 1;
       }
       case EdgeKind::kKinematics: {
         const Pose2 a = vars.PoseAt(e.i), b = vars.PoseAt(e.i + 1);
         const double dx = b.x - a.x, dy = b.y - a.y;
-        const double ca = std::cos(a.yaw), sa = std::sin(a.yaw);
-        r[0] = std::abs((ca + std::cos(b.yaw)) * dy - (sa + std::sin(b.yaw)) * dx);
+        const double ca = vars.Cos(e.i), sa = vars.Sin(e.i);
+        r[0] = std::abs((ca + vars.Cos(e.i + 1)) * dy - (sa + vars.Sin(e.i + 1)) * dx);
         r[1] = PenaltyBoundFromBelow(dx * ca + dy * sa, 0.0, 0.0);
         w[0] = p.weight_kinematics_nh;
         w[1] = p.weight_kinematics_forward_drive;
         return 2;
       }
       case EdgeKind::kObstacle: {
-        const double d = FootprintDistance(p, vars.PoseAt(e.i), problem_.obstacles[e.other]);
+        const double d = FootprintDistance(p, vars.PoseAt(e.i), vars.Cos(e.i), vars.Sin(e.i), problem_.obstacles[e.other]);
         r[0] = PenaltyBoundFromBelow(d, p.min_obstacle_dist, eps);
         w[0] = p.weight_obstacle * obstacle_multiplier_;
         if (p.inflation_dist > p.min_obstacle_dist) {
@@ -181,7 +231,7 @@ class TebGraph {
       case EdgeKind::kViaPoint: {
         const Pose2 a = vars.PoseAt(e.i);
         const Point2 via = problem_.via_points[e.other];
-        r[0] = std::hypot(a.x - via.x, a.y - via.y);
+        r[0] = Norm(a.x - via.x, a.y - via.y);
         w[0] = p.weight_viapoint;
         return 1;
       }
@@ -241,27 +291,27 @@ class TebGraph {
     return total;
   }
 
-  // Builds H = J^T W J (banded) and g = J^T W r by central differences; returns the cost.
+  // Builds H = J^T W J (banded) and g = J^T W r with forward-difference Jacobians;
+  // returns the cost.
   double Linearize(Variables& vars, BandedMatrix& h, std::vector<double>& g) const {
     h.SetZero();
     std::fill(g.begin(), g.end(), 0.0);
     double total = 0;
-    double r[2], w[2], rp[2], rm[2], wp[2];
+    double r[2], w[2], rp[2], wp[2];
     int index[11];
     double jacobian[2][11];
-    std::vector<double>& x = vars.x();
+    const std::vector<double>& x = vars.x();
     for (const Edge& e : edges_) {
       const int dim = Residual(e, vars, r, w);
       const int m = EdgeVariables(e, vars, index);
       for (int d = 0; d < dim; ++d) total += w[d] * r[d] * r[d];
       for (int k = 0; k < m; ++k) {
         const double saved = x[index[k]];
-        x[index[k]] = saved + kJacobianStep;
+        const double saved_cos = vars.CosOfVariable(index[k]), saved_sin = vars.SinOfVariable(index[k]);
+        vars.Perturb(index[k], kJacobianStep, kCosStep, kSinStep);
         Residual(e, vars, rp, wp);
-        x[index[k]] = saved - kJacobianStep;
-        Residual(e, vars, rm, wp);
-        x[index[k]] = saved;
-        for (int d = 0; d < dim; ++d) jacobian[d][k] = (rp[d] - rm[d]) / (2 * kJacobianStep);
+        vars.Restore(index[k], saved, saved_cos, saved_sin);
+        for (int d = 0; d < dim; ++d) jacobian[d][k] = (rp[d] - r[d]) / kJacobianStep;
       }
       for (int a = 0; a < m; ++a) {
         double ga = 0;
@@ -293,7 +343,7 @@ class TebGraph {
         const Point2 q = problem_.obstacles[o];
         // Cheap reject before the footprint distance.
         if (std::abs(q.x - pose.x) > cutoff + 0.5 || std::abs(q.y - pose.y) > cutoff + 0.5) continue;
-        const double d = FootprintDistance(params_, pose, q);
+        const double d = FootprintDistance(params_, pose, vars.Cos(i), vars.Sin(i), q);
         if (d < force) {
           edges_.push_back({EdgeKind::kObstacle, i, o});
           ++obstacle_edges_;
@@ -321,7 +371,7 @@ class TebGraph {
       double best_d = std::numeric_limits<double>::infinity();
       for (int i = 1; i + 1 < vars.n(); ++i) {
         const Pose2 pose = vars.PoseAt(i);
-        const double d = std::hypot(pose.x - via.x, pose.y - via.y);
+        const double d = Norm(pose.x - via.x, pose.y - via.y);
         if (d < best_d) best_d = d, best = i;
       }
       edges_.push_back({EdgeKind::kViaPoint, best, v});
@@ -337,22 +387,25 @@ class TebGraph {
 
 }  // namespace
 
-double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 point) {
+double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_yaw, double sin_yaw, Point2 point) {
   const double dx = point.x - pose.x, dy = point.y - pose.y;
   switch (params.footprint) {
     case FootprintModel::kPoint:
-      return std::hypot(dx, dy);
+      return Norm(dx, dy);
     case FootprintModel::kCircle:
-      return std::hypot(dx, dy) - params.footprint_radius;
+      return Norm(dx, dy) - params.footprint_radius;
     case FootprintModel::kRectangle: {
-      const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-      const double lx = std::abs(c * dx + s * dy) - params.footprint_half_length;
-      const double ly = std::abs(-s * dx + c * dy) - params.footprint_half_width;
+      const double lx = std::abs(cos_yaw * dx + sin_yaw * dy) - params.footprint_half_length;
+      const double ly = std::abs(-sin_yaw * dx + cos_yaw * dy) - params.footprint_half_width;
       if (lx <= 0 && ly <= 0) return std::max(lx, ly);  // inside: minus the penetration depth
-      return std::hypot(std::max(lx, 0.0), std::max(ly, 0.0));
+      return Norm(std::max(lx, 0.0), std::max(ly, 0.0));
     }
   }
   return 0;
+}
+
+double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 point) {
+  return FootprintDistance(params, pose, std::cos(pose.yaw), std::sin(pose.yaw), point);
 }
 
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem, const TebParams& params) {
@@ -379,6 +432,11 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
         for (int k = 0; k < count; ++k) max_diagonal = std::max(max_diagonal, h.At(k, k));
         lambda = 1e-5 * std::max(max_diagonal, 1e-12);
       }
+      // Converged: a zero gradient cannot be improved on (g2o would spend its ten
+      // retries finding that out).
+      double largest_gradient = 0;
+      for (int k = 0; k < count; ++k) largest_gradient = std::max(largest_gradient, std::abs(g[k]));
+      if (largest_gradient < kConvergedGradient) break;
       const std::vector<double> saved = vars.x();
       bool accepted = false;
       for (int retry = 0; retry < kMaxLmRetries && !accepted; ++retry) {
@@ -407,6 +465,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
           stats.final_cost = new_cost;
         } else {
           vars.x() = saved;
+          vars.RefreshTrig();
           lambda *= nu;
           nu *= 2;
           ++stats.rejected_steps;

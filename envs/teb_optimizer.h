@@ -29,6 +29,8 @@ struct TebOptimizerStats {
 
 // Signed distance from the robot footprint at `pose` to `point` (negative inside).
 double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 point);
+// The same with the heading's cosine and sine already computed.
+double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_yaw, double sin_yaw, Point2 point);
 
 // Runs TEB's optimizeTEB: no_outer_iterations times (auto-resize, fresh obstacle and
 // via-point association, no_inner_iterations LM iterations, obstacle weight multiplier *=
