@@ -63,11 +63,14 @@ add_library(barn_envs STATIC
   envs/navigation_config.cc
   envs/controller.cc
   envs/navigation_episode.cc
+  envs/evaluation.cc
 )
 target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d)
 
 add_executable(barn-worlds worlds/barn_worlds_main.cc)
 target_link_libraries(barn-worlds PRIVATE barn_worlds)
+add_executable(barn-eval envs/barn_eval_main.cc)
+target_link_libraries(barn-eval PRIVATE barn_envs)
 
 if(BARN_BUILD_TESTS)
   enable_testing()

@@ -8,14 +8,16 @@ namespace barn {
 
 BandedMatrix::BandedMatrix(int n, int bandwidth)
     : n_(n), w_(bandwidth), data_(static_cast<size_t>(n) * (bandwidth + 1), 0.0) {
-  if (n < 0 || bandwidth < 0) throw std::invalid_argument("banded matrix needs n >= 0 and bandwidth >= 0");
+  if (n < 0 || bandwidth < 0)
+    throw std::invalid_argument("banded matrix needs n >= 0 and bandwidth >= 0");
 }
 
 void BandedMatrix::SetZero() { std::fill(data_.begin(), data_.end(), 0.0); }
 
 void BandedMatrix::AddSymmetric(int row, int col, double value) {
   if (row < col) std::swap(row, col);
-  if (row - col > w_) throw std::logic_error("banded matrix: entry outside the band");  // an invariant
+  if (row - col > w_)
+    throw std::logic_error("banded matrix: entry outside the band");  // an invariant
   At(row, col) += value;
 }
 

@@ -30,7 +30,9 @@ class BandedMatrix {
  private:
   // Row-major lower band: row i holds columns i - w .. i, so the dot products of the
   // factorisation run over contiguous memory.
-  size_t Offset(int row, int col) const { return static_cast<size_t>(row) * (w_ + 1) + (w_ - (row - col)); }
+  size_t Offset(int row, int col) const {
+    return static_cast<size_t>(row) * (w_ + 1) + (w_ - (row - col));
+  }
   const double* Row(int row, int first_col) const { return &data_[Offset(row, first_col)]; }
 
   int n_, w_;

@@ -10,14 +10,14 @@
 namespace barn {
 
 struct ControlContext {
-  double time = 0;                        // s, simulated
-  double time_since_plan = 0;             // s since the band was planned
-  const TimedElasticBand* band = nullptr; // the latest feasible band (null before the first)
-  Pose2 plan_start_pose;                  // robot pose when the band was planned
+  double time = 0;                         // s, simulated
+  double time_since_plan = 0;              // s since the band was planned
+  const TimedElasticBand* band = nullptr;  // the latest feasible band (null before the first)
+  Pose2 plan_start_pose;                   // robot pose when the band was planned
   Pose2 robot_pose;
   BodyTwist twist;
-  double feedforward_linear = 0;          // m/s
-  double feedforward_angular = 0;         // rad/s
+  double feedforward_linear = 0;             // m/s
+  double feedforward_angular = 0;            // rad/s
   const std::vector<float>* scan = nullptr;  // latest laser ranges (m)
 };
 

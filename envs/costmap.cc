@@ -69,12 +69,15 @@ void Costmap::BuildKernel() {
     for (int dx = -kernel_radius_cells_; dx <= kernel_radius_cells_; ++dx) {
       const double distance = std::hypot(dx, dy) * res;
       uint8_t cost;
-      if (dx == 0 && dy == 0) cost = kCostLethal;
-      else if (distance <= params_.inscribed_radius) cost = kCostInscribed;
+      if (dx == 0 && dy == 0)
+        cost = kCostLethal;
+      else if (distance <= params_.inscribed_radius)
+        cost = kCostInscribed;
       else if (distance <= params_.inflation_radius) {
         // costmap_2d's InflationLayer: 252 e^(-k (d - r_inscribed)).
         cost = static_cast<uint8_t>(
-            (kCostInscribed - 1) * std::exp(-params_.cost_scaling_factor * (distance - params_.inscribed_radius)));
+            (kCostInscribed - 1) *
+            std::exp(-params_.cost_scaling_factor * (distance - params_.inscribed_radius)));
       } else {
         continue;
       }
@@ -102,7 +105,8 @@ void Costmap::UpdateInflation() const {
   const int r = kernel_radius_cells_;
   const int x0 = std::max(0, dirty_min_x_ - r), x1 = std::min(size_x_ - 1, dirty_max_x_ + r);
   const int y0 = std::max(0, dirty_min_y_ - r), y1 = std::min(size_y_ - 1, dirty_max_y_ + r);
-  for (int y = y0; y <= y1; ++y) std::fill(&cost_[Index(x0, y)], &cost_[Index(x1, y)] + 1, kCostFree);
+  for (int y = y0; y <= y1; ++y)
+    std::fill(&cost_[Index(x0, y)], &cost_[Index(x1, y)] + 1, kCostFree);
   for (int y = std::max(0, y0 - r); y <= std::min(size_y_ - 1, y1 + r); ++y) {
     for (int x = std::max(0, x0 - r); x <= std::min(size_x_ - 1, x1 + r); ++x) {
       if (!obstacle_[Index(x, y)]) continue;
@@ -154,14 +158,16 @@ bool Costmap::LethalWithin(Point2 p, double radius) const {
   return false;
 }
 
-void Costmap::UpdateFromScan(const Pose2& sensor, const LaserParams& laser, const std::vector<float>& ranges) {
+void Costmap::UpdateFromScan(const Pose2& sensor, const LaserParams& laser,
+                             const std::vector<float>& ranges) {
   const double res = params_.resolution;
   const double increment = laser.angle_increment();
   int sx, sy;
   if (!WorldToCell(sensor.x, sensor.y, &sx, &sy)) return;  // the robot left the map
   std::vector<int> marks;
   // Beam directions: the sensor-frame ones (computed once per laser layout) rotated by yaw.
-  if (beam_cos_.size() != ranges.size() || beam_angle_min_ != laser.angle_min || beam_increment_ != increment) {
+  if (beam_cos_.size() != ranges.size() || beam_angle_min_ != laser.angle_min ||
+      beam_increment_ != increment) {
     beam_cos_.resize(ranges.size());
     beam_sin_.resize(ranges.size());
     for (size_t i = 0; i < ranges.size(); ++i) {
@@ -207,9 +213,10 @@ void Costmap::UpdateFromScan(const Pose2& sensor, const LaserParams& laser, cons
     // Bearing interval of the cell (sensor frame) and the beams in it.
     double bearing = std::atan2(dy, dx) - sensor.yaw;
     bearing -= 2 * M_PI * std::floor((bearing + M_PI) / (2 * M_PI));
-    const double width = distance2 > half_diagonal * half_diagonal
-                             ? half_diagonal / std::sqrt(distance2 - half_diagonal * half_diagonal) + 1e-6
-                             : M_PI;
+    const double width =
+        distance2 > half_diagonal * half_diagonal
+            ? half_diagonal / std::sqrt(distance2 - half_diagonal * half_diagonal) + 1e-6
+            : M_PI;
     bool cleared = false;
     for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
       const double lo = (bearing + shift - width - laser.angle_min) / increment;
@@ -232,8 +239,9 @@ void Costmap::UpdateFromScan(const Pose2& sensor, const LaserParams& laser, cons
           enter = std::max(enter, std::min(t1, t2));
           exit = std::min(exit, std::max(t1, t2));
         }
-        const double length = std::min(ranges[i] < laser.range_max ? static_cast<double>(ranges[i]) : laser.range_max,
-                                       params_.raytrace_range);
+        const double length =
+            std::min(ranges[i] < laser.range_max ? static_cast<double>(ranges[i]) : laser.range_max,
+                     params_.raytrace_range);
         cleared = enter <= exit && enter < length;
       }
       if (cleared) break;

@@ -14,8 +14,9 @@ namespace barn {
 
 // ROS costmap_2d cost values.
 inline constexpr uint8_t kCostFree = 0;
-inline constexpr uint8_t kCostInscribed = 253;  // the footprint's inscribed circle overlaps an obstacle
-inline constexpr uint8_t kCostLethal = 254;     // an obstacle cell
+inline constexpr uint8_t kCostInscribed =
+    253;  // the footprint's inscribed circle overlaps an obstacle
+inline constexpr uint8_t kCostLethal = 254;  // an obstacle cell
 
 struct CostmapParams {
   double resolution = 0.05;         // m per cell (BARN: 0.05 local and global)
@@ -45,7 +46,8 @@ class Costmap {
 
   // Clears along every beam (up to raytrace_range) and marks the hits within obstacle_range,
   // seen from the sensor at `sensor` (sensor frame angles from `laser`).
-  void UpdateFromScan(const Pose2& sensor, const LaserParams& laser, const std::vector<float>& ranges);
+  void UpdateFromScan(const Pose2& sensor, const LaserParams& laser,
+                      const std::vector<float>& ranges);
 
   // Inflated cost of a cell. Inflation is brought up to date lazily, over the region that
   // changed since the last query (the global planner asks once a second; TEB needs only
@@ -76,7 +78,7 @@ class Costmap {
   CostmapParams params_;
   int size_x_ = 0, size_y_ = 0;
   double origin_x_ = 0, origin_y_ = 0;
-  std::vector<uint8_t> obstacle_;  // 1 = lethal
+  std::vector<uint8_t> obstacle_;      // 1 = lethal
   mutable std::vector<uint8_t> cost_;  // inflated cost, valid outside the dirty box
   mutable bool dirty_ = false;
   mutable int dirty_min_x_ = 0, dirty_min_y_ = 0, dirty_max_x_ = -1, dirty_max_y_ = -1;

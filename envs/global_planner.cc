@@ -8,9 +8,9 @@
 
 namespace barn {
 
-std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& costmap, int start_x, int start_y,
-                                                               int goal_x, int goal_y,
-                                                               const GlobalPlannerParams& params) {
+std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& costmap, int start_x,
+                                                              int start_y, int goal_x, int goal_y,
+                                                              const GlobalPlannerParams& params) {
   const int nx = costmap.size_x(), ny = costmap.size_y();
   auto blocked = [&](int x, int y) { return costmap.Cost(x, y) >= kCostInscribed; };
   if (blocked(goal_x, goal_y)) return std::nullopt;
@@ -79,13 +79,15 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
 std::optional<std::vector<Point2>> PlanGlobalPath(const Costmap& costmap, Point2 start, Point2 goal,
                                                   const GlobalPlannerParams& params) {
   int sx, sy, gx, gy;
-  if (!costmap.WorldToCell(start.x, start.y, &sx, &sy) || !costmap.WorldToCell(goal.x, goal.y, &gx, &gy)) {
+  if (!costmap.WorldToCell(start.x, start.y, &sx, &sy) ||
+      !costmap.WorldToCell(goal.x, goal.y, &gx, &gy)) {
     return std::nullopt;
   }
   const auto cells = PlanOnCostmap(costmap, sx, sy, gx, gy, params);
   if (!cells) return std::nullopt;
   std::vector<Point2> path{start};
-  for (size_t i = 1; i + 1 < cells->size(); ++i) path.push_back(costmap.CellCenter((*cells)[i].first, (*cells)[i].second));
+  for (size_t i = 1; i + 1 < cells->size(); ++i)
+    path.push_back(costmap.CellCenter((*cells)[i].first, (*cells)[i].second));
   path.push_back(goal);
   return path;
 }

@@ -20,9 +20,9 @@ struct GlobalPlannerParams {
 
 // Cells of the path, start to goal. The start cell may be inscribed (the robot can be
 // closer to an obstacle than its inscribed radius); every other cell is below inscribed.
-std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& costmap, int start_x, int start_y,
-                                                               int goal_x, int goal_y,
-                                                               const GlobalPlannerParams& params);
+std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& costmap, int start_x,
+                                                              int start_y, int goal_x, int goal_y,
+                                                              const GlobalPlannerParams& params);
 
 // World-frame plan from `start` to `goal` (cell centres, the exact start and goal at the
 // ends), or nothing when the goal is unreachable or outside the costmap.

@@ -9,9 +9,12 @@ namespace barn {
 
 const char* ControllerName(ControllerKind kind) {
   switch (kind) {
-    case ControllerKind::kFc10: return "fc10";
-    case ControllerKind::kFc50: return "fc50";
-    case ControllerKind::kRc50: return "rc50";
+    case ControllerKind::kFc10:
+      return "fc10";
+    case ControllerKind::kFc50:
+      return "fc50";
+    case ControllerKind::kRc50:
+      return "rc50";
   }
   return "?";
 }
@@ -29,19 +32,24 @@ void NavigationConfig::Validate() const {
   costmap.Validate();
   teb.Validate();
   const double physics_rate = 1.0 / robot.physics_step;
-  for (auto [rate, name] : {std::pair{laser_rate, "laser_rate"}, {controller_rate, "controller_rate"},
-                            {planner_rate, "planner_rate"}, {tuner_rate, "tuner_rate"}}) {
+  for (auto [rate, name] : {std::pair{laser_rate, "laser_rate"},
+                            {controller_rate, "controller_rate"},
+                            {planner_rate, "planner_rate"},
+                            {tuner_rate, "tuner_rate"}}) {
     const double ratio = physics_rate / rate;
     if (!(rate > 0) || std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1) {
-      throw std::invalid_argument(std::string(name) + " must divide the physics rate " + std::to_string(physics_rate) +
-                                  " Hz exactly, got " + std::to_string(rate) + " Hz");
+      throw std::invalid_argument(std::string(name) + " must divide the physics rate " +
+                                  std::to_string(physics_rate) + " Hz exactly, got " +
+                                  std::to_string(rate) + " Hz");
     }
   }
-  if (!(timeout > 0) || !std::isfinite(timeout)) throw std::invalid_argument("timeout must be > 0 s");
+  if (!(timeout > 0) || !std::isfinite(timeout))
+    throw std::invalid_argument("timeout must be > 0 s");
   if (!(clock_start_motion >= 0)) throw std::invalid_argument("clock_start_motion must be >= 0 m");
   if (!(tracking_horizon > 0)) throw std::invalid_argument("tracking_horizon must be > 0 s");
   if (!(local_costmap_size > 0)) throw std::invalid_argument("local_costmap_size must be > 0 m");
-  if (!(global_planner.replan_period > 0)) throw std::invalid_argument("replan_period must be > 0 s");
+  if (!(global_planner.replan_period > 0))
+    throw std::invalid_argument("replan_period must be > 0 s");
 }
 
 NavigationConfig DefaultNavigationConfig() { return NavigationConfig{}; }
@@ -59,7 +67,9 @@ const std::vector<Accessor>& Accessors() {
     std::vector<Accessor> a;
     auto add = [&](std::string name, std::string unit, double min, double max, std::string help,
                    std::function<double&(NavigationConfig&)> field) {
-      a.push_back({{std::move(name), std::move(unit), min, max, std::move(help)}, std::move(field), nullptr});
+      a.push_back({{std::move(name), std::move(unit), min, max, std::move(help)},
+                   std::move(field),
+                   nullptr});
     };
     auto add_int = [&](std::string name, double min, double max, std::string help,
                        std::function<int&(NavigationConfig&)> field) {
@@ -76,7 +86,8 @@ const std::vector<Accessor>& Accessors() {
     BARN_TEB(dt_hysteresis, "s", 0.0, 0.5, "band resize hysteresis");
     BARN_TEB(min_obstacle_dist, "m", 0.0, 1.0, "minimum distance to obstacles");
     BARN_TEB(inflation_dist, "m", 0.0, 2.0, "distance at which the inflation penalty starts");
-    BARN_TEB(max_global_plan_lookahead_dist, "m", 0.3, 10.0, "how far along the global plan the local goal lies");
+    BARN_TEB(max_global_plan_lookahead_dist, "m", 0.3, 10.0,
+             "how far along the global plan the local goal lies");
     BARN_TEB(global_plan_viapoint_sep, "m", -1.0, 5.0, "via point spacing (<= 0 disables)");
     BARN_TEB(penalty_epsilon, "m/s", 0.0, 1.0, "safety margin of the penalty functions");
     BARN_TEB(weight_max_vel_x, "1", 0.0, 1000.0, "weight of the velocity limit");
@@ -135,7 +146,8 @@ const ParameterInfo* FindNavigationParameter(const std::string& name) {
 double GetNavigationParameter(const NavigationConfig& config, const std::string& name) {
   const Accessor* a = FindAccessor(name);
   if (!a) throw std::invalid_argument("unknown parameter '" + name + "'");
-  NavigationConfig& mutable_config = const_cast<NavigationConfig&>(config);  // read through the same accessor
+  NavigationConfig& mutable_config =
+      const_cast<NavigationConfig&>(config);  // read through the same accessor
   return a->field_double ? a->field_double(mutable_config) : a->field_int(mutable_config);
 }
 
@@ -143,13 +155,15 @@ void SetNavigationParameter(NavigationConfig& config, const std::string& name, d
   const Accessor* a = FindAccessor(name);
   if (!a) throw std::invalid_argument("unknown parameter '" + name + "'");
   if (!std::isfinite(value) || value < a->info.min || value > a->info.max) {
-    throw std::invalid_argument("parameter " + name + " = " + std::to_string(value) + " is outside [" +
-                                std::to_string(a->info.min) + ", " + std::to_string(a->info.max) + "] " + a->info.unit);
+    throw std::invalid_argument("parameter " + name + " = " + std::to_string(value) +
+                                " is outside [" + std::to_string(a->info.min) + ", " +
+                                std::to_string(a->info.max) + "] " + a->info.unit);
   }
   if (a->field_double) {
     a->field_double(config) = value;
   } else {
-    if (value != std::floor(value)) throw std::invalid_argument("parameter " + name + " must be an integer");
+    if (value != std::floor(value))
+      throw std::invalid_argument("parameter " + name + " must be an integer");
     a->field_int(config) = static_cast<int>(value);
   }
 }

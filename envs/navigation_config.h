@@ -39,10 +39,11 @@ struct NavigationConfig {
   bool laser_noise = true;      // Gaussian range noise (laser.noise_stddev) from the episode seed
 
   // The BARN challenge protocol.
-  double timeout = 100;          // s after the clock starts
+  double timeout = 100;             // s after the clock starts
   double clock_start_motion = 0.1;  // m from the start before the clock starts
-  double tracking_horizon = 0.1;    // s: tracking error = executed vs planned pose this long after a plan
-  double local_costmap_size = 10;   // m, rolling window whose lethal cells become TEB obstacles
+  double tracking_horizon =
+      0.1;  // s: tracking error = executed vs planned pose this long after a plan
+  double local_costmap_size = 10;  // m, rolling window whose lethal cells become TEB obstacles
 
   // Throws std::invalid_argument naming the first invalid field.
   void Validate() const;

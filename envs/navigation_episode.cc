@@ -16,10 +16,14 @@ long Divisor(double physics_step, double rate) { return std::lround(1.0 / (physi
 
 const char* EpisodeStatusName(EpisodeStatus status) {
   switch (status) {
-    case EpisodeStatus::kRunning: return "running";
-    case EpisodeStatus::kSuccess: return "success";
-    case EpisodeStatus::kCollision: return "collision";
-    case EpisodeStatus::kTimeout: return "timeout";
+    case EpisodeStatus::kRunning:
+      return "running";
+    case EpisodeStatus::kSuccess:
+      return "success";
+    case EpisodeStatus::kCollision:
+      return "collision";
+    case EpisodeStatus::kTimeout:
+      return "timeout";
   }
   return "?";
 }
@@ -29,14 +33,16 @@ double BarnScore(bool success, double time, double optimal_time) {
   return optimal_time / std::clamp(time, 2 * optimal_time, 8 * optimal_time);
 }
 
-NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig& config, uint64_t seed)
+NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig& config,
+                                     uint64_t seed)
     : world_(world), config_(config), random_(seed) {
   config_.Validate();
   physics_ = std::make_unique<PhysicsWorld>(world_, config_.robot, world_.start);
   laser_ = std::make_unique<LaserScanner>(world_, config_.laser);
   // The global costmap covers start and goal with 5 m to spare on every side.
   CostmapParams costmap = config_.costmap;
-  const double span_x = std::abs(world_.goal.x - world_.start.x) + 10, span_y = std::abs(world_.goal.y - world_.start.y) + 10;
+  const double span_x = std::abs(world_.goal.x - world_.start.x) + 10,
+               span_y = std::abs(world_.goal.y - world_.start.y) + 10;
   costmap.width = std::max(costmap.width, span_x);
   costmap.height = std::max(costmap.height, span_y);
   costmap_ = std::make_unique<Costmap>(
@@ -49,7 +55,9 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   planner_every_ = Divisor(step, config_.planner_rate);
   tuner_every_ = Divisor(step, config_.tuner_rate);
   // Replanning happens on planner ticks: the period is rounded to whole planner periods.
-  replan_every_ = std::max(1L, std::lround(config_.global_planner.replan_period / (step * planner_every_))) * planner_every_;
+  replan_every_ =
+      std::max(1L, std::lround(config_.global_planner.replan_period / (step * planner_every_))) *
+      planner_every_;
 }
 
 NavigationEpisode::~NavigationEpisode() = default;
@@ -62,7 +70,9 @@ void NavigationEpisode::SetParameter(const std::string& name, double value) {
   params_dirty_ = true;
 }
 
-double NavigationEpisode::GetParameter(const std::string& name) const { return GetNavigationParameter(config_, name); }
+double NavigationEpisode::GetParameter(const std::string& name) const {
+  return GetNavigationParameter(config_, name);
+}
 
 void NavigationEpisode::Step() {
   if (done()) return;
@@ -73,8 +83,10 @@ void NavigationEpisode::Step() {
   }
   if (k % laser_every_ == 0) {
     ++counters_.laser_scans;
-    if (config_.laser_noise) laser_->ScanWithNoise(physics_->robot_pose(), random_, scan_);
-    else laser_->Scan(physics_->robot_pose(), scan_);
+    if (config_.laser_noise)
+      laser_->ScanWithNoise(physics_->robot_pose(), random_, scan_);
+    else
+      laser_->Scan(physics_->robot_pose(), scan_);
   }
   const bool planner_tick = k % planner_every_ == 0;
   if (planner_tick) RunPlanner();
@@ -148,13 +160,15 @@ void NavigationEpisode::RunPlanner() {
   const double half = config_.local_costmap_size / 2;
   const double reach = config_.teb.max_global_plan_lookahead_dist + 1.5;
   std::vector<Point2> obstacles;
-  for (const Point2& p : costmap_->LethalCellsIn({robot.x - half, robot.y - half}, {robot.x + half, robot.y + half})) {
+  for (const Point2& p : costmap_->LethalCellsIn({robot.x - half, robot.y - half},
+                                                 {robot.x + half, robot.y + half})) {
     if (std::hypot(p.x - robot.x, p.y - robot.y) <= reach) obstacles.push_back(p);
   }
   const auto wall_start = std::chrono::steady_clock::now();
   TebPlanResult result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles);
   if (record_planning_times_) {
-    planning_times_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+    planning_times_.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
   }
   counters_.lm_iterations += result.stats.lm_iterations;
   counters_.lm_rejected_steps += result.stats.rejected_steps;
@@ -185,7 +199,8 @@ void NavigationEpisode::RunController(bool planner_tick) {
       double v = 0, w = 0;
       if (has_band_) SampleBandVelocity(band_, physics_->time() - plan_time_, &v, &w);
       if (config_.controller == ControllerKind::kRc50) {
-        if (!feedback_) throw std::logic_error("controller rc50 needs a feedback policy (SetFeedbackPolicy)");
+        if (!feedback_)
+          throw std::logic_error("controller rc50 needs a feedback policy (SetFeedbackPolicy)");
         ControlContext context;
         context.time = physics_->time();
         context.time_since_plan = physics_->time() - plan_time_;
@@ -198,8 +213,10 @@ void NavigationEpisode::RunController(bool planner_tick) {
         context.scan = &scan_;
         double dv = 0, dw = 0;
         feedback_->Feedback(context, &dv, &dw);
-        v = std::clamp(v + dv, -config_.robot.max_linear_velocity, config_.robot.max_linear_velocity);
-        w = std::clamp(w + dw, -config_.robot.max_angular_velocity, config_.robot.max_angular_velocity);
+        v = std::clamp(v + dv, -config_.robot.max_linear_velocity,
+                       config_.robot.max_linear_velocity);
+        w = std::clamp(w + dw, -config_.robot.max_angular_velocity,
+                       config_.robot.max_angular_velocity);
       }
       physics_->SetCommand(v, w);
       return;
@@ -212,19 +229,24 @@ void NavigationEpisode::CheckTermination() {
   const Pose2 pose = physics_->robot_pose();
   // Tracking error: the executed pose against the plan's pose tracking_horizon after it.
   if (pending_tracking_target_ && t >= plan_time_ + config_.tracking_horizon - 1e-9) {
-    tracking_sum_ += std::hypot(pose.x - pending_tracking_target_->x, pose.y - pending_tracking_target_->y);
+    tracking_sum_ +=
+        std::hypot(pose.x - pending_tracking_target_->x, pose.y - pending_tracking_target_->y);
     ++result_.tracking_samples;
     pending_tracking_target_.reset();
   }
-  if (!clock_start_ && std::hypot(pose.x - world_.start.x, pose.y - world_.start.y) >= config_.clock_start_motion) {
+  if (!clock_start_ &&
+      std::hypot(pose.x - world_.start.x, pose.y - world_.start.y) >= config_.clock_start_motion) {
     clock_start_ = t;
   }
   const double elapsed = clock_start_ ? t - *clock_start_ : t;
   EpisodeStatus status = EpisodeStatus::kRunning;
   // The challenge's order: a collision counts first, then the time limit, then the goal.
-  if (physics_->collided()) status = EpisodeStatus::kCollision;
-  else if (elapsed >= config_.timeout - 1e-9) status = EpisodeStatus::kTimeout;
-  else if (std::hypot(pose.x - world_.goal.x, pose.y - world_.goal.y) <= world_.goal_radius) status = EpisodeStatus::kSuccess;
+  if (physics_->collided())
+    status = EpisodeStatus::kCollision;
+  else if (elapsed >= config_.timeout - 1e-9)
+    status = EpisodeStatus::kTimeout;
+  else if (std::hypot(pose.x - world_.goal.x, pose.y - world_.goal.y) <= world_.goal_radius)
+    status = EpisodeStatus::kSuccess;
   if (status == EpisodeStatus::kRunning) return;
   result_.status = status;
   result_.success = status == EpisodeStatus::kSuccess;
@@ -232,7 +254,8 @@ void NavigationEpisode::CheckTermination() {
   result_.timeout = status == EpisodeStatus::kTimeout;
   result_.time = elapsed;
   result_.score = BarnScore(result_.success, elapsed, world_.path.optimal_time);
-  result_.tracking_error = result_.tracking_samples > 0 ? tracking_sum_ / result_.tracking_samples : 0.0;
+  result_.tracking_error =
+      result_.tracking_samples > 0 ? tracking_sum_ / result_.tracking_samples : 0.0;
   result_.sim_seconds = t;
   trajectory_.push_back({pose.x, pose.y});
 }

@@ -32,11 +32,11 @@ const char* EpisodeStatusName(EpisodeStatus status);
 struct EpisodeResult {
   EpisodeStatus status = EpisodeStatus::kRunning;
   bool success = false, collision = false, timeout = false;
-  double time = 0;             // s, from the clock start to the end (the challenge's T)
-  double score = 0;            // success * T_opt / clip(T, 2 T_opt, 8 T_opt)
-  double tracking_error = 0;   // m, mean executed-vs-planned distance 0.1 s after each plan
+  double time = 0;            // s, from the clock start to the end (the challenge's T)
+  double score = 0;           // success * T_opt / clip(T, 2 T_opt, 8 T_opt)
+  double tracking_error = 0;  // m, mean executed-vs-planned distance 0.1 s after each plan
   int tracking_samples = 0;
-  double sim_seconds = 0;      // s of simulated time, clock start or not
+  double sim_seconds = 0;  // s of simulated time, clock start or not
 };
 
 struct PipelineCounters {
@@ -86,7 +86,9 @@ class NavigationEpisode {
   double feedforward_angular() const { return plan_angular_; }
   const std::vector<Point2>& trajectory() const { return trajectory_; }  // robot positions at 10 Hz
   const std::vector<CollisionEvent>& collisions() const { return physics_->collisions(); }
-  const std::vector<double>& planning_times() const { return planning_times_; }  // s of wall time per TEB cycle
+  const std::vector<double>& planning_times() const {
+    return planning_times_;
+  }  // s of wall time per TEB cycle
   void set_record_planning_times(bool on) { record_planning_times_ = on; }
 
  private:
@@ -105,7 +107,8 @@ class NavigationEpisode {
   TunerHook tuner_;
   FeedbackPolicy* feedback_ = nullptr;
 
-  long laser_every_ = 0, controller_every_ = 0, planner_every_ = 0, tuner_every_ = 0, replan_every_ = 0;
+  long laser_every_ = 0, controller_every_ = 0, planner_every_ = 0, tuner_every_ = 0,
+       replan_every_ = 0;
   std::vector<float> scan_;
   std::vector<Point2> global_plan_;
   long last_global_plan_step_ = -1;

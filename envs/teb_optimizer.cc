@@ -14,15 +14,24 @@ using teb::FastSigmoid;
 using teb::PenaltyBoundFromBelow;
 using teb::PenaltyBoundToInterval;
 
-constexpr double kMinDt = 1e-3;          // s, time steps are kept positive
-constexpr int kBandwidth = 10;  // see Variables: an acceleration edge spans 11 slots
-constexpr double kJacobianStep = 1e-6;   // forward differences
+constexpr double kMinDt = 1e-3;         // s, time steps are kept positive
+constexpr int kBandwidth = 10;          // see Variables: an acceleration edge spans 11 slots
+constexpr double kJacobianStep = 1e-6;  // forward differences
 const double kCosStep = std::cos(kJacobianStep), kSinStep = std::sin(kJacobianStep);
 constexpr int kMaxLmRetries = 10;
 constexpr double kConvergedGradient = 1e-9;  // cost units per variable unit
 
-enum class EdgeKind { kVelocity, kAcceleration, kAccelerationStart, kAccelerationGoal, kTimeOptimal,
-                      kShortestPath, kKinematics, kObstacle, kViaPoint };
+enum class EdgeKind {
+  kVelocity,
+  kAcceleration,
+  kAccelerationStart,
+  kAccelerationGoal,
+  kTimeOptimal,
+  kShortestPath,
+  kKinematics,
+  kObstacle,
+  kViaPoint
+};
 
 struct Edge {
   EdgeKind kind;
@@ -34,7 +43,8 @@ struct Edge {
 // touches a contiguous, short range: dT_k at 4k, pose j (1 <= j <= n-2) at 4(j-1)+1..+3.
 class Variables {
  public:
-  Variables(const TimedElasticBand& band) : n_(band.size()), start_(band.poses.front()), goal_(band.poses.back()) {
+  Variables(const TimedElasticBand& band)
+      : n_(band.size()), start_(band.poses.front()), goal_(band.poses.back()) {
     x_.assign(4 * n_ - 7, 0.0);
     for (int k = 0; k + 1 < n_; ++k) x_[DtIndex(k)] = band.dts[k];
     for (int j = 1; j + 1 < n_; ++j) {
@@ -113,8 +123,10 @@ class Variables {
 
 // Angle wrap for values within a few turns of zero, without a libm call.
 inline double Wrap(double angle) {
-  if (angle > M_PI) angle -= 2 * M_PI;
-  else if (angle <= -M_PI) angle += 2 * M_PI;
+  if (angle > M_PI)
+    angle -= 2 * M_PI;
+  else if (angle <= -M_PI)
+    angle += 2 * M_PI;
   return (angle > M_PI || angle <= -M_PI) ? WrapAngle(angle) : angle;
 }
 
@@ -182,7 +194,8 @@ class TebGraph {
         const double dt = vars.Dt(0);
         SegmentVelocity(vars, 0, dt, &v, &omega);
         r[0] = PenaltyBoundToInterval((v - problem_.start_linear_velocity) / dt, p.acc_lim_x, eps);
-        r[1] = PenaltyBoundToInterval((omega - problem_.start_angular_velocity) / dt, p.acc_lim_theta, eps);
+        r[1] = PenaltyBoundToInterval((omega - problem_.start_angular_velocity) / dt,
+                                      p.acc_lim_theta, eps);
         w[0] = p.weight_acc_lim_x;
         w[1] = p.weight_acc_lim_theta;
         return 2;
@@ -218,7 +231,8 @@ class TebGraph {
         return 2;
       }
       case EdgeKind::kObstacle: {
-        const double d = FootprintDistance(p, vars.PoseAt(e.i), vars.Cos(e.i), vars.Sin(e.i), problem_.obstacles[e.other]);
+        const double d = FootprintDistance(p, vars.PoseAt(e.i), vars.Cos(e.i), vars.Sin(e.i),
+                                           problem_.obstacles[e.other]);
         r[0] = PenaltyBoundFromBelow(d, p.min_obstacle_dist, eps);
         w[0] = p.weight_obstacle * obstacle_multiplier_;
         if (p.inflation_dist > p.min_obstacle_dist) {
@@ -307,7 +321,8 @@ class TebGraph {
       for (int d = 0; d < dim; ++d) total += w[d] * r[d] * r[d];
       for (int k = 0; k < m; ++k) {
         const double saved = x[index[k]];
-        const double saved_cos = vars.CosOfVariable(index[k]), saved_sin = vars.SinOfVariable(index[k]);
+        const double saved_cos = vars.CosOfVariable(index[k]),
+                     saved_sin = vars.SinOfVariable(index[k]);
         vars.Perturb(index[k], kJacobianStep, kCosStep, kSinStep);
         Residual(e, vars, rp, wp);
         vars.Restore(index[k], saved, saved_cos, saved_sin);
@@ -332,7 +347,8 @@ class TebGraph {
   // those beyond cutoff x min_obstacle_dist, else keep the nearest on the left and right.
   void AssociateObstacles(const Variables& vars) {
     obstacle_edges_ = 0;
-    const double force = params_.obstacle_association_force_inclusion_factor * params_.min_obstacle_dist;
+    const double force =
+        params_.obstacle_association_force_inclusion_factor * params_.min_obstacle_dist;
     const double cutoff = params_.obstacle_association_cutoff_factor * params_.min_obstacle_dist;
     for (int i = 1; i + 1 < vars.n(); ++i) {
       const Pose2 pose = vars.PoseAt(i);
@@ -342,7 +358,8 @@ class TebGraph {
       for (int o = 0; o < static_cast<int>(problem_.obstacles.size()); ++o) {
         const Point2 q = problem_.obstacles[o];
         // Cheap reject before the footprint distance.
-        if (std::abs(q.x - pose.x) > cutoff + 0.5 || std::abs(q.y - pose.y) > cutoff + 0.5) continue;
+        if (std::abs(q.x - pose.x) > cutoff + 0.5 || std::abs(q.y - pose.y) > cutoff + 0.5)
+          continue;
         const double d = FootprintDistance(params_, pose, vars.Cos(i), vars.Sin(i), q);
         if (d < force) {
           edges_.push_back({EdgeKind::kObstacle, i, o});
@@ -387,7 +404,8 @@ class TebGraph {
 
 }  // namespace
 
-double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_yaw, double sin_yaw, Point2 point) {
+double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_yaw, double sin_yaw,
+                         Point2 point) {
   const double dx = point.x - pose.x, dy = point.y - pose.y;
   switch (params.footprint) {
     case FootprintModel::kPoint:
@@ -408,7 +426,8 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 poin
   return FootprintDistance(params, pose, std::cos(pose.yaw), std::sin(pose.yaw), point);
 }
 
-TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem, const TebParams& params) {
+TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
+                              const TebParams& params) {
   TebOptimizerStats stats;
   double multiplier = 1.0;
   for (int outer = 0; outer < params.no_outer_iterations; ++outer) {

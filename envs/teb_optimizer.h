@@ -30,12 +30,14 @@ struct TebOptimizerStats {
 // Signed distance from the robot footprint at `pose` to `point` (negative inside).
 double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 point);
 // The same with the heading's cosine and sine already computed.
-double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_yaw, double sin_yaw, Point2 point);
+double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_yaw, double sin_yaw,
+                         Point2 point);
 
 // Runs TEB's optimizeTEB: no_outer_iterations times (auto-resize, fresh obstacle and
 // via-point association, no_inner_iterations LM iterations, obstacle weight multiplier *=
 // weight_adapt_factor). The first and last poses stay fixed.
-TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem, const TebParams& params);
+TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
+                              const TebParams& params);
 
 // The weighted squared cost of the band under the problem (all edges, multiplier 1).
 double TebCost(const TimedElasticBand& band, const TebProblem& problem, const TebParams& params);

@@ -21,19 +21,19 @@ struct TebParams {
   int feasibility_check_no_poses = 5;           // poses
   bool free_goal_vel = false;                   // false: plan to stop at the local goal
   // Robot.
-  double max_vel_x = 0.5;            // m/s
-  double max_vel_x_backwards = 0.25; // m/s
-  double max_vel_theta = 1.8;        // rad/s
-  double acc_lim_x = 2.5;            // m/s^2
-  double acc_lim_theta = 3.5;        // rad/s^2
+  double max_vel_x = 0.5;             // m/s
+  double max_vel_x_backwards = 0.25;  // m/s
+  double max_vel_theta = 1.8;         // rad/s
+  double acc_lim_x = 2.5;             // m/s^2
+  double acc_lim_theta = 3.5;         // rad/s^2
   FootprintModel footprint = FootprintModel::kRectangle;
-  double footprint_radius = 0.25;      // m, for kCircle
-  double footprint_half_length = 0.21; // m, for kRectangle (robot x)
-  double footprint_half_width = 0.165; // m, for kRectangle (robot y)
+  double footprint_radius = 0.25;       // m, for kCircle
+  double footprint_half_length = 0.21;  // m, for kRectangle (robot x)
+  double footprint_half_width = 0.165;  // m, for kRectangle (robot y)
   // Obstacles.
-  double min_obstacle_dist = 0.15;                     // m
-  double inflation_dist = 0.25;                        // m
-  double costmap_obstacles_behind_robot_dist = 1.5;    // m
+  double min_obstacle_dist = 0.15;                   // m
+  double inflation_dist = 0.25;                      // m
+  double costmap_obstacles_behind_robot_dist = 1.5;  // m
   double obstacle_association_force_inclusion_factor = 1.5;
   double obstacle_association_cutoff_factor = 5.0;
   // Optimisation.

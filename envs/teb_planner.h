@@ -14,10 +14,10 @@ namespace barn {
 
 struct TebPlanResult {
   bool feasible = false;
-  std::string failure;             // why not, when not feasible
-  double linear = 0;               // m/s, the command from the band's first segment
-  double angular = 0;              // rad/s
-  TimedElasticBand band;           // the planned trajectory (poses with their time steps)
+  std::string failure;    // why not, when not feasible
+  double linear = 0;      // m/s, the command from the band's first segment
+  double angular = 0;     // rad/s
+  TimedElasticBand band;  // the planned trajectory (poses with their time steps)
   TebOptimizerStats stats;
 };
 
@@ -33,8 +33,8 @@ class TebPlanner {
 
   // `global_plan` in the world frame (start to goal), `obstacles` the local costmap's lethal
   // cells, `linear`/`angular` the robot's measured velocity.
-  TebPlanResult Plan(const Pose2& robot, double linear, double angular, const std::vector<Point2>& global_plan,
-                     const std::vector<Point2>& obstacles);
+  TebPlanResult Plan(const Pose2& robot, double linear, double angular,
+                     const std::vector<Point2>& global_plan, const std::vector<Point2>& obstacles);
 
  private:
   TebParams params_;

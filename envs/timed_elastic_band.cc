@@ -11,8 +11,8 @@ double TimedElasticBand::TotalTime() const {
   return total;
 }
 
-void TimedElasticBand::InitFromPlan(const Pose2& start, const std::vector<Point2>& plan, const Pose2& goal,
-                                    const TebParams& params) {
+void TimedElasticBand::InitFromPlan(const Pose2& start, const std::vector<Point2>& plan,
+                                    const Pose2& goal, const TebParams& params) {
   poses.clear();
   dts.clear();
   poses.push_back(start);
@@ -32,7 +32,8 @@ void TimedElasticBand::InitFromPlan(const Pose2& start, const std::vector<Point2
     }
     const Pose2& a = poses[longest];
     const Pose2& b = poses[longest + 1];
-    const Pose2 mid{(a.x + b.x) / 2, (a.y + b.y) / 2, WrapAngle(a.yaw + WrapAngle(b.yaw - a.yaw) / 2)};
+    const Pose2 mid{(a.x + b.x) / 2, (a.y + b.y) / 2,
+                    WrapAngle(a.yaw + WrapAngle(b.yaw - a.yaw) / 2)};
     poses.insert(poses.begin() + static_cast<long>(longest) + 1, mid);
   }
   for (size_t i = 0; i + 1 < poses.size(); ++i) {
@@ -52,7 +53,8 @@ void TimedElasticBand::AutoResize(const TebParams& params) {
           // Insert the mean pose and halve the interval.
           const Pose2& a = poses[i];
           const Pose2& b = poses[i + 1];
-          const Pose2 mid{(a.x + b.x) / 2, (a.y + b.y) / 2, WrapAngle(a.yaw + WrapAngle(b.yaw - a.yaw) / 2)};
+          const Pose2 mid{(a.x + b.x) / 2, (a.y + b.y) / 2,
+                          WrapAngle(a.yaw + WrapAngle(b.yaw - a.yaw) / 2)};
           const double half = dts[i] / 2;
           dts[i] = half;
           poses.insert(poses.begin() + i + 1, mid);
@@ -115,7 +117,8 @@ Pose2 TimedElasticBand::PoseAtTime(double t) const {
       const double s = dts[i] > 0 ? std::clamp((t - elapsed) / dts[i], 0.0, 1.0) : 0.0;
       const Pose2& a = poses[i];
       const Pose2& b = poses[i + 1];
-      return {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), WrapAngle(a.yaw + s * WrapAngle(b.yaw - a.yaw))};
+      return {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y),
+              WrapAngle(a.yaw + s * WrapAngle(b.yaw - a.yaw))};
     }
     elapsed += dts[i];
   }

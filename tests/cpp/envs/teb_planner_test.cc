@@ -16,8 +16,9 @@ std::vector<Point2> StraightPlan(double length, double y = 0.0) {
 }
 
 // Drives an ideal robot along the command for `cycles` planning cycles of 0.1 s.
-TebPlanResult DriveCycles(TebPlanner& planner, Pose2& robot, double& v, double& w, const std::vector<Point2>& plan,
-                          const std::vector<Point2>& obstacles, int cycles) {
+TebPlanResult DriveCycles(TebPlanner& planner, Pose2& robot, double& v, double& w,
+                          const std::vector<Point2>& plan, const std::vector<Point2>& obstacles,
+                          int cycles) {
   TebPlanResult result;
   for (int k = 0; k < cycles; ++k) {
     result = planner.Plan(robot, v, w, plan, obstacles);
@@ -61,10 +62,12 @@ TEST(TebPlannerTest, FasterLimitIsReachedToo) {
   EXPECT_NEAR(result.linear, 1.5, 0.06);
 }
 
-double MinClearance(const TebParams& params, const TimedElasticBand& band, const std::vector<Point2>& obstacles) {
+double MinClearance(const TebParams& params, const TimedElasticBand& band,
+                    const std::vector<Point2>& obstacles) {
   double best = 1e9;
   for (int i = 1; i + 1 < band.size(); ++i) {
-    for (const Point2& o : obstacles) best = std::min(best, FootprintDistance(params, band.poses[i], o));
+    for (const Point2& o : obstacles)
+      best = std::min(best, FootprintDistance(params, band.poses[i], o));
   }
   return best;
 }
@@ -78,7 +81,11 @@ TEST(TebPlannerTest, WallOfObstaclesIsPassedKeepingMinObstacleDist) {
   for (double y = -0.2; y <= 1.5; y += 0.05) wall.push_back({1.5, y});
   std::vector<Point2> plan;
   for (double x = 0; x <= 3.0; x += 0.05) {
-    const double offset = x < 0.5 ? 0 : x < 1.0 ? -(x - 0.5) * 1.4 : x < 2.0 ? -0.7 : x < 2.5 ? -0.7 + (x - 2.0) * 1.4 : 0;
+    const double offset = x < 0.5   ? 0
+                          : x < 1.0 ? -(x - 0.5) * 1.4
+                          : x < 2.0 ? -0.7
+                          : x < 2.5 ? -0.7 + (x - 2.0) * 1.4
+                                    : 0;
     plan.push_back({x, offset});
   }
   Pose2 robot{0, 0, 0};
@@ -119,17 +126,22 @@ TEST(TebPlannerTest, VelocityAndAccelerationLimitsHoldAlongTheBand) {
       const Pose2& a = band.poses[i];
       const Pose2& b = band.poses[i + 1];
       const double dt = band.dts[i];
-      lin.push_back(std::hypot(b.x - a.x, b.y - a.y) / dt * teb::FastSigmoid(100 * ((b.x - a.x) * std::cos(a.yaw) + (b.y - a.y) * std::sin(a.yaw))));
+      lin.push_back(
+          std::hypot(b.x - a.x, b.y - a.y) / dt *
+          teb::FastSigmoid(100 * ((b.x - a.x) * std::cos(a.yaw) + (b.y - a.y) * std::sin(a.yaw))));
       ang.push_back(WrapAngle(b.yaw - a.yaw) / dt);
       // The limits are soft (quadratic penalties traded against time): with the BARN
       // weights the band may exceed them by a small fraction, never by much.
       EXPECT_LT(lin.back(), params.max_vel_x * 1.15) << "cycle " << cycle << " segment " << i;
-      EXPECT_LT(std::abs(ang.back()), params.max_vel_theta * 1.15 + eps) << "cycle " << cycle << " segment " << i;
+      EXPECT_LT(std::abs(ang.back()), params.max_vel_theta * 1.15 + eps)
+          << "cycle " << cycle << " segment " << i;
     }
     for (size_t i = 0; i + 1 < lin.size(); ++i) {
       const double dt = (band.dts[i] + band.dts[i + 1]) / 2;
-      EXPECT_LT(std::abs(lin[i + 1] - lin[i]) / dt, params.acc_lim_x * 1.1 + eps) << "cycle " << cycle;
-      EXPECT_LT(std::abs(ang[i + 1] - ang[i]) / dt, params.acc_lim_theta * 1.2 + eps) << "cycle " << cycle;
+      EXPECT_LT(std::abs(lin[i + 1] - lin[i]) / dt, params.acc_lim_x * 1.1 + eps)
+          << "cycle " << cycle;
+      EXPECT_LT(std::abs(ang[i + 1] - ang[i]) / dt, params.acc_lim_theta * 1.2 + eps)
+          << "cycle " << cycle;
     }
   }
 }
@@ -148,7 +160,8 @@ TEST(TebPlannerTest, WarmStartKeepsTheBand) {
   int matched = 0;
   for (int i = 1; i + 1 < second.band.size(); ++i) {
     double best = 1e9;
-    for (const Pose2& p : first.band.poses) best = std::min(best, std::hypot(p.x - second.band.poses[i].x, p.y - second.band.poses[i].y));
+    for (const Pose2& p : first.band.poses)
+      best = std::min(best, std::hypot(p.x - second.band.poses[i].x, p.y - second.band.poses[i].y));
     matched += best < 0.08;
   }
   EXPECT_GE(matched, (second.band.size() - 2) * 3 / 4);
