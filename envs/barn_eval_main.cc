@@ -35,8 +35,8 @@ long ParseInteger(const std::string& text, const std::string& what, long min, lo
     used = 0;
   }
   if (text.empty() || used != text.size() || value < min || value > max) {
-    throw UsageError(what + " must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
-                     "], got '" + text + "'");
+    throw UsageError(what + " must be an integer in [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "], got '" + text + "'");
   }
   return value;
 }
@@ -52,19 +52,23 @@ int Main(int argc, char** argv) {
   };
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--worlds") options.world_set = value(i);
+    if (arg == "--worlds")
+      options.world_set = value(i);
     else if (arg == "--controller") {
       const std::string name = value(i);
       options.config.controller = ParseController(name);
       if (options.config.controller == ControllerKind::kRc50) {
-        throw UsageError("controller rc50 needs a compensation policy; barn-eval runs fc10 and fc50");
+        throw UsageError(
+            "controller rc50 needs a compensation policy; barn-eval runs fc10 and fc50");
       }
     } else if (arg == "--param") {
       const std::string assignment = value(i);
       const size_t equals = assignment.find('=');
-      if (equals == std::string::npos) throw UsageError("--param needs NAME=VALUE, got '" + assignment + "'");
+      if (equals == std::string::npos)
+        throw UsageError("--param needs NAME=VALUE, got '" + assignment + "'");
       const std::string name = assignment.substr(0, equals), text = assignment.substr(equals + 1);
-      if (!FindNavigationParameter(name)) throw UsageError("unknown parameter '" + name + "' (see --list-params)");
+      if (!FindNavigationParameter(name))
+        throw UsageError("unknown parameter '" + name + "' (see --list-params)");
       size_t used = 0;
       double number = 0;
       try {
@@ -72,18 +76,28 @@ int Main(int argc, char** argv) {
       } catch (const std::logic_error&) {
         used = 0;
       }
-      if (text.empty() || used != text.size()) throw UsageError("--param " + name + " needs a number, got '" + text + "'");
+      if (text.empty() || used != text.size())
+        throw UsageError("--param " + name + " needs a number, got '" + text + "'");
       options.params.emplace_back(name, number);
-    } else if (arg == "--runs") options.runs = static_cast<int>(ParseInteger(value(i), "--runs", 1, 1000));
-    else if (arg == "--jobs") options.jobs = static_cast<int>(ParseInteger(value(i), "--jobs", 1, 256));
-    else if (arg == "--seed") options.seed = static_cast<uint64_t>(ParseInteger(value(i), "--seed", 0, 9007199254740991L));
-    else if (arg == "--data") data_dir = value(i);
-    else if (arg == "--out") out = value(i);
-    else if (arg == "--render") options.render_dir = value(i);
-    else if (arg == "--no-noise") options.config.laser_noise = false;
-    else if (arg == "--quiet") quiet = true;
+    } else if (arg == "--runs")
+      options.runs = static_cast<int>(ParseInteger(value(i), "--runs", 1, 1000));
+    else if (arg == "--jobs")
+      options.jobs = static_cast<int>(ParseInteger(value(i), "--jobs", 1, 256));
+    else if (arg == "--seed")
+      options.seed = static_cast<uint64_t>(ParseInteger(value(i), "--seed", 0, 9007199254740991L));
+    else if (arg == "--data")
+      data_dir = value(i);
+    else if (arg == "--out")
+      out = value(i);
+    else if (arg == "--render")
+      options.render_dir = value(i);
+    else if (arg == "--no-noise")
+      options.config.laser_noise = false;
+    else if (arg == "--quiet")
+      quiet = true;
     else if (arg == "--list-params") {
-      std::printf("%-34s %-8s %10s %10s %10s  %s\n", "name", "unit", "default", "min", "max", "meaning");
+      std::printf("%-34s %-8s %10s %10s %10s  %s\n", "name", "unit", "default", "min", "max",
+                  "meaning");
       const NavigationConfig defaults = DefaultNavigationConfig();
       for (const ParameterInfo& p : NavigationParameters()) {
         std::printf("%-34s %-8s %10.4g %10.4g %10.4g  %s\n", p.name.c_str(), p.unit.c_str(),
@@ -103,19 +117,21 @@ int Main(int argc, char** argv) {
     std::ofstream probe(out, std::ios::app);  // fail before hours of work, not after
     if (!probe) throw std::runtime_error(out + ": cannot open for writing");
   }
-  const EvaluationReport report = RunEvaluation(options, [&](int done, int total, const WorldRecord& record) {
-    if (quiet) return;
-    int successes = 0;
-    for (const RunRecord& r : record.runs) successes += r.success;
-    std::fprintf(stderr, "[%3d/%3d] %-12s success %d/%zu  time %.1f s\n", done, total, record.world.c_str(),
-                 successes, record.runs.size(), record.runs.front().time);
-  });
+  const EvaluationReport report =
+      RunEvaluation(options, [&](int done, int total, const WorldRecord& record) {
+        if (quiet) return;
+        int successes = 0;
+        for (const RunRecord& r : record.runs) successes += r.success;
+        std::fprintf(stderr, "[%3d/%3d] %-12s success %d/%zu  time %.1f s\n", done, total,
+                     record.world.c_str(), successes, record.runs.size(), record.runs.front().time);
+      });
   std::ofstream file(out, std::ios::trunc);
   file << ReportToJson(report, options);
   if (!file) throw std::runtime_error(out + ": write failed");
   const EvaluationSummary& s = report.summary;
-  std::printf("worlds %s, controller %s, %d episodes (%zu worlds x %d runs)\n", options.world_set.c_str(),
-              ControllerName(options.config.controller), s.episodes, report.worlds.size(), options.runs);
+  std::printf("worlds %s, controller %s, %d episodes (%zu worlds x %d runs)\n",
+              options.world_set.c_str(), ControllerName(options.config.controller), s.episodes,
+              report.worlds.size(), options.runs);
   std::printf("%-16s %8s\n", "metric", "value");
   std::printf("%-16s %8.3f\n", "success", s.success);
   std::printf("%-16s %8.3f\n", "collision", s.collision);
@@ -123,8 +139,8 @@ int Main(int argc, char** argv) {
   std::printf("%-16s %8.2f s\n", "time", s.time);
   std::printf("%-16s %8.4f\n", "score", s.score);
   std::printf("%-16s %8.4f m\n", "tracking_error", s.tracking_error);
-  std::printf("simulated %.0f s in %.1f s wall with %d jobs (%.0fx real time)\n", s.sim_seconds, s.wall_seconds,
-              options.jobs, s.sim_seconds / s.wall_seconds);
+  std::printf("simulated %.0f s in %.1f s wall with %d jobs (%.0fx real time)\n", s.sim_seconds,
+              s.wall_seconds, options.jobs, s.sim_seconds / s.wall_seconds);
   std::printf("report: %s\n", out.c_str());
   return 0;
 }

@@ -31,7 +31,8 @@ void RenderWorldRuns(const World& world, const std::vector<std::vector<Point2>>&
   WorldView view;
   Image image = RenderWorld(world, view);
   const Rgb colours[4] = {{20, 20, 20}, {120, 60, 160}, {30, 140, 140}, {160, 100, 30}};
-  for (size_t r = 0; r < trajectories.size(); ++r) DrawPolyline(image, view, trajectories[r], 2, colours[r % 4]);
+  for (size_t r = 0; r < trajectories.size(); ++r)
+    DrawPolyline(image, view, trajectories[r], 2, colours[r % 4]);
   for (const CollisionEvent& c : collisions) {
     image.FillCircle(view.PixelX(c.point.x), view.PixelY(c.point.y), 5, {230, 20, 20});
   }
@@ -49,8 +50,8 @@ std::string EncodeRecord(int position, const WorldRecord& record) {
   out.precision(17);
   out << position << ' ' << record.runs.size();
   for (const RunRecord& r : record.runs) {
-    out << ' ' << r.success << ' ' << r.collision << ' ' << r.timeout << ' ' << r.time << ' ' << r.score << ' '
-        << r.tracking_error << ' ' << r.sim_seconds;
+    out << ' ' << r.success << ' ' << r.collision << ' ' << r.timeout << ' ' << r.time << ' '
+        << r.score << ' ' << r.tracking_error << ' ' << r.sim_seconds;
   }
   out << '\n';
   return out.str();
@@ -62,7 +63,8 @@ bool DecodeRecord(const std::string& line, int* position, WorldRecord* record) {
   if (!(in >> *position >> runs)) return false;
   record->runs.resize(runs);
   for (RunRecord& r : record->runs) {
-    if (!(in >> r.success >> r.collision >> r.timeout >> r.time >> r.score >> r.tracking_error >> r.sim_seconds)) {
+    if (!(in >> r.success >> r.collision >> r.timeout >> r.time >> r.score >> r.tracking_error >>
+          r.sim_seconds)) {
       return false;
     }
   }
@@ -114,14 +116,15 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
     NavigationEpisode episode(world, config, EpisodeSeed(options.seed, position, run));
     episode.RunToEnd();
     const EpisodeResult& result = episode.result();
-    record.runs.push_back({result.success, result.collision, result.timeout, result.time, result.score,
-                           result.tracking_error, result.sim_seconds});
+    record.runs.push_back({result.success, result.collision, result.timeout, result.time,
+                           result.score, result.tracking_error, result.sim_seconds});
     if (!options.render_dir.empty()) {
       trajectories.push_back(episode.trajectory());
       if (!episode.collisions().empty()) collisions.push_back(episode.collisions().front());
     }
   }
-  if (!options.render_dir.empty()) RenderWorldRuns(world, trajectories, collisions, options.render_dir);
+  if (!options.render_dir.empty())
+    RenderWorldRuns(world, trajectories, collisions, options.render_dir);
   return record;
 }
 
@@ -164,8 +167,10 @@ EvaluationSummary Summarize(const std::vector<WorldRecord>& worlds) {
 
 EvaluationReport RunEvaluation(const EvaluationOptions& options,
                                const std::function<void(int, int, const WorldRecord&)>& progress) {
-  if (options.runs < 1 || options.runs > 1000) throw std::invalid_argument("--runs must be in [1, 1000]");
-  if (options.jobs < 1 || options.jobs > 256) throw std::invalid_argument("--jobs must be in [1, 256]");
+  if (options.runs < 1 || options.runs > 1000)
+    throw std::invalid_argument("--runs must be in [1, 1000]");
+  if (options.jobs < 1 || options.jobs > 256)
+    throw std::invalid_argument("--jobs must be in [1, 256]");
   ConfigWithParams(options);  // rejects bad parameters before any work starts
   const WorldSet set = WorldSet::Parse(options.world_set, options.data_dir);
   const int total = set.size();
@@ -186,7 +191,8 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options,
     std::fflush(nullptr);
     for (int c = 0; c < jobs; ++c) {
       int pipe_fds[2];
-      if (pipe(pipe_fds) != 0) throw std::runtime_error(std::string("pipe failed: ") + std::strerror(errno));
+      if (pipe(pipe_fds) != 0)
+        throw std::runtime_error(std::string("pipe failed: ") + std::strerror(errno));
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
       if (pid == 0) {
@@ -258,8 +264,10 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options,
       int status = 0;
       waitpid(pids[c], &status, 0);
       if (failure.empty() && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-        failure = "worker " + std::to_string(c) + (WIFSIGNALED(status) ? " was killed by signal " + std::to_string(WTERMSIG(status))
-                                                                      : " exited with status " + std::to_string(WEXITSTATUS(status)));
+        failure =
+            "worker " + std::to_string(c) +
+            (WIFSIGNALED(status) ? " was killed by signal " + std::to_string(WTERMSIG(status))
+                                 : " exited with status " + std::to_string(WEXITSTATUS(status)));
       }
     }
     if (!failure.empty()) throw std::runtime_error("evaluation failed: " + failure);
@@ -270,7 +278,8 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options,
     }
   }
   report.summary = Summarize(report.worlds);
-  report.summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  report.summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return report;
 }
 
@@ -284,24 +293,29 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
       const RunRecord& run = world.runs[r];
       out << (r ? ", " : "") << "{\"success\": " << (run.success ? "true" : "false")
           << ", \"collision\": " << (run.collision ? "true" : "false")
-          << ", \"timeout\": " << (run.timeout ? "true" : "false") << ", \"time\": " << Number(run.time)
-          << ", \"score\": " << Number(run.score) << ", \"tracking_error\": " << Number(run.tracking_error) << "}";
+          << ", \"timeout\": " << (run.timeout ? "true" : "false")
+          << ", \"time\": " << Number(run.time) << ", \"score\": " << Number(run.score)
+          << ", \"tracking_error\": " << Number(run.tracking_error) << "}";
     }
     out << "]}" << (w + 1 < report.worlds.size() ? "," : "") << "\n";
   }
   const EvaluationSummary& s = report.summary;
-  out << "  ],\n  \"summary\": {\"success\": " << Number(s.success) << ", \"collision\": " << Number(s.collision)
-      << ", \"timeout\": " << Number(s.timeout) << ", \"time\": " << Number(s.time) << ", \"score\": " << Number(s.score)
+  out << "  ],\n  \"summary\": {\"success\": " << Number(s.success)
+      << ", \"collision\": " << Number(s.collision) << ", \"timeout\": " << Number(s.timeout)
+      << ", \"time\": " << Number(s.time) << ", \"score\": " << Number(s.score)
       << ", \"tracking_error\": " << Number(s.tracking_error) << ", \"episodes\": " << s.episodes
-      << ", \"sim_seconds\": " << Number(s.sim_seconds) << ", \"wall_seconds\": " << Number(s.wall_seconds) << "},\n";
-  out << "  \"config\": {\"worlds\": " << Quote(options.world_set) << ", \"controller\": "
-      << Quote(ControllerName(options.config.controller)) << ", \"runs\": " << options.runs
-      << ", \"seed\": " << options.seed << ", \"laser_noise\": " << (options.config.laser_noise ? "true" : "false")
+      << ", \"sim_seconds\": " << Number(s.sim_seconds)
+      << ", \"wall_seconds\": " << Number(s.wall_seconds) << "},\n";
+  out << "  \"config\": {\"worlds\": " << Quote(options.world_set)
+      << ", \"controller\": " << Quote(ControllerName(options.config.controller))
+      << ", \"runs\": " << options.runs << ", \"seed\": " << options.seed
+      << ", \"laser_noise\": " << (options.config.laser_noise ? "true" : "false")
       << ", \"params\": {";
   const NavigationConfig config = ConfigWithParams(options);
   const auto& parameters = NavigationParameters();
   for (size_t i = 0; i < parameters.size(); ++i) {
-    out << (i ? ", " : "") << Quote(parameters[i].name) << ": " << Number(GetNavigationParameter(config, parameters[i].name));
+    out << (i ? ", " : "") << Quote(parameters[i].name) << ": "
+        << Number(GetNavigationParameter(config, parameters[i].name));
   }
   out << "}}\n}\n";
   return out.str();

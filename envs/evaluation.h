@@ -38,10 +38,10 @@ struct WorldRecord {
 
 struct EvaluationSummary {
   double success = 0, collision = 0, timeout = 0;
-  double time = 0;            // s, mean over worlds of the mean time of their successful runs
+  double time = 0;  // s, mean over worlds of the mean time of their successful runs
   double score = 0, tracking_error = 0;
   int episodes = 0;
-  double sim_seconds = 0;     // total simulated time
+  double sim_seconds = 0;  // total simulated time
   double wall_seconds = 0;
 };
 
@@ -59,8 +59,9 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
 // Runs the whole set over options.jobs processes (1: in this process). `progress` is
 // called as worlds finish (done, total, record). Throws std::runtime_error when a worker
 // fails, naming the world.
-EvaluationReport RunEvaluation(const EvaluationOptions& options,
-                               const std::function<void(int, int, const WorldRecord&)>& progress = {});
+EvaluationReport RunEvaluation(
+    const EvaluationOptions& options,
+    const std::function<void(int, int, const WorldRecord&)>& progress = {});
 
 EvaluationSummary Summarize(const std::vector<WorldRecord>& worlds);
 

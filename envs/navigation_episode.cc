@@ -28,6 +28,15 @@ const char* EpisodeStatusName(EpisodeStatus status) {
   return "?";
 }
 
+EpisodeStatus JudgeEpisode(bool collided, double elapsed, double timeout, double goal_distance,
+                           double goal_radius) {
+  if (collided) return EpisodeStatus::kCollision;
+  // The clock is a whole number of physics steps; the tolerance absorbs its rounding.
+  if (elapsed >= timeout - 1e-9) return EpisodeStatus::kTimeout;
+  if (goal_distance <= goal_radius) return EpisodeStatus::kSuccess;
+  return EpisodeStatus::kRunning;
+}
+
 double BarnScore(bool success, double time, double optimal_time) {
   if (!success) return 0.0;
   return optimal_time / std::clamp(time, 2 * optimal_time, 8 * optimal_time);

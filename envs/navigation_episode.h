@@ -133,4 +133,9 @@ class NavigationEpisode {
 // Score of one run as the challenge computes it.
 double BarnScore(bool success, double time, double optimal_time);
 
+// The challenge's end-of-run rule (run.py): a collision counts first, then the time limit,
+// then the goal (reached at a distance <= the goal radius).
+EpisodeStatus JudgeEpisode(bool collided, double elapsed, double timeout, double goal_distance,
+                           double goal_radius);
+
 }  // namespace barn
