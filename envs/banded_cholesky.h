@@ -28,12 +28,13 @@ class BandedMatrix {
   void Solve(std::vector<double>& b) const;
 
  private:
-  // Row-major lower band: row i holds columns i - w .. i, so the dot products of the
-  // factorisation run over contiguous memory.
+  // Row-major lower band: row i holds columns i - w .. i, after w rows of zero padding, so
+  // that every dot product of the factorisation runs over contiguous memory with no
+  // bounds (entries left of column 0 stay zero).
   size_t Offset(int row, int col) const {
-    return static_cast<size_t>(row) * (w_ + 1) + (w_ - (row - col));
+    return static_cast<size_t>(row + w_) * (w_ + 1) + (col - row + w_);
   }
-  const double* Row(int row, int first_col) const { return &data_[Offset(row, first_col)]; }
+  const double* RowStart(int row) const { return &data_[static_cast<size_t>(row + w_) * (w_ + 1)]; }
 
   int n_, w_;
   std::vector<double> data_;

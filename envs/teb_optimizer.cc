@@ -81,6 +81,14 @@ class Variables {
       sin_[j] = saved_sin;
     }
   }
+  // The cached trigonometry, to restore it with the variables after a rejected step.
+  std::pair<std::vector<double>, std::vector<double>> Trig() const { return {cos_, sin_}; }
+  void Restore(const std::vector<double>& x,
+               const std::pair<std::vector<double>, std::vector<double>>& trig) {
+    x_ = x;
+    cos_ = trig.first;
+    sin_ = trig.second;
+  }
   double CosOfVariable(int index) const { return IsHeading(index) ? cos_[(index + 1) / 4] : 0.0; }
   double SinOfVariable(int index) const { return IsHeading(index) ? sin_[(index + 1) / 4] : 0.0; }
   void RefreshTrig() {
@@ -140,6 +148,43 @@ void SegmentVelocity(const Variables& vars, int i, double dt, double* v, double*
   *v = Norm(dx, dy) / dt * FastSigmoid(100.0 * (dx * vars.Cos(i) + dy * vars.Sin(i)));
   *w = Wrap(b.yaw - a.yaw) / dt;
 }
+
+// Derivatives of one residual component with respect to the (up to) three poses and two
+// time steps an edge can touch: pose slot 0 = pose e.i, 1 = e.i + 1, 2 = e.i + 2; dt slot
+// 0 = dT_{e.i}, 1 = dT_{e.i + 1}.
+struct LocalGradient {
+  double pose[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // d/dx, d/dy, d/dtheta
+  double dt[2] = {0, 0};
+  void Scale(double s) {
+    for (auto& p : pose)
+      for (double& v : p) v *= s;
+    for (double& v : dt) v *= s;
+  }
+  void AddScaled(const LocalGradient& o, double s) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) pose[a][b] += s * o.pose[a][b];
+    for (int a = 0; a < 2; ++a) dt[a] += s * o.dt[a];
+  }
+};
+
+// Derivative of the interval penalties: -1 below the margin, +1 above, 0 inside.
+inline double PenaltyIntervalSlope(double x, double a, double b, double eps) {
+  if (x < a + eps) return -1.0;
+  if (x <= b - eps) return 0.0;
+  return 1.0;
+}
+inline double PenaltyBelowSlope(double x, double a, double eps) {
+  return x >= a + eps ? 0.0 : -1.0;
+}
+
+// A segment's velocities and their gradients. `slot` is the pose slot of its first pose
+// and `dt_slot` that of its time step.
+struct SegmentDerivatives {
+  double v = 0, w = 0;
+  LocalGradient dv, dw;
+};
+
+SegmentDerivatives SegmentWithGradient(const Variables& vars, int i, int slot, int dt_slot);
 
 class TebGraph {
  public:
@@ -305,20 +350,241 @@ class TebGraph {
     return total;
   }
 
-  // Builds H = J^T W J (banded) and g = J^T W r with forward-difference Jacobians;
-  // returns the cost.
-  double Linearize(Variables& vars, BandedMatrix& h, std::vector<double>& g) const {
-    h.SetZero();
-    std::fill(g.begin(), g.end(), 0.0);
-    double total = 0;
-    double r[2], w[2], rp[2], wp[2];
+  // Residual, weights and the analytic Jacobian (in EdgeVariables order) of one edge.
+  int ResidualWithJacobian(const Edge& e, const Variables& vars, double r[2], double w[2],
+                           double jacobian[2][11]) const {
+    const TebParams& p = params_;
+    const double eps = p.penalty_epsilon;
+    LocalGradient grad[2];
+    int dim = 0;
+    switch (e.kind) {
+      case EdgeKind::kVelocity: {
+        const SegmentDerivatives s = SegmentWithGradient(vars, e.i, 0, 0);
+        r[0] = PenaltyBoundToInterval(s.v, -p.max_vel_x_backwards, p.max_vel_x, eps);
+        r[1] = PenaltyBoundToInterval(s.w, p.max_vel_theta, eps);
+        grad[0] = s.dv;
+        grad[0].Scale(PenaltyIntervalSlope(s.v, -p.max_vel_x_backwards, p.max_vel_x, eps));
+        grad[1] = s.dw;
+        grad[1].Scale(PenaltyIntervalSlope(s.w, -p.max_vel_theta, p.max_vel_theta, eps));
+        w[0] = p.weight_max_vel_x;
+        w[1] = p.weight_max_vel_theta;
+        dim = 2;
+        break;
+      }
+      case EdgeKind::kAcceleration: {
+        const SegmentDerivatives s1 = SegmentWithGradient(vars, e.i, 0, 0);
+        const SegmentDerivatives s2 = SegmentWithGradient(vars, e.i + 1, 1, 1);
+        const double dt1 = vars.Dt(e.i), dt2 = vars.Dt(e.i + 1), sum = dt1 + dt2;
+        const double a = 2 * (s2.v - s1.v) / sum, alpha = 2 * (s2.w - s1.w) / sum;
+        r[0] = PenaltyBoundToInterval(a, p.acc_lim_x, eps);
+        r[1] = PenaltyBoundToInterval(alpha, p.acc_lim_theta, eps);
+        // a = 2 (v2 - v1) / (dt1 + dt2): chain through v1, v2 and the explicit sum.
+        for (int d = 0; d < 2; ++d) {
+          const SegmentDerivatives& first = s1;
+          const SegmentDerivatives& second = s2;
+          const LocalGradient& g1 = d == 0 ? first.dv : first.dw;
+          const LocalGradient& g2 = d == 0 ? second.dv : second.dw;
+          const double value = d == 0 ? a : alpha;
+          LocalGradient& out = grad[d];
+          out.AddScaled(g2, 2 / sum);
+          out.AddScaled(g1, -2 / sum);
+          out.dt[0] -= value / sum;
+          out.dt[1] -= value / sum;
+          out.Scale(d == 0 ? PenaltyIntervalSlope(a, -p.acc_lim_x, p.acc_lim_x, eps)
+                           : PenaltyIntervalSlope(alpha, -p.acc_lim_theta, p.acc_lim_theta, eps));
+        }
+        w[0] = p.weight_acc_lim_x;
+        w[1] = p.weight_acc_lim_theta;
+        dim = 2;
+        break;
+      }
+      case EdgeKind::kAccelerationStart:
+      case EdgeKind::kAccelerationGoal: {
+        const bool start = e.kind == EdgeKind::kAccelerationStart;
+        const SegmentDerivatives s = SegmentWithGradient(vars, e.i, 0, 0);
+        const double dt = vars.Dt(e.i);
+        // start: a = (v - v_measured) / dt; goal: a = (0 - v) / dt.
+        const double sign = start ? 1.0 : -1.0;
+        const double a = start ? (s.v - problem_.start_linear_velocity) / dt : (0.0 - s.v) / dt;
+        const double alpha =
+            start ? (s.w - problem_.start_angular_velocity) / dt : (0.0 - s.w) / dt;
+        r[0] = PenaltyBoundToInterval(a, p.acc_lim_x, eps);
+        r[1] = PenaltyBoundToInterval(alpha, p.acc_lim_theta, eps);
+        for (int d = 0; d < 2; ++d) {
+          const double value = d == 0 ? a : alpha;
+          grad[d].AddScaled(d == 0 ? s.dv : s.dw, sign / dt);
+          grad[d].dt[0] -= value / dt;
+          grad[d].Scale(d == 0
+                            ? PenaltyIntervalSlope(a, -p.acc_lim_x, p.acc_lim_x, eps)
+                            : PenaltyIntervalSlope(alpha, -p.acc_lim_theta, p.acc_lim_theta, eps));
+        }
+        w[0] = p.weight_acc_lim_x;
+        w[1] = p.weight_acc_lim_theta;
+        dim = 2;
+        break;
+      }
+      case EdgeKind::kTimeOptimal:
+        r[0] = vars.Dt(e.i);
+        grad[0].dt[0] = 1;
+        w[0] = p.weight_optimaltime;
+        dim = 1;
+        break;
+      case EdgeKind::kShortestPath: {
+        const Pose2 a = vars.PoseAt(e.i), b = vars.PoseAt(e.i + 1);
+        const double dx = b.x - a.x, dy = b.y - a.y, length = Norm(dx, dy);
+        r[0] = length;
+        if (length > 0) {
+          grad[0].pose[1][0] = dx / length;
+          grad[0].pose[1][1] = dy / length;
+          grad[0].pose[0][0] = -dx / length;
+          grad[0].pose[0][1] = -dy / length;
+        }
+        w[0] = p.weight_shortest_path;
+        dim = 1;
+        break;
+      }
+      case EdgeKind::kKinematics: {
+        const Pose2 a = vars.PoseAt(e.i), b = vars.PoseAt(e.i + 1);
+        const double dx = b.x - a.x, dy = b.y - a.y;
+        const double ca = vars.Cos(e.i), sa = vars.Sin(e.i), cb = vars.Cos(e.i + 1),
+                     sb = vars.Sin(e.i + 1);
+        const double q = (ca + cb) * dy - (sa + sb) * dx;
+        r[0] = std::abs(q);
+        const double sq = q > 0 ? 1.0 : q < 0 ? -1.0 : 0.0;
+        // dq/d(dx) = -(sa + sb), dq/d(dy) = ca + cb, dq/dtheta_a = -sa dy - ca dx, likewise b.
+        grad[0].pose[1][0] = -sq * (sa + sb);
+        grad[0].pose[1][1] = sq * (ca + cb);
+        grad[0].pose[0][0] = sq * (sa + sb);
+        grad[0].pose[0][1] = -sq * (ca + cb);
+        grad[0].pose[0][2] = sq * (-sa * dy - ca * dx);
+        grad[0].pose[1][2] = sq * (-sb * dy - cb * dx);
+        const double forward = dx * ca + dy * sa;
+        r[1] = PenaltyBoundFromBelow(forward, 0.0, 0.0);
+        if (forward < 0) {  // e1 = -forward
+          grad[1].pose[1][0] = -ca;
+          grad[1].pose[1][1] = -sa;
+          grad[1].pose[0][0] = ca;
+          grad[1].pose[0][1] = sa;
+          grad[1].pose[0][2] = -(-dx * sa + dy * ca);
+        }
+        w[0] = p.weight_kinematics_nh;
+        w[1] = p.weight_kinematics_forward_drive;
+        dim = 2;
+        break;
+      }
+      case EdgeKind::kObstacle: {
+        double dd[3];
+        const double d = FootprintDistanceGradient(vars.PoseAt(e.i), vars.Cos(e.i), vars.Sin(e.i),
+                                                   problem_.obstacles[e.other], dd);
+        r[0] = PenaltyBoundFromBelow(d, p.min_obstacle_dist, eps);
+        const double slope0 = PenaltyBelowSlope(d, p.min_obstacle_dist, eps);
+        for (int k = 0; k < 3; ++k) grad[0].pose[0][k] = slope0 * dd[k];
+        w[0] = p.weight_obstacle * obstacle_multiplier_;
+        dim = 1;
+        if (p.inflation_dist > p.min_obstacle_dist) {
+          r[1] = PenaltyBoundFromBelow(d, p.inflation_dist, 0.0);
+          const double slope1 = PenaltyBelowSlope(d, p.inflation_dist, 0.0);
+          for (int k = 0; k < 3; ++k) grad[1].pose[0][k] = slope1 * dd[k];
+          w[1] = p.weight_inflation;
+          dim = 2;
+        }
+        break;
+      }
+      case EdgeKind::kViaPoint: {
+        const Pose2 a = vars.PoseAt(e.i);
+        const Point2 via = problem_.via_points[e.other];
+        const double dx = a.x - via.x, dy = a.y - via.y, distance = Norm(dx, dy);
+        r[0] = distance;
+        if (distance > 0) {
+          grad[0].pose[0][0] = dx / distance;
+          grad[0].pose[0][1] = dy / distance;
+        }
+        w[0] = p.weight_viapoint;
+        dim = 1;
+        break;
+      }
+    }
+    // Gather into the EdgeVariables order: free poses i, i+1, i+2 as the edge uses them,
+    // then its time steps.
+    int poses = 0, dts = 0;
+    switch (e.kind) {
+      case EdgeKind::kVelocity:
+      case EdgeKind::kAccelerationStart:
+      case EdgeKind::kAccelerationGoal:
+        poses = 2, dts = 1;
+        break;
+      case EdgeKind::kAcceleration:
+        poses = 3, dts = 2;
+        break;
+      case EdgeKind::kTimeOptimal:
+        poses = 0, dts = 1;
+        break;
+      case EdgeKind::kShortestPath:
+      case EdgeKind::kKinematics:
+        poses = 2, dts = 0;
+        break;
+      case EdgeKind::kObstacle:
+      case EdgeKind::kViaPoint:
+        poses = 1, dts = 0;
+        break;
+    }
+    for (int d = 0; d < dim; ++d) {
+      int column = 0;
+      for (int slot = 0; slot < poses; ++slot) {
+        if (!vars.PoseFree(e.i + slot)) continue;
+        for (int k = 0; k < 3; ++k) jacobian[d][column++] = grad[d].pose[slot][k];
+      }
+      for (int slot = 0; slot < dts; ++slot) jacobian[d][column++] = grad[d].dt[slot];
+    }
+    return dim;
+  }
+
+  // Signed footprint distance to `point` and its gradient with respect to the pose.
+  double FootprintDistanceGradient(const Pose2& pose, double c, double s, Point2 point,
+                                   double grad[3]) const {
+    const double dx = point.x - pose.x, dy = point.y - pose.y;
+    grad[0] = grad[1] = grad[2] = 0;
+    switch (params_.footprint) {
+      case FootprintModel::kPoint:
+      case FootprintModel::kCircle: {
+        const double distance = Norm(dx, dy);
+        if (distance > 0) grad[0] = -dx / distance, grad[1] = -dy / distance;
+        return params_.footprint == FootprintModel::kCircle ? distance - params_.footprint_radius
+                                                            : distance;
+      }
+      case FootprintModel::kRectangle: {
+        const double u = c * dx + s * dy, v = -s * dx + c * dy;  // the point in the robot frame
+        const double su = u >= 0 ? 1.0 : -1.0, sv = v >= 0 ? 1.0 : -1.0;
+        const double lx = su * u - params_.footprint_half_length,
+                     ly = sv * v - params_.footprint_half_width;
+        // d(lx)/d(x, y, theta) and d(ly)/d(...)
+        const double gx[3] = {-su * c, -su * s, su * v};
+        const double gy[3] = {sv * s, -sv * c, -sv * u};
+        if (lx <= 0 && ly <= 0) {
+          const double* g = lx >= ly ? gx : gy;
+          for (int k = 0; k < 3; ++k) grad[k] = g[k];
+          return std::max(lx, ly);
+        }
+        const double mx = std::max(lx, 0.0), my = std::max(ly, 0.0), distance = Norm(mx, my);
+        if (distance > 0) {
+          for (int k = 0; k < 3; ++k) grad[k] = (mx * gx[k] + my * gy[k]) / distance;
+        }
+        return distance;
+      }
+    }
+    return 0;
+  }
+
+  // The largest difference between the analytic and a forward-difference Jacobian over
+  // all edges (a check for tests).
+  double MaxJacobianError(Variables& vars) const {
+    double worst = 0;
+    double r[2], w[2], rp[2], wp[2], analytic[2][11];
     int index[11];
-    double jacobian[2][11];
     const std::vector<double>& x = vars.x();
     for (const Edge& e : edges_) {
-      const int dim = Residual(e, vars, r, w);
+      const int dim = ResidualWithJacobian(e, vars, r, w, analytic);
       const int m = EdgeVariables(e, vars, index);
-      for (int d = 0; d < dim; ++d) total += w[d] * r[d] * r[d];
       for (int k = 0; k < m; ++k) {
         const double saved = x[index[k]];
         const double saved_cos = vars.CosOfVariable(index[k]),
@@ -326,8 +592,29 @@ class TebGraph {
         vars.Perturb(index[k], kJacobianStep, kCosStep, kSinStep);
         Residual(e, vars, rp, wp);
         vars.Restore(index[k], saved, saved_cos, saved_sin);
-        for (int d = 0; d < dim; ++d) jacobian[d][k] = (rp[d] - r[d]) / kJacobianStep;
+        for (int d = 0; d < dim; ++d) {
+          const double numeric = (rp[d] - r[d]) / kJacobianStep;
+          worst = std::max(worst,
+                           std::abs(numeric - analytic[d][k]) / std::max(1.0, std::abs(numeric)));
+        }
       }
+    }
+    return worst;
+  }
+
+  // Builds H = J^T W J (banded) and g = J^T W r with the analytic Jacobians; returns the
+  // cost.
+  double Linearize(Variables& vars, BandedMatrix& h, std::vector<double>& g) const {
+    h.SetZero();
+    std::fill(g.begin(), g.end(), 0.0);
+    double total = 0;
+    double r[2], w[2];
+    int index[11];
+    double jacobian[2][11];
+    for (const Edge& e : edges_) {
+      const int dim = ResidualWithJacobian(e, vars, r, w, jacobian);
+      const int m = EdgeVariables(e, vars, index);
+      for (int d = 0; d < dim; ++d) total += w[d] * r[d] * r[d];
       for (int a = 0; a < m; ++a) {
         double ga = 0;
         for (int d = 0; d < dim; ++d) ga += jacobian[d][a] * w[d] * r[d];
@@ -402,6 +689,33 @@ class TebGraph {
   int obstacle_edges_ = 0;
 };
 
+SegmentDerivatives SegmentWithGradient(const Variables& vars, int i, int slot, int dt_slot) {
+  SegmentDerivatives out;
+  const Pose2 a = vars.PoseAt(i), b = vars.PoseAt(i + 1);
+  const double c = vars.Cos(i), s = vars.Sin(i);
+  const double dx = b.x - a.x, dy = b.y - a.y, dt = vars.Dt(i);
+  const double length = Norm(dx, dy);
+  // v = |ds| / dT * sigma(100 ds . h), sigma(z) = z / (1 + |z|), sigma'(z) = 1 / (1 + |z|)^2.
+  const double z = 100.0 * (dx * c + dy * s);
+  const double sigma = FastSigmoid(z);
+  const double sigma_slope = 1.0 / ((1.0 + std::abs(z)) * (1.0 + std::abs(z)));
+  out.v = length / dt * sigma;
+  const double ux = length > 0 ? dx / length : 0.0, uy = length > 0 ? dy / length : 0.0;
+  const double dv_ddx = (ux * sigma + length * sigma_slope * 100.0 * c) / dt;
+  const double dv_ddy = (uy * sigma + length * sigma_slope * 100.0 * s) / dt;
+  out.dv.pose[slot + 1][0] = dv_ddx;
+  out.dv.pose[slot + 1][1] = dv_ddy;
+  out.dv.pose[slot][0] = -dv_ddx;
+  out.dv.pose[slot][1] = -dv_ddy;
+  out.dv.pose[slot][2] = length / dt * sigma_slope * 100.0 * (-dx * s + dy * c);
+  out.dv.dt[dt_slot] = -out.v / dt;
+  out.w = Wrap(b.yaw - a.yaw) / dt;
+  out.dw.pose[slot + 1][2] = 1.0 / dt;
+  out.dw.pose[slot][2] = -1.0 / dt;
+  out.dw.dt[dt_slot] = -out.w / dt;
+  return out;
+}
+
 }  // namespace
 
 double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_yaw, double sin_yaw,
@@ -457,6 +771,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
       for (int k = 0; k < count; ++k) largest_gradient = std::max(largest_gradient, std::abs(g[k]));
       if (largest_gradient < kConvergedGradient) break;
       const std::vector<double> saved = vars.x();
+      const auto saved_trig = vars.Trig();
       bool accepted = false;
       for (int retry = 0; retry < kMaxLmRetries && !accepted; ++retry) {
         damped = h;
@@ -483,8 +798,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
           accepted = true;
           stats.final_cost = new_cost;
         } else {
-          vars.x() = saved;
-          vars.RefreshTrig();
+          vars.Restore(saved, saved_trig);
           lambda *= nu;
           nu *= 2;
           ++stats.rejected_steps;
@@ -496,6 +810,15 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
     multiplier *= params.weight_adapt_factor;
   }
   return stats;
+}
+
+double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,
+                        const TebParams& params) {
+  if (band.size() < 3) return 0;
+  Variables vars(band);
+  TebGraph graph(problem, params, 1.0);
+  graph.Build(vars);
+  return graph.MaxJacobianError(vars);
 }
 
 double TebCost(const TimedElasticBand& band, const TebProblem& problem, const TebParams& params) {

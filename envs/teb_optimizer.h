@@ -39,6 +39,11 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
                               const TebParams& params);
 
+// The largest difference between the analytic Jacobians the optimiser uses and forward
+// differences, relative to max(1, |numeric|), over all edges of the band (for tests).
+double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,
+                        const TebParams& params);
+
 // The weighted squared cost of the band under the problem (all edges, multiplier 1).
 double TebCost(const TimedElasticBand& band, const TebProblem& problem, const TebParams& params);
 

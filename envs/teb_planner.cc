@@ -107,8 +107,9 @@ TebPlanResult TebPlanner::Plan(const Pose2& robot, double linear, double angular
       }
     }
     for (const Pose2& pose : poses) {
+      const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
       for (const Point2& o : problem.obstacles) {
-        if (FootprintDistance(params_, pose, o) <= 0) {
+        if (FootprintDistance(params_, pose, c, s, o) <= 0) {
           result.failure =
               "trajectory not feasible: obstacle in the footprint at pose " + std::to_string(i);
           break;

@@ -16,7 +16,8 @@ TEST(BandedCholeskyTest, SolvesLikeADenseSolver) {
     // A = B^T B + I with B banded, so A is SPD with bandwidth w.
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, n);
     for (int i = 0; i < n; ++i) {
-      for (int j = std::max(0, i - w / 2); j <= std::min(n - 1, i + w / 2); ++j) b(i, j) = random.Uniform() - 0.5;
+      for (int j = std::max(0, i - w / 2); j <= std::min(n - 1, i + w / 2); ++j)
+        b(i, j) = random.Uniform() - 0.5;
     }
     const Eigen::MatrixXd a = b.transpose() * b + Eigen::MatrixXd::Identity(n, n);
     BandedMatrix banded(n, w);

@@ -9,7 +9,8 @@ namespace barn {
 namespace {
 
 std::string WithoutWallTime(const std::string& json) {
-  return std::regex_replace(json, std::regex("\"wall_seconds\": [0-9.e+-]+"), "\"wall_seconds\": X");
+  return std::regex_replace(json, std::regex("\"wall_seconds\": [0-9.e+-]+"),
+                            "\"wall_seconds\": X");
 }
 
 std::string Report(int jobs, uint64_t seed) {
@@ -36,10 +37,10 @@ TEST(EvaluationDeterministicTest, SummaryAveragesPerWorldThenOverWorlds) {
   worlds[0].runs = {{true, false, false, 10, 0.3, 0.01, 12}, {false, true, false, 4, 0, 0.03, 5}};
   worlds[1].runs = {{false, false, true, 100, 0, 0.02, 101}};
   const EvaluationSummary s = Summarize(worlds);
-  EXPECT_DOUBLE_EQ(s.success, 0.25);    // (1/2 + 0) / 2
+  EXPECT_DOUBLE_EQ(s.success, 0.25);  // (1/2 + 0) / 2
   EXPECT_DOUBLE_EQ(s.collision, 0.25);
   EXPECT_DOUBLE_EQ(s.timeout, 0.5);
-  EXPECT_DOUBLE_EQ(s.time, 10);         // successful runs only, worlds with one
+  EXPECT_DOUBLE_EQ(s.time, 10);  // successful runs only, worlds with one
   EXPECT_DOUBLE_EQ(s.score, 0.075);
   EXPECT_DOUBLE_EQ(s.tracking_error, 0.02);
   EXPECT_EQ(s.episodes, 3);

@@ -11,7 +11,8 @@ namespace barn {
 namespace {
 
 // Brute force: Bellman-Ford over the same 8-connected graph and step costs.
-double ReferenceCost(const Costmap& map, int sx, int sy, int gx, int gy, const GlobalPlannerParams& params) {
+double ReferenceCost(const Costmap& map, int sx, int sy, int gx, int gy,
+                     const GlobalPlannerParams& params) {
   const int nx = map.size_x(), ny = map.size_y();
   std::vector<double> cost(nx * ny, std::numeric_limits<double>::infinity());
   cost[sy * nx + sx] = 0;
@@ -23,8 +24,10 @@ double ReferenceCost(const Costmap& map, int sx, int sy, int gx, int gy, const G
         if (!std::isfinite(cost[y * nx + x])) continue;
         for (int k = 0; k < 8; ++k) {
           const int tx = x + dx[k], ty = y + dy[k];
-          if (tx < 0 || ty < 0 || tx >= nx || ty >= ny || map.Cost(tx, ty) >= kCostInscribed) continue;
-          const double step = (k < 4 ? 1.0 : std::sqrt(2.0)) * (1.0 + params.cost_factor / params.neutral_cost * map.Cost(tx, ty));
+          if (tx < 0 || ty < 0 || tx >= nx || ty >= ny || map.Cost(tx, ty) >= kCostInscribed)
+            continue;
+          const double step = (k < 4 ? 1.0 : std::sqrt(2.0)) *
+                              (1.0 + params.cost_factor / params.neutral_cost * map.Cost(tx, ty));
           if (cost[y * nx + x] + step < cost[ty * nx + tx] - 1e-12) {
             cost[ty * nx + tx] = cost[y * nx + x] + step;
             changed = true;
@@ -36,13 +39,16 @@ double ReferenceCost(const Costmap& map, int sx, int sy, int gx, int gy, const G
   return cost[gy * nx + gx];
 }
 
-double PathCost(const Costmap& map, const std::vector<std::pair<int, int>>& path, const GlobalPlannerParams& params) {
+double PathCost(const Costmap& map, const std::vector<std::pair<int, int>>& path,
+                const GlobalPlannerParams& params) {
   double total = 0;
   for (size_t i = 1; i < path.size(); ++i) {
-    const int dx = std::abs(path[i].first - path[i - 1].first), dy = std::abs(path[i].second - path[i - 1].second);
+    const int dx = std::abs(path[i].first - path[i - 1].first),
+              dy = std::abs(path[i].second - path[i - 1].second);
     EXPECT_LE(std::max(dx, dy), 1);
-    total += (dx + dy == 2 ? std::sqrt(2.0) : 1.0) *
-             (1.0 + params.cost_factor / params.neutral_cost * map.Cost(path[i].first, path[i].second));
+    total +=
+        (dx + dy == 2 ? std::sqrt(2.0) : 1.0) *
+        (1.0 + params.cost_factor / params.neutral_cost * map.Cost(path[i].first, path[i].second));
   }
   return total;
 }
@@ -61,9 +67,11 @@ TEST(GlobalPlannerTest, AStarMatchesBruteForceDijkstra) {
     Costmap map(params, {0, 0});
     // Random obstacles from scans taken inside the map.
     std::vector<float> ranges(laser.beams, static_cast<float>(laser.range_max));
-    for (int k = 0; k < 25; ++k) ranges[random.Below(laser.beams)] = static_cast<float>(0.2 + 0.5 * random.Uniform());
+    for (int k = 0; k < 25; ++k)
+      ranges[random.Below(laser.beams)] = static_cast<float>(0.2 + 0.5 * random.Uniform());
     map.UpdateFromScan({0, 0, random.Uniform() * 6.28}, laser, ranges);
-    const int sx = 1, sy = static_cast<int>(random.Below(30)), gx = 28, gy = static_cast<int>(random.Below(30));
+    const int sx = 1, sy = static_cast<int>(random.Below(30)), gx = 28,
+              gy = static_cast<int>(random.Below(30));
     const auto path = PlanOnCostmap(map, sx, sy, gx, gy, planner);
     const double reference = ReferenceCost(map, sx, sy, gx, gy, planner);
     if (!std::isfinite(reference)) {
@@ -87,7 +95,8 @@ TEST(GlobalPlannerTest, UnknownSpaceIsFreeAndEndsAreExact) {
   EXPECT_DOUBLE_EQ(path->front().x, -3);
   EXPECT_DOUBLE_EQ(path->back().y, 2);
   double length = 0;
-  for (size_t i = 1; i < path->size(); ++i) length += std::hypot((*path)[i].x - (*path)[i - 1].x, (*path)[i].y - (*path)[i - 1].y);
+  for (size_t i = 1; i < path->size(); ++i)
+    length += std::hypot((*path)[i].x - (*path)[i - 1].x, (*path)[i].y - (*path)[i - 1].y);
   // An 8-connected path is at most 8% longer than the straight line.
   EXPECT_LT(length, std::hypot(7, 5) * 1.09);
 }

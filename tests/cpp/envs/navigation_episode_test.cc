@@ -52,14 +52,16 @@ TEST(NavigationEpisodeTest, OtherRatesAreHonouredAndBadRatesRejected) {
 TEST(NavigationEpisodeTest, JudgeFollowsTheChallengeRules) {
   EXPECT_EQ(JudgeEpisode(false, 10, 100, 1.0, 1.0), EpisodeStatus::kSuccess);  // exactly 1 m
   EXPECT_EQ(JudgeEpisode(false, 10, 100, 1.0 + 1e-12, 1.0), EpisodeStatus::kRunning);
-  EXPECT_EQ(JudgeEpisode(true, 10, 100, 0.5, 1.0), EpisodeStatus::kCollision);  // collision beats the goal
-  EXPECT_EQ(JudgeEpisode(false, 100, 100, 0.5, 1.0), EpisodeStatus::kTimeout);  // so does the time limit
+  EXPECT_EQ(JudgeEpisode(true, 10, 100, 0.5, 1.0),
+            EpisodeStatus::kCollision);  // collision beats the goal
+  EXPECT_EQ(JudgeEpisode(false, 100, 100, 0.5, 1.0),
+            EpisodeStatus::kTimeout);  // so does the time limit
   EXPECT_EQ(JudgeEpisode(true, 100, 100, 0.5, 1.0), EpisodeStatus::kCollision);
   EXPECT_EQ(JudgeEpisode(false, 99.99, 100, 3, 1.0), EpisodeStatus::kRunning);
 }
 
 TEST(NavigationEpisodeTest, ScoreIsClippedBetweenTwoAndEightOptimalTimes) {
-  EXPECT_DOUBLE_EQ(BarnScore(true, 5, 5), 0.5);    // faster than 2 T_opt still scores 1/2
+  EXPECT_DOUBLE_EQ(BarnScore(true, 5, 5), 0.5);  // faster than 2 T_opt still scores 1/2
   EXPECT_DOUBLE_EQ(BarnScore(true, 20, 5), 0.25);
   EXPECT_DOUBLE_EQ(BarnScore(true, 100, 5), 0.125);
   EXPECT_DOUBLE_EQ(BarnScore(false, 20, 5), 0.0);
@@ -76,7 +78,8 @@ TEST(NavigationEpisodeTest, ReachesAGoalInOpenSpaceWithTheClockFromFirstMotion) 
   EXPECT_GT(r.time, 9.5);
   EXPECT_LT(r.time, 12.0);
   EXPECT_LT(r.time, r.sim_seconds);
-  EXPECT_NEAR(std::hypot(episode.robot_pose().x - goal.x, episode.robot_pose().y - goal.y), 1.0, 0.01);
+  EXPECT_NEAR(std::hypot(episode.robot_pose().x - goal.x, episode.robot_pose().y - goal.y), 1.0,
+              0.01);
   EXPECT_DOUBLE_EQ(r.score, BarnScore(true, r.time, world.path.optimal_time));
   EXPECT_GT(r.tracking_samples, 50);
   EXPECT_LT(r.tracking_error, 0.05);
@@ -159,7 +162,8 @@ TEST(NavigationEpisodeTest, Rc50AddsTheFeedbackAtFiftyHertz) {
   NavigationEpisode plain(OpenWorld({0, 50}), config, 1);
   plain.Advance(1.0);
   EXPECT_NEAR(plain.robot_pose().yaw, M_PI / 2, 0.05);
-  EXPECT_GT(episode.robot_pose().yaw - plain.robot_pose().yaw, 0.01)  // the correction turned it left
+  EXPECT_GT(episode.robot_pose().yaw - plain.robot_pose().yaw,
+            0.01)  // the correction turned it left
       << episode.robot_pose().yaw << " vs " << plain.robot_pose().yaw;
 }
 
@@ -170,8 +174,8 @@ TEST(NavigationEpisodeTest, Fc50AndFc10BothNavigateABarnLikeWorld) {
     config.controller = controller;
     NavigationEpisode episode(world, config, 9);
     episode.RunToEnd();
-    EXPECT_TRUE(episode.result().success) << ControllerName(controller) << ": "
-                                          << EpisodeStatusName(episode.result().status);
+    EXPECT_TRUE(episode.result().success)
+        << ControllerName(controller) << ": " << EpisodeStatusName(episode.result().status);
   }
 }
 
