@@ -1,6 +1,7 @@
 // barn-eval: headless BARN evaluation of the navigation stack over a world set.
 //   barn-eval --worlds SET --controller fc10|fc50 [--param NAME=VALUE ...] [--runs N]
-//             [--jobs J] [--seed S] [--data DIR] [--no-noise] --out FILE [--render DIR]
+//             [--jobs J] [--seed S] [--data DIR] [--no-noise] [--drive skid|ideal]
+//             --out FILE [--render DIR]
 #include <unistd.h>
 
 #include <cstdio>
@@ -16,7 +17,10 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: barn-eval --out FILE [--worlds SET] [--controller fc10|fc50] [--param NAME=VALUE ...]\n"
-    "                 [--runs N] [--jobs J] [--seed S] [--data DIR] [--no-noise] [--render DIR]\n"
+    "                 [--runs N] [--jobs J] [--seed S] [--data DIR] [--no-noise] [--drive "
+    "skid|ideal]\n"
+    "                 [--latency SECONDS]\n"
+    "                 [--render DIR]\n"
     "                 [--quiet] | --list-params\n"
     "  SET: default (embedded generated worlds), barn:test, barn:all, barn:train, barn:N[,M...],\n"
     "       gen:SEED:COUNT. DIR: the BARN dataset (default $BARN_DATA_DIR).\n"
@@ -93,7 +97,27 @@ int Main(int argc, char** argv) {
       options.render_dir = value(i);
     else if (arg == "--no-noise")
       options.config.laser_noise = false;
-    else if (arg == "--quiet")
+    else if (arg == "--latency") {
+      const std::string text = value(i);
+      size_t used = 0;
+      double seconds = -1;
+      try {
+        seconds = std::stod(text, &used);
+      } catch (const std::logic_error&) {
+        used = 0;
+      }
+      if (text.empty() || used != text.size())
+        throw UsageError("--latency needs seconds, got '" + text + "'");
+      options.config.planner_latency = seconds;
+    } else if (arg == "--drive") {
+      const std::string drive = value(i);
+      if (drive == "skid")
+        options.config.robot.drive = DriveKind::kSkidSteer;
+      else if (drive == "ideal")
+        options.config.robot.drive = DriveKind::kIdealUnicycle;
+      else
+        throw UsageError("--drive must be skid or ideal, got '" + drive + "'");
+    } else if (arg == "--quiet")
       quiet = true;
     else if (arg == "--list-params") {
       std::printf("%-34s %-8s %10s %10s %10s  %s\n", "name", "unit", "default", "min", "max",

@@ -310,6 +310,8 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
       << ", \"controller\": " << Quote(ControllerName(options.config.controller))
       << ", \"runs\": " << options.runs << ", \"seed\": " << options.seed
       << ", \"laser_noise\": " << (options.config.laser_noise ? "true" : "false")
+      << ", \"planner_latency\": " << Number(options.config.planner_latency) << ", \"drive\": "
+      << Quote(options.config.robot.drive == DriveKind::kSkidSteer ? "skid" : "ideal")
       << ", \"params\": {";
   const NavigationConfig config = ConfigWithParams(options);
   const auto& parameters = NavigationParameters();

@@ -37,6 +37,10 @@ struct NavigationConfig {
   double planner_rate = 10;     // Hz
   double tuner_rate = 1;        // Hz
   bool laser_noise = true;      // Gaussian range noise (laser.noise_stddev) from the episode seed
+  // Time from the state a plan is computed from to the moment its command takes effect,
+  // as ROS's asynchronous planning and message passing add; 0 = the exact synchronous loop.
+  // Must be shorter than the planner period.
+  double planner_latency = 0;  // s
 
   // The BARN challenge protocol.
   double timeout = 100;             // s after the clock starts

@@ -64,6 +64,7 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   planner_every_ = Divisor(step, config_.planner_rate);
   tuner_every_ = Divisor(step, config_.tuner_rate);
   // Replanning happens on planner ticks: the period is rounded to whole planner periods.
+  latency_steps_ = std::lround(config_.planner_latency / step);
   replan_every_ =
       std::max(1L, std::lround(config_.global_planner.replan_period / (step * planner_every_))) *
       planner_every_;
@@ -97,9 +98,9 @@ void NavigationEpisode::Step() {
     else
       laser_->Scan(physics_->robot_pose(), scan_);
   }
-  const bool planner_tick = k % planner_every_ == 0;
-  if (planner_tick) RunPlanner();
-  if (k % controller_every_ == 0) RunController(planner_tick);
+  if (k % planner_every_ == 0) RunPlanner();
+  const bool new_plan = ActivatePendingPlan();
+  if (k % controller_every_ == 0 || new_plan) RunController(new_plan);
   physics_->Step();
   ++counters_.physics_steps;
   CheckTermination();
@@ -181,13 +182,21 @@ void NavigationEpisode::RunPlanner() {
   }
   counters_.lm_iterations += result.stats.lm_iterations;
   counters_.lm_rejected_steps += result.stats.rejected_steps;
+  // The result takes effect planner_latency after the state it was planned from.
+  pending_plan_ = PendingPlan{std::move(result), physics_->time(), robot,
+                              counters_.physics_steps + latency_steps_};
+}
+
+bool NavigationEpisode::ActivatePendingPlan() {
+  if (!pending_plan_ || counters_.physics_steps < pending_plan_->activation_step) return false;
+  TebPlanResult& result = pending_plan_->result;
   if (result.feasible) {
     band_ = std::move(result.band);
     has_band_ = true;
     plan_linear_ = result.linear;
     plan_angular_ = result.angular;
-    plan_time_ = physics_->time();
-    plan_pose_ = robot;
+    plan_time_ = pending_plan_->planned_at;
+    plan_pose_ = pending_plan_->planned_from;
     pending_tracking_target_ = band_.PoseAtTime(config_.tracking_horizon);
   } else {
     ++counters_.infeasible_plans;
@@ -195,13 +204,15 @@ void NavigationEpisode::RunPlanner() {
     plan_linear_ = plan_angular_ = 0;
     pending_tracking_target_.reset();
   }
+  pending_plan_.reset();
+  return true;
 }
 
-void NavigationEpisode::RunController(bool planner_tick) {
+void NavigationEpisode::RunController(bool new_plan) {
   ++counters_.controller_calls;
   switch (config_.controller) {
     case ControllerKind::kFc10:
-      if (planner_tick) physics_->SetCommand(plan_linear_, plan_angular_);
+      if (new_plan) physics_->SetCommand(plan_linear_, plan_angular_);
       return;
     case ControllerKind::kFc50:
     case ControllerKind::kRc50: {

@@ -93,7 +93,11 @@ class NavigationEpisode {
 
  private:
   void RunPlanner();
-  void RunController(bool planner_tick);
+  // Makes the pending plan current once its latency has passed; true when it did.
+  bool ActivatePendingPlan();
+  // fc10 sends the planner's command when a new plan becomes current; fc50 and rc50
+  // sample the current band at every controller tick.
+  void RunController(bool new_plan);
   void CheckTermination();
   bool PathBlocked() const;
 
@@ -112,6 +116,14 @@ class NavigationEpisode {
   std::vector<float> scan_;
   std::vector<Point2> global_plan_;
   long last_global_plan_step_ = -1;
+  struct PendingPlan {
+    TebPlanResult result;
+    double planned_at;  // s
+    Pose2 planned_from;
+    long activation_step;  // physics step at which it becomes current
+  };
+  std::optional<PendingPlan> pending_plan_;
+  long latency_steps_ = 0;
   TimedElasticBand band_;
   bool has_band_ = false;
   double plan_time_ = 0;

@@ -20,6 +20,7 @@ constexpr double kJacobianStep = 1e-6;  // forward differences
 const double kCosStep = std::cos(kJacobianStep), kSinStep = std::sin(kJacobianStep);
 constexpr int kMaxLmRetries = 10;
 constexpr double kConvergedGradient = 1e-9;  // cost units per variable unit
+constexpr double kNegligibleStep = 1e-9;     // m, rad or s
 
 enum class EdgeKind {
   kVelocity,
@@ -741,9 +742,10 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 poin
 }
 
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
-                              const TebParams& params) {
+                              const TebParams& params, double* damping) {
   TebOptimizerStats stats;
   double multiplier = 1.0;
+  double lambda = damping && *damping > 0 ? *damping : -1;
   for (int outer = 0; outer < params.no_outer_iterations; ++outer) {
     band.AutoResize(params);
     if (band.size() < 3) break;
@@ -755,7 +757,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
     BandedMatrix h(count, kBandwidth);
     BandedMatrix damped(count, kBandwidth);
     std::vector<double> g(count), step(count);
-    double lambda = -1, nu = 2;
+    double nu = 2;
     for (int inner = 0; inner < params.no_inner_iterations; ++inner) {
       const double cost = graph.Linearize(vars, h, g);
       stats.final_cost = cost;
@@ -784,6 +786,11 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
         }
         for (int k = 0; k < count; ++k) step[k] = -g[k];
         damped.Solve(step);
+        // A step below numerical significance cannot change the band: LM has converged,
+        // and more retries (each growing lambda) would only shrink it further.
+        double largest_step = 0;
+        for (int k = 0; k < count; ++k) largest_step = std::max(largest_step, std::abs(step[k]));
+        if (largest_step < kNegligibleStep) break;
         for (int k = 0; k < count; ++k) vars.x()[k] = saved[k] + step[k];
         vars.Normalize();
         const double new_cost = graph.Cost(vars);
@@ -809,6 +816,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
     vars.WriteBack(band);
     multiplier *= params.weight_adapt_factor;
   }
+  if (damping) *damping = lambda;
   return stats;
 }
 

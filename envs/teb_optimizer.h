@@ -35,9 +35,12 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_
 
 // Runs TEB's optimizeTEB: no_outer_iterations times (auto-resize, fresh obstacle and
 // via-point association, no_inner_iterations LM iterations, obstacle weight multiplier *=
-// weight_adapt_factor). The first and last poses stay fixed.
+// weight_adapt_factor). The first and last poses stay fixed. `damping`, when given,
+// carries the Levenberg-Marquardt damping over from the previous call (a warm start; g2o
+// restarts every call from 1e-5 max diag(H) and spends rejected steps finding the scale
+// again), and the outer iterations share it too.
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
-                              const TebParams& params);
+                              const TebParams& params, double* damping = nullptr);
 
 // The largest difference between the analytic Jacobians the optimiser uses and forward
 // differences, relative to max(1, |numeric|), over all edges of the band (for tests).

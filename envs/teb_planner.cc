@@ -81,12 +81,13 @@ TebPlanResult TebPlanner::Plan(const Pose2& robot, double linear, double angular
     band_.UpdateAndPrune(robot, goal, params_.min_samples);
   } else {
     band_.InitFromPlan(robot, local_plan, goal, params_);
+    damping_ = -1;  // a new band: LM starts from its default damping
   }
   last_goal_ = goal;
   has_band_ = true;
 
   // 5. Optimise.
-  result.stats = OptimizeTeb(band_, problem, params_);
+  result.stats = OptimizeTeb(band_, problem, params_, &damping_);
 
   // 6. Feasibility: the footprint of the first poses (and between them, where they are
   // farther apart than the footprint's half-width) must not contain an obstacle.

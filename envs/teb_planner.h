@@ -41,6 +41,7 @@ class TebPlanner {
   TimedElasticBand band_;
   bool has_band_ = false;
   Pose2 last_goal_;
+  double damping_ = -1;  // LM damping carried between warm-started cycles
 };
 
 }  // namespace barn

@@ -1,0 +1,109 @@
+"""barn-eval from the outside: the JSON report's schema and averaging, rendering, errors."""
+
+import json
+import os
+import subprocess
+
+import pytest
+
+from conftest import build_dir
+
+
+@pytest.fixture(scope="session")
+def barn_eval():
+    exe = build_dir() / "bin" / "barn-eval"
+    if not exe.exists():
+        pytest.fail(f"{exe} is missing: run `make build` first")
+    return exe
+
+
+def run(exe, *args, check=True, env=None):
+    full_env = dict(os.environ)
+    full_env.pop("BARN_DATA_DIR", None)
+    full_env.update(env or {})
+    result = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True, env=full_env,
+                            timeout=300)
+    if check and result.returncode != 0:
+        raise AssertionError(f"{args} failed ({result.returncode}): {result.stderr}")
+    return result
+
+
+def test_report_has_the_documented_schema_and_averages(barn_eval, tmp_path):
+    out = tmp_path / "report.json"
+    result = run(barn_eval, "--worlds", "gen:3:3", "--runs", 2, "--jobs", 2, "--out", out,
+                 "--param", "max_vel_x=1.2", "--render", tmp_path / "pictures")
+    report = json.loads(out.read_text())
+    assert [w["world"] for w in report["worlds"]] == ["gen:3:0", "gen:3:1", "gen:3:2"]
+    keys = {"success", "collision", "timeout", "time", "score", "tracking_error"}
+    for world in report["worlds"]:
+        assert len(world["runs"]) == 2
+        for r in world["runs"]:
+            assert set(r) == keys
+            assert r["success"] + r["collision"] + r["timeout"] == 1
+            assert 0 <= r["score"] <= 0.5
+    summary = report["summary"]
+    assert set(summary) == keys | {"episodes", "sim_seconds", "wall_seconds"}
+    assert summary["episodes"] == 6
+    per_world = [sum(r["success"] for r in w["runs"]) / 2 for w in report["worlds"]]
+    assert summary["success"] == pytest.approx(sum(per_world) / 3)
+    per_world_score = [sum(r["score"] for r in w["runs"]) / 2 for w in report["worlds"]]
+    assert summary["score"] == pytest.approx(sum(per_world_score) / 3)
+    successful = [[r["time"] for r in w["runs"] if r["success"]] for w in report["worlds"]]
+    times = [sum(t) / len(t) for t in successful if t]
+    if times:
+        assert summary["time"] == pytest.approx(sum(times) / len(times))
+    assert report["config"]["params"]["max_vel_x"] == 1.2
+    assert report["config"]["controller"] == "fc10"
+    pictures = sorted(p.name for p in (tmp_path / "pictures").iterdir())
+    assert pictures == ["gen_3_0.png", "gen_3_1.png", "gen_3_2.png"]
+    assert "success" in result.stdout and "real time" in result.stdout
+
+
+def test_jobs_do_not_change_the_report(barn_eval, tmp_path):
+    reports = []
+    for jobs in (1, 2):
+        out = tmp_path / f"r{jobs}.json"
+        run(barn_eval, "--worlds", "gen:9:2", "--jobs", jobs, "--seed", 5, "--out", out, "--quiet")
+        report = json.loads(out.read_text())
+        report["summary"].pop("wall_seconds")
+        reports.append(report)
+    assert reports[0] == reports[1]
+
+
+def test_real_barn_worlds_are_evaluated(barn_eval, barn_data_dir, tmp_path):
+    out = tmp_path / "barn.json"
+    run(barn_eval, "--worlds", "barn:0,6", "--out", out, "--quiet", env={"BARN_DATA_DIR": str(barn_data_dir)})
+    report = json.loads(out.read_text())
+    assert [w["world"] for w in report["worlds"]] == ["barn:0", "barn:6"]
+    assert report["summary"]["sim_seconds"] > 10
+
+
+def test_list_params_names_ranges(barn_eval):
+    listing = run(barn_eval, "--list-params").stdout
+    assert "max_vel_x" in listing and "inflation_radius" in listing and "weight_obstacle" in listing
+
+
+@pytest.mark.parametrize("args, needle", [
+    ([], "--out FILE is required"),
+    (["--out", "x.json", "--controller", "pid"], "unknown controller 'pid'"),
+    (["--out", "x.json", "--controller", "rc50"], "rc50 needs a compensation policy"),
+    (["--out", "x.json", "--param", "max_vel_x"], "NAME=VALUE"),
+    (["--out", "x.json", "--param", "warp=3"], "unknown parameter 'warp'"),
+    (["--out", "x.json", "--param", "max_vel_x=fast"], "needs a number"),
+    (["--out", "x.json", "--param", "max_vel_x=9"], "outside [0.05"),
+    (["--out", "x.json", "--runs", "0"], "--runs must be"),
+    (["--out", "x.json", "--jobs", "x"], "--jobs must be"),
+    (["--out", "x.json", "--worlds", "barn:all"], "BARN_DATA_DIR"),
+    (["--out", "x.json", "--drive", "tank"], "--drive must be"),
+    (["--bogus"], "unknown argument '--bogus'"),
+])
+def test_bad_arguments_get_a_clear_error(barn_eval, tmp_path, args, needle):
+    result = run(barn_eval, *args, check=False)
+    assert result.returncode == 2, result.stderr
+    assert needle in result.stderr
+
+
+def test_unwritable_output_fails_before_work(barn_eval, tmp_path):
+    result = run(barn_eval, "--out", tmp_path / "missing" / "dir" / "r.json", check=False)
+    assert result.returncode == 1
+    assert "cannot open for writing" in result.stderr
