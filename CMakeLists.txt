@@ -31,6 +31,7 @@ find_package(ZLIB REQUIRED)
 
 # World model, BARN dataset loader, generator, difficulty metrics.
 add_library(barn_worlds STATIC
+  worlds/random.cc
   worlds/npy.cc
   worlds/occupancy_grid.cc
   worlds/world.cc
@@ -43,6 +44,7 @@ add_library(barn_worlds STATIC
   worlds/world_set.cc
   worlds/image.cc
   worlds/world_render.cc
+  worlds/command_line.cc
 )
 target_include_directories(barn_worlds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(barn_worlds PUBLIC tinyxml2::tinyxml2 ZLIB::ZLIB)

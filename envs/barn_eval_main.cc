@@ -11,39 +11,19 @@
 
 #include "envs/evaluation.h"
 #include "worlds/barn_dataset.h"
+#include "worlds/command_line.h"
 
 namespace barn {
 namespace {
 
 constexpr const char* kUsage =
     "usage: barn-eval --out FILE [--worlds SET] [--controller fc10|fc50] [--param NAME=VALUE ...]\n"
-    "                 [--runs N] [--jobs J] [--seed S] [--data DIR] [--no-noise] [--drive "
-    "skid|ideal]\n"
-    "                 [--latency SECONDS]\n"
-    "                 [--render DIR]\n"
-    "                 [--quiet] | --list-params\n"
+    "                 [--runs N] [--jobs J] [--seed S] [--data DIR] [--no-noise]\n"
+    "                 [--drive skid|ideal] [--latency SECONDS] [--render DIR] [--quiet]\n"
+    "       barn-eval --list-params\n"
     "  SET: default (embedded generated worlds), barn:test, barn:all, barn:train, barn:N[,M...],\n"
     "       gen:SEED:COUNT. DIR: the BARN dataset (default $BARN_DATA_DIR).\n"
     "  --jobs defaults to the number of cores; --runs to 1 (the challenge runs 10).\n";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-long ParseInteger(const std::string& text, const std::string& what, long min, long max) {
-  size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::logic_error&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || value < min || value > max) {
-    throw UsageError(what + " must be an integer in [" + std::to_string(min) + ", " +
-                     std::to_string(max) + "], got '" + text + "'");
-  }
-  return value;
-}
 
 int Main(int argc, char** argv) {
   EvaluationOptions options;
@@ -73,15 +53,7 @@ int Main(int argc, char** argv) {
       const std::string name = assignment.substr(0, equals), text = assignment.substr(equals + 1);
       if (!FindNavigationParameter(name))
         throw UsageError("unknown parameter '" + name + "' (see --list-params)");
-      size_t used = 0;
-      double number = 0;
-      try {
-        number = std::stod(text, &used);
-      } catch (const std::logic_error&) {
-        used = 0;
-      }
-      if (text.empty() || used != text.size())
-        throw UsageError("--param " + name + " needs a number, got '" + text + "'");
+      const double number = ParseNumber(text, "--param " + name);
       options.params.emplace_back(name, number);
     } else if (arg == "--runs")
       options.runs = static_cast<int>(ParseInteger(value(i), "--runs", 1, 1000));
@@ -98,17 +70,7 @@ int Main(int argc, char** argv) {
     else if (arg == "--no-noise")
       options.config.laser_noise = false;
     else if (arg == "--latency") {
-      const std::string text = value(i);
-      size_t used = 0;
-      double seconds = -1;
-      try {
-        seconds = std::stod(text, &used);
-      } catch (const std::logic_error&) {
-        used = 0;
-      }
-      if (text.empty() || used != text.size())
-        throw UsageError("--latency needs seconds, got '" + text + "'");
-      options.config.planner_latency = seconds;
+      options.config.planner_latency = ParseNumber(value(i), "--latency");
     } else if (arg == "--drive") {
       const std::string drive = value(i);
       if (drive == "skid")
@@ -173,16 +135,5 @@ int Main(int argc, char** argv) {
 }  // namespace barn
 
 int main(int argc, char** argv) {
-  try {
-    return barn::Main(argc, argv);
-  } catch (const barn::UsageError& error) {
-    std::fprintf(stderr, "barn-eval: %s\n%s", error.what(), barn::kUsage);
-    return 2;
-  } catch (const std::invalid_argument& error) {
-    std::fprintf(stderr, "barn-eval: %s\n", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "barn-eval: %s\n", error.what());
-    return 1;
-  }
+  return barn::RunCommandLine("barn-eval", barn::kUsage, [&] { return barn::Main(argc, argv); });
 }

@@ -207,17 +207,9 @@ void LaserScanner::ScanWithNoise(const Pose2& robot_pose, Random& random,
                                  std::vector<float>& ranges) const {
   Scan(robot_pose, ranges);
   if (params_.noise_stddev == 0) return;
-  // Box-Muller gives two independent normals per draw; use both.
-  const size_t n = ranges.size();
-  for (size_t i = 0; i < n; i += 2) {
-    double first, second;
-    random.NormalPair(&first, &second);
-    const double noisy[2] = {ranges[i] + params_.noise_stddev * first,
-                             i + 1 < n ? ranges[i + 1] + params_.noise_stddev * second : 0.0};
-    for (size_t j = 0; j < 2 && i + j < n; ++j) {
-      ranges[i + j] =
-          static_cast<float>(std::clamp(noisy[j], params_.range_min, params_.range_max));
-    }
+  for (float& range : ranges) {
+    const double noisy = range + params_.noise_stddev * random.Normal();
+    range = static_cast<float>(std::clamp(noisy, params_.range_min, params_.range_max));
   }
 }
 

@@ -15,7 +15,7 @@ endfunction()
 foreach(test IN ITEMS
     npy_test occupancy_grid_test sdf_world_file_test reference_path_test barn_dataset_test
     astar_path_test world_generator_test difficulty_metrics_align_test world_align_test
-    world_set_test image_test)
+    world_set_test image_test random_test)
   barn_add_test(cpp/worlds/${test}.cc barn_worlds)
 endforeach()
 foreach(test IN ITEMS drive_model_test physics_world_test physics_deterministic_test laser_scanner_test

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "worlds/barn_dataset.h"
+#include "worlds/command_line.h"
 #include "worlds/difficulty_metrics.h"
 #include "worlds/sdf_world_file.h"
 #include "worlds/world_generator.h"
@@ -29,10 +30,6 @@ constexpr const char* kUsage =
     "  metrics                      the five BARN difficulty metrics per world\n"
     "SET: default (embedded generated worlds, the default), barn:all, barn:test, barn:train,\n"
     "     barn:N[,M...], gen:SEED:COUNT. DIR: the BARN dataset (default $BARN_DATA_DIR).\n";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct Arguments {
   std::string worlds = "default";
@@ -74,21 +71,6 @@ Arguments ParseArguments(int argc, char** argv) {
   }
   if (args.command.empty()) throw UsageError("no command given");
   return args;
-}
-
-long ParseInteger(const std::string& text, const std::string& what, long min, long max) {
-  size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::logic_error&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || value < min || value > max) {
-    throw UsageError(what + " must be an integer in [" + std::to_string(min) + ", " +
-                     std::to_string(max) + "], got '" + text + "'");
-  }
-  return value;
 }
 
 WorldSet OpenSet(const Arguments& args) {
@@ -214,16 +196,5 @@ int Main(int argc, char** argv) {
 }  // namespace barn
 
 int main(int argc, char** argv) {
-  try {
-    return barn::Main(argc, argv);
-  } catch (const barn::UsageError& error) {
-    std::fprintf(stderr, "barn-worlds: %s\n%s", error.what(), barn::kUsage);
-    return 2;
-  } catch (const std::invalid_argument& error) {  // a bad value in an argument, e.g. a set name
-    std::fprintf(stderr, "barn-worlds: %s\n", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "barn-worlds: %s\n", error.what());
-    return 1;
-  }
+  return barn::RunCommandLine("barn-worlds", barn::kUsage, [&] { return barn::Main(argc, argv); });
 }
