@@ -66,6 +66,10 @@ add_library(barn_envs STATIC
   envs/controller.cc
   envs/navigation_episode.cc
   envs/evaluation.cc
+  envs/env_spec.cc
+  envs/env_face.cc
+  envs/tuning_face.cc
+  envs/compensation_face.cc
 )
 target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d)
 

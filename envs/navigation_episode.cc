@@ -85,7 +85,13 @@ double NavigationEpisode::GetParameter(const std::string& name) const {
 }
 
 void NavigationEpisode::Step() {
-  if (done()) return;
+  BeginStep();
+  FinishStep();
+}
+
+void NavigationEpisode::BeginStep() {
+  if (done() || begun_) return;
+  begun_ = true;
   const long k = counters_.physics_steps;
   if (k % tuner_every_ == 0) {
     ++counters_.tuner_calls;
@@ -99,11 +105,22 @@ void NavigationEpisode::Step() {
       laser_->Scan(physics_->robot_pose(), scan_);
   }
   if (k % planner_every_ == 0) RunPlanner();
-  const bool new_plan = ActivatePendingPlan();
-  if (k % controller_every_ == 0 || new_plan) RunController(new_plan);
+  new_plan_ = ActivatePendingPlan();
+}
+
+void NavigationEpisode::FinishStep() {
+  if (done()) return;
+  if (!begun_) BeginStep();
+  begun_ = false;
+  const long k = counters_.physics_steps;
+  if (k % controller_every_ == 0 || new_plan_) RunController(new_plan_);
   physics_->Step();
   ++counters_.physics_steps;
   CheckTermination();
+}
+
+bool NavigationEpisode::IsPlannerTick() const {
+  return counters_.physics_steps % planner_every_ == 0;
 }
 
 void NavigationEpisode::Advance(double seconds) {

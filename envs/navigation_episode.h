@@ -66,6 +66,23 @@ class NavigationEpisode {
 
   // Advances by one physics step, running whatever components are due first.
   void Step();
+  // Step() in two halves, for a caller that must see the new plan before it chooses the
+  // controller's feedback (the compensation face): BeginStep runs the tuner, laser and
+  // planner that are due; FinishStep runs the controller and the physics step. Calling
+  // BeginStep twice, or FinishStep alone, is the same as one Step.
+  void BeginStep();
+  void FinishStep();
+  // Whether the next step starts with a planning cycle.
+  bool IsPlannerTick() const;
+  double planner_period() const { return planner_every_ * config_.robot.physics_step; }        // s
+  double controller_period() const { return controller_every_ * config_.robot.physics_step; }  // s
+  // The challenge clock: seconds since the first 0.1 m of motion (0 before).
+  double clock_time() const { return clock_start_ ? time() - *clock_start_ : 0.0; }
+  double mean_tracking_error() const {  // m, over the samples so far
+    return result_.tracking_samples > 0 ? tracking_sum_ / result_.tracking_samples : 0.0;
+  }
+  double plan_time() const { return plan_time_; }  // s, when the current band was planned
+  Pose2 plan_pose() const { return plan_pose_; }   // robot pose the current band starts from
   // Advances by `seconds` (whole physics steps) or until the episode ends.
   void Advance(double seconds);
   // Runs until the episode ends.
@@ -139,6 +156,8 @@ class NavigationEpisode {
   PipelineCounters counters_;
   EpisodeResult result_;
   bool record_planning_times_ = false;
+  bool begun_ = false;     // BeginStep ran, FinishStep not yet
+  bool new_plan_ = false;  // a plan became current in this step
   std::vector<double> planning_times_;
 };
 

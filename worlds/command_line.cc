@@ -14,8 +14,8 @@ long ParseInteger(const std::string& text, const std::string& what, long min, lo
     used = 0;
   }
   if (text.empty() || used != text.size() || value < min || value > max) {
-    throw UsageError(what + " must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
-                     "], got '" + text + "'");
+    throw UsageError(what + " must be an integer in [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "], got '" + text + "'");
   }
   return value;
 }

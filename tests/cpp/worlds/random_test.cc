@@ -46,7 +46,7 @@ TEST(RandomTest, NormalHasTheStandardNormalDistribution) {
   EXPECT_NEAR(sum / n, 0.0, 0.006);
   EXPECT_NEAR(sum2 / n, 1.0, 0.01);
   EXPECT_NEAR(sum4 / n, 3.0, 0.06);
-  EXPECT_NEAR(static_cast<double>(beyond_two) / n, 0.0455, 0.002);  // P(|X| > 2)
+  EXPECT_NEAR(static_cast<double>(beyond_two) / n, 0.0455, 0.002);     // P(|X| > 2)
   EXPECT_NEAR(static_cast<double>(beyond_tail) / n, 5.76e-4, 1.5e-4);  // the tail branch
   // The median of |X| is 0.6745.
   for (double& x : draws) x = std::abs(x);
