@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.20)
 project(barn_gym VERSION 0.1.0 LANGUAGES CXX)
+if(POLICY CMP0167)
+  cmake_policy(SET CMP0167 NEW)  # Boost (for msgpack-cxx) from its own CMake config
+endif()
 
 # Options are prefixed; tests and benchmarks are on only when this is the top-level project.
 option(BARN_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
@@ -28,6 +31,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(box2d REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(msgpack REQUIRED)  # msgpack-cxx 4.x: target msgpackc-cxx
 
 # World model, BARN dataset loader, generator, difficulty metrics.
 add_library(barn_worlds STATIC
@@ -70,8 +74,10 @@ add_library(barn_envs STATIC
   envs/env_face.cc
   envs/tuning_face.cc
   envs/compensation_face.cc
+  envs/msgpack_value.cc
+  envs/policy.cc
 )
-target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d)
+target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d msgpackc-cxx)
 
 add_executable(barn-worlds worlds/barn_worlds_main.cc)
 target_link_libraries(barn-worlds PRIVATE barn_worlds)

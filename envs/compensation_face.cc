@@ -13,7 +13,8 @@ std::vector<ConfigFieldSpec> CompensationConfigFields() {
   return {
       {"world_set", std::string("default"), "", "worlds sampled at each navigation reset"},
       {"data_dir", std::string(""), "", "the BARN dataset on the server (default $BARN_DATA_DIR)"},
-      {"param_names", std::vector<std::string>{}, "", "planner parameters fixed for the tuner above"},
+      {"param_names", std::vector<std::string>{}, "",
+       "planner parameters fixed for the tuner above"},
       {"param_values", std::vector<double>{}, "param units", "their values"},
       {"max_feedback_linear", 0.5, "m/s", "dv at action +1"},
       {"max_feedback_angular", 1.0, "rad/s", "dw at action +1"},
@@ -35,7 +36,8 @@ FaceSpec CompensationFace::MakeSpec(const ConfigMap& config) {
   if (!(read.Float("max_feedback_linear") > 0) || !(read.Float("max_feedback_angular") > 0)) {
     throw std::invalid_argument("max_feedback_linear and max_feedback_angular must be > 0");
   }
-  if (read.Float("w_tracking") > 0) throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
+  if (read.Float("w_tracking") > 0)
+    throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
   if (read.StringList("param_names").size() != read.FloatList("param_values").size()) {
     throw std::invalid_argument("param_names and param_values must have the same length");
   }
@@ -46,22 +48,39 @@ FaceSpec CompensationFace::MakeSpec(const ConfigMap& config) {
   spec.config = fields;
   spec.observation = {
       {"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"},
-      {"obs:waypoints", DType::kFloat32, {kCompensationSteps, 3}, -100, 100, "m, m, rad",
+      {"obs:waypoints",
+       DType::kFloat32,
+       {kCompensationSteps, 3},
+       -100,
+       100,
+       "m, m, rad",
        "planned poses at 0.02 .. 0.1 s after the plan, relative to the episode's start pose"},
-      {"obs:step", DType::kFloat32, {1}, 0, kCompensationSteps, "1",
+      {"obs:step",
+       DType::kFloat32,
+       {1},
+       0,
+       kCompensationSteps,
+       "1",
        "steps taken in this tracking episode (5 only in the final observation)"},
-      {"obs:pose", DType::kFloat32, {3}, -100, 100, "m, m, rad", "pose relative to the episode's start pose"},
+      {"obs:pose",
+       DType::kFloat32,
+       {3},
+       -100,
+       100,
+       "m, m, rad",
+       "pose relative to the episode's start pose"},
       {"obs:velocity", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "measured v and w"},
       {"obs:feedforward", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "the planner's command now"},
   };
   spec.action = {"action", DType::kFloat32, {2}, -1, 1, "1", "feedback (dv, dw) / max_feedback_*"};
-  spec.info = {{"info:success", DType::kBool, {}, 0, 1, "", "the navigation episode reached the goal"},
-               {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
-               {"info:timeout", DType::kBool, {}, 0, 1, "", "the navigation episode hit its time limit"},
-               {"info:navigation_done", DType::kBool, {}, 0, 1, "", "the navigation episode ended"},
-               {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "distance to this step's waypoint"},
-               {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "navigation clock"},
-               {"info:world", DType::kString, {}, 0, 0, "", "world id"}};
+  spec.info = {
+      {"info:success", DType::kBool, {}, 0, 1, "", "the navigation episode reached the goal"},
+      {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
+      {"info:timeout", DType::kBool, {}, 0, 1, "", "the navigation episode hit its time limit"},
+      {"info:navigation_done", DType::kBool, {}, 0, 1, "", "the navigation episode ended"},
+      {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "distance to this step's waypoint"},
+      {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "navigation clock"},
+      {"info:world", DType::kString, {}, 0, 0, "", "world id"}};
   return spec;
 }
 
@@ -86,7 +105,8 @@ CompensationFace::CompensationFace(const ConfigMap& config) : spec_(MakeSpec(con
       std::abs(nav_.controller_rate * spec_.step_seconds - 1.0) > 1e-9) {
     throw std::logic_error("the compensation face needs a 10 Hz planner and a 50 Hz controller");
   }
-  worlds_ = std::make_unique<WorldPicker>(read.String("world_set"), BarnDataDirFromEnvironment(read.String("data_dir")));
+  worlds_ = std::make_unique<WorldPicker>(read.String("world_set"),
+                                          BarnDataDirFromEnvironment(read.String("data_dir")));
 }
 
 void CompensationFace::Feedback(const ControlContext&, double* linear, double* angular) {
@@ -117,8 +137,8 @@ void CompensationFace::StartTrackingEpisode() {
   step_ = 0;
 }
 
-void CompensationFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
-                             Info* info) {
+void CompensationFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options,
+                             Observation* obs, Info* info) {
   if (seed) random_ = Random(*seed);
   if (!episode_ || episode_->done() || seed || options.world_index) {
     const World& world = worlds_->Pick(random_, options);
@@ -150,7 +170,8 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
   out.reward = w_tracking_ * error + (result.collision ? r_collision_ : 0.0);
   out.terminated = result.collision;
   out.truncated = !out.terminated && (step_ == kCompensationSteps || episode_->done());
-  if (!episode_->done() && step_ < kCompensationSteps) episode_->BeginStep();  // this instant's scan
+  if (!episode_->done() && step_ < kCompensationSteps)
+    episode_->BeginStep();  // this instant's scan
   Observe(obs);
   Describe(info, error);
   return out;
@@ -160,7 +181,8 @@ void CompensationFace::Observe(Observation* obs) const {
   obs->clear();
   const std::vector<float>& scan = episode_->scan();
   std::vector<float> clipped(720, static_cast<float>(laser_clip_));
-  for (size_t i = 0; i < std::min<size_t>(720, scan.size()); ++i) clipped[i] = std::min(scan[i], static_cast<float>(laser_clip_));
+  for (size_t i = 0; i < std::min<size_t>(720, scan.size()); ++i)
+    clipped[i] = std::min(scan[i], static_cast<float>(laser_clip_));
   obs->push_back(std::move(clipped));
   std::vector<float> waypoints;
   for (const Pose2& w : waypoints_) {
@@ -171,11 +193,13 @@ void CompensationFace::Observe(Observation* obs) const {
   obs->push_back(std::move(waypoints));
   obs->push_back({static_cast<float>(step_)});
   const Pose2 pose = Relative(episode_->robot_pose());
-  obs->push_back({static_cast<float>(pose.x), static_cast<float>(pose.y), static_cast<float>(pose.yaw)});
+  obs->push_back(
+      {static_cast<float>(pose.x), static_cast<float>(pose.y), static_cast<float>(pose.yaw)});
   const BodyTwist twist = episode_->robot_twist();
   obs->push_back({static_cast<float>(twist.forward), static_cast<float>(twist.yaw_rate)});
   double v = 0, w = 0;
-  if (const TimedElasticBand* band = episode_->band()) SampleBandVelocity(*band, episode_->time() - episode_->plan_time(), &v, &w);
+  if (const TimedElasticBand* band = episode_->band())
+    SampleBandVelocity(*band, episode_->time() - episode_->plan_time(), &v, &w);
   obs->push_back({static_cast<float>(v), static_cast<float>(w)});
 }
 

@@ -24,7 +24,8 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
   explicit CompensationFace(const ConfigMap& config);
 
   const FaceSpec& spec() const override { return spec_; }
-  void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs, Info* info) override;
+  void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
+             Info* info) override;
   StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) override;
 
   const NavigationEpisode* episode() const { return episode_.get(); }

@@ -14,8 +14,9 @@ const World& WorldPicker::Pick(Random& random, const ResetOptions& options) {
   if (options.world_index) {
     position = *options.world_index;
     if (position < 0 || position >= set_.size()) {
-      throw std::invalid_argument("world_index " + std::to_string(position) + " is outside the set '" +
-                                  set_.name() + "' of " + std::to_string(set_.size()) + " worlds");
+      throw std::invalid_argument("world_index " + std::to_string(position) +
+                                  " is outside the set '" + set_.name() + "' of " +
+                                  std::to_string(set_.size()) + " worlds");
     }
   } else {
     position = static_cast<int>(random.Below(static_cast<uint64_t>(set_.size())));
@@ -33,7 +34,8 @@ std::vector<float> CheckedAction(const std::vector<float>& action, size_t size) 
   std::vector<float> clipped(size);
   for (size_t i = 0; i < size; ++i) {
     if (!std::isfinite(action[i])) {
-      throw std::invalid_argument("action[" + std::to_string(i) + "] is not finite (" + std::to_string(action[i]) + ")");
+      throw std::invalid_argument("action[" + std::to_string(i) + "] is not finite (" +
+                                  std::to_string(action[i]) + ")");
     }
     clipped[i] = std::clamp(action[i], -1.0f, 1.0f);
   }

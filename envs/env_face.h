@@ -38,7 +38,8 @@ class EnvFace {
   virtual ~EnvFace() = default;
   virtual const FaceSpec& spec() const = 0;
   // `seed` re-seeds the env's generator (worlds and noise), as gymnasium's reset does.
-  virtual void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs, Info* info) = 0;
+  virtual void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
+                     Info* info) = 0;
   // `action` has the spec's size; non-finite values are rejected (std::invalid_argument),
   // values outside [-1, 1] are clipped.
   virtual StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) = 0;

@@ -7,11 +7,16 @@ namespace barn {
 
 const char* DTypeName(DType dtype) {
   switch (dtype) {
-    case DType::kFloat32: return "float32";
-    case DType::kFloat64: return "float64";
-    case DType::kInt32: return "int32";
-    case DType::kBool: return "bool";
-    case DType::kString: return "str";
+    case DType::kFloat32:
+      return "float32";
+    case DType::kFloat64:
+      return "float64";
+    case DType::kInt32:
+      return "int32";
+    case DType::kBool:
+      return "bool";
+    case DType::kString:
+      return "str";
   }
   return "?";
 }
@@ -34,7 +39,8 @@ ConfigReader::ConfigReader(const std::vector<ConfigFieldSpec>& fields, const Con
     for (const ConfigFieldSpec& field : fields_) known = known || field.name == name;
     if (!known) {
       std::string names;
-      for (const ConfigFieldSpec& field : fields_) names += (names.empty() ? "" : ", ") + field.name;
+      for (const ConfigFieldSpec& field : fields_)
+        names += (names.empty() ? "" : ", ") + field.name;
       throw std::invalid_argument("unknown config key '" + name + "' (known: " + names + ")");
     }
   }
@@ -51,7 +57,8 @@ const ConfigValue& ConfigReader::Get(const std::string& name) const {
 namespace {
 
 [[noreturn]] void WrongType(const std::string& name, const char* expected, const ConfigValue& got) {
-  throw std::invalid_argument("config key '" + name + "' must be a " + expected + ", got a " + ConfigTypeName(got));
+  throw std::invalid_argument("config key '" + name + "' must be a " + expected + ", got a " +
+                              ConfigTypeName(got));
 }
 
 }  // namespace
@@ -59,10 +66,14 @@ namespace {
 double ConfigReader::Float(const std::string& name) const {
   const ConfigValue& v = Get(name);
   double value;
-  if (const double* d = std::get_if<double>(&v)) value = *d;
-  else if (const int64_t* i = std::get_if<int64_t>(&v)) value = static_cast<double>(*i);
-  else WrongType(name, "number", v);
-  if (!std::isfinite(value)) throw std::invalid_argument("config key '" + name + "' must be finite");
+  if (const double* d = std::get_if<double>(&v))
+    value = *d;
+  else if (const int64_t* i = std::get_if<int64_t>(&v))
+    value = static_cast<double>(*i);
+  else
+    WrongType(name, "number", v);
+  if (!std::isfinite(value))
+    throw std::invalid_argument("config key '" + name + "' must be finite");
   return value;
 }
 
@@ -88,7 +99,8 @@ std::vector<double> ConfigReader::FloatList(const std::string& name) const {
   const ConfigValue& v = Get(name);
   if (const auto* list = std::get_if<std::vector<double>>(&v)) {
     for (double x : *list) {
-      if (!std::isfinite(x)) throw std::invalid_argument("config key '" + name + "' must hold finite numbers");
+      if (!std::isfinite(x))
+        throw std::invalid_argument("config key '" + name + "' must hold finite numbers");
     }
     return *list;
   }

@@ -17,20 +17,22 @@ enum class DType { kFloat32, kFloat64, kInt32, kBool, kString };  // kString: in
 const char* DTypeName(DType dtype);  // numpy's name: "float32", "float64", "int32", "bool"
 
 struct ArraySpec {
-  std::string key;              // "obs:scan", "action", "info:time"
+  std::string key;  // "obs:scan", "action", "info:time"
   DType dtype = DType::kFloat32;
-  std::vector<int64_t> shape;   // () for scalars
-  double low = -std::numeric_limits<double>::infinity();   // inclusive bounds (Box)
+  std::vector<int64_t> shape;                             // () for scalars
+  double low = -std::numeric_limits<double>::infinity();  // inclusive bounds (Box)
   double high = std::numeric_limits<double>::infinity();
-  std::string unit;             // "m", "m/s", "1", ...
+  std::string unit;  // "m", "m/s", "1", ...
   std::string help;
   int64_t size() const;
 };
 
 // A configuration value as it arrives from a client (msgpack) or a test.
-using ConfigValue = std::variant<bool, int64_t, double, std::string, std::vector<double>, std::vector<std::string>>;
+using ConfigValue =
+    std::variant<bool, int64_t, double, std::string, std::vector<double>, std::vector<std::string>>;
 using ConfigMap = std::map<std::string, ConfigValue>;
-const char* ConfigTypeName(const ConfigValue& value);  // "bool", "int", "float", "string", "float list", "string list"
+const char* ConfigTypeName(
+    const ConfigValue& value);  // "bool", "int", "float", "string", "float list", "string list"
 
 struct ConfigFieldSpec {
   std::string name;
@@ -40,8 +42,8 @@ struct ConfigFieldSpec {
 };
 
 struct FaceSpec {
-  std::string name;        // "tuning", "compensation"
-  double step_seconds = 0; // s of simulated time per env step
+  std::string name;         // "tuning", "compensation"
+  double step_seconds = 0;  // s of simulated time per env step
   int max_episode_steps = 0;
   std::vector<ConfigFieldSpec> config;
   std::vector<ArraySpec> observation;

@@ -11,13 +11,17 @@ namespace {
 
 std::vector<ConfigFieldSpec> TuningConfigFields() {
   return {
-      {"world_set", std::string("default"), "", "worlds sampled at each navigation reset (see barn-worlds)"},
+      {"world_set", std::string("default"), "",
+       "worlds sampled at each navigation reset (see barn-worlds)"},
       {"data_dir", std::string(""), "", "the BARN dataset on the server (default $BARN_DATA_DIR)"},
       {"controller", std::string("fc10"), "", "controller under the planner: fc10 or fc50"},
-      {"tuned_params", std::vector<std::string>{"max_vel_x", "max_vel_theta", "weight_obstacle", "inflation_radius"},
+      {"tuned_params",
+       std::vector<std::string>{"max_vel_x", "max_vel_theta", "weight_obstacle",
+                                "inflation_radius"},
        "", "parameters the action sets (any of barn-eval --list-params)"},
       {"param_low", std::vector<double>{0.2, 0.314, 1.0, 0.1}, "param units", "value at action -1"},
-      {"param_high", std::vector<double>{2.0, 3.14, 100.0, 0.6}, "param units", "value at action +1"},
+      {"param_high", std::vector<double>{2.0, 3.14, 100.0, 0.6}, "param units",
+       "value at action +1"},
       {"laser_clip", 2.0, "m", "scan ranges are clipped to this"},
       {"r_arrival", 20.0, "1", "reward on reaching the goal"},
       {"r_collision", -20.0, "1", "reward on a collision"},
@@ -31,11 +35,11 @@ std::vector<ConfigFieldSpec> TuningConfigFields() {
 
 }  // namespace
 
-double TuningReward(const TuningRewardWeights& weights, bool success, bool collision, double d_before,
-                    double d_after) {
-  double reward = weights.step_penalty;                                             // R_f
+double TuningReward(const TuningRewardWeights& weights, bool success, bool collision,
+                    double d_before, double d_after) {
+  double reward = weights.step_penalty;                                               // R_f
   reward += success ? weights.r_arrival : weights.w_progress * (d_before - d_after);  // R_g
-  if (collision) reward += weights.r_collision;                                     // R_c
+  if (collision) reward += weights.r_collision;                                       // R_c
   return reward;
 }
 
@@ -52,45 +56,70 @@ FaceSpec TuningFace::MakeSpec(const ConfigMap& config) {
   if (tuned.empty()) throw std::invalid_argument("tuned_params must name at least one parameter");
   if (low.size() != tuned.size() || high.size() != tuned.size()) {
     throw std::invalid_argument("param_low and param_high need one value per tuned parameter (" +
-                                std::to_string(tuned.size()) + "), got " + std::to_string(low.size()) + " and " +
-                                std::to_string(high.size()));
+                                std::to_string(tuned.size()) + "), got " +
+                                std::to_string(low.size()) + " and " + std::to_string(high.size()));
   }
   for (size_t i = 0; i < tuned.size(); ++i) {
     const ParameterInfo* info = FindNavigationParameter(tuned[i]);
     if (!info) throw std::invalid_argument("tuned_params: unknown parameter '" + tuned[i] + "'");
     if (!(low[i] < high[i]) || low[i] < info->min || high[i] > info->max) {
-      throw std::invalid_argument("range of " + tuned[i] + " must satisfy " + std::to_string(info->min) +
+      throw std::invalid_argument("range of " + tuned[i] + " must satisfy " +
+                                  std::to_string(info->min) +
                                   " <= low < high <= " + std::to_string(info->max) + ", got [" +
                                   std::to_string(low[i]) + ", " + std::to_string(high[i]) + "]");
     }
   }
   const double clip = read.Float("laser_clip");
   if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
-  spec.observation.push_back({"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"});
+  spec.observation.push_back(
+      {"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"});
   for (const std::string& key : read.StringList("observe")) {
     if (key == "goal") {
-      spec.observation.push_back({"obs:goal", DType::kFloat32, {2}, -1e3, 1e3, "m, rad",
+      spec.observation.push_back({"obs:goal",
+                                  DType::kFloat32,
+                                  {2},
+                                  -1e3,
+                                  1e3,
+                                  "m, rad",
                                   "goal distance and bearing in the robot frame"});
     } else if (key == "velocity") {
-      spec.observation.push_back({"obs:velocity", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "v and w"});
+      spec.observation.push_back(
+          {"obs:velocity", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "v and w"});
     } else if (key == "params") {
-      spec.observation.push_back({"obs:params", DType::kFloat32, {static_cast<int64_t>(tuned.size())}, -1, 1, "1",
+      spec.observation.push_back({"obs:params",
+                                  DType::kFloat32,
+                                  {static_cast<int64_t>(tuned.size())},
+                                  -1,
+                                  1,
+                                  "1",
                                   "current tuned parameters, normalised to the action range"});
     } else {
-      throw std::invalid_argument("observe: unknown key '" + key + "' (expected goal, velocity, params)");
+      throw std::invalid_argument("observe: unknown key '" + key +
+                                  "' (expected goal, velocity, params)");
     }
   }
-  spec.action = {"action", DType::kFloat32, {static_cast<int64_t>(tuned.size())}, -1, 1, "1",
+  spec.action = {"action",
+                 DType::kFloat32,
+                 {static_cast<int64_t>(tuned.size())},
+                 -1,
+                 1,
+                 "1",
                  "tuned parameters, -1 = param_low, +1 = param_high"};
-  spec.info = {{"info:success", DType::kBool, {}, 0, 1, "", "reached the goal"},
-               {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
-               {"info:timeout", DType::kBool, {}, 0, 1, "", "hit the 100 s limit"},
-               {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "time since the clock started"},
-               {"info:score", DType::kFloat64, {}, 0, 0.5, "1", "BARN score (at the end)"},
-               {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "mean tracking error so far"},
-               {"info:world", DType::kString, {}, 0, 0, "", "world id"},
-               {"info:params", DType::kFloat64, {static_cast<int64_t>(tuned.size())}, -1e9, 1e9, "param units",
-                "the applied parameter values"}};
+  spec.info = {
+      {"info:success", DType::kBool, {}, 0, 1, "", "reached the goal"},
+      {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
+      {"info:timeout", DType::kBool, {}, 0, 1, "", "hit the 100 s limit"},
+      {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "time since the clock started"},
+      {"info:score", DType::kFloat64, {}, 0, 0.5, "1", "BARN score (at the end)"},
+      {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "mean tracking error so far"},
+      {"info:world", DType::kString, {}, 0, 0, "", "world id"},
+      {"info:params",
+       DType::kFloat64,
+       {static_cast<int64_t>(tuned.size())},
+       -1e9,
+       1e9,
+       "param units",
+       "the applied parameter values"}};
   return spec;
 }
 
@@ -105,22 +134,26 @@ TuningFace::TuningFace(const ConfigMap& config) : spec_(MakeSpec(config)) {
   observe_ = read.StringList("observe");
   nav_.controller = ParseController(read.String("controller"));
   if (nav_.controller == ControllerKind::kRc50) {
-    throw std::invalid_argument("controller rc50 needs a frozen compensation policy loaded into the group");
+    throw std::invalid_argument(
+        "controller rc50 needs a frozen compensation policy loaded into the group");
   }
   nav_.laser_noise = read.Bool("laser_noise");
   nav_.planner_latency = read.Float("planner_latency");
   nav_.Validate();
-  worlds_ = std::make_unique<WorldPicker>(read.String("world_set"), BarnDataDirFromEnvironment(read.String("data_dir")));
+  worlds_ = std::make_unique<WorldPicker>(read.String("world_set"),
+                                          BarnDataDirFromEnvironment(read.String("data_dir")));
 }
 
 std::vector<double> TuningFace::ParametersFor(const std::vector<float>& action) const {
   const std::vector<float> a = CheckedAction(action, tuned_.size());
   std::vector<double> values(tuned_.size());
-  for (size_t i = 0; i < tuned_.size(); ++i) values[i] = low_[i] + (a[i] + 1.0) / 2.0 * (high_[i] - low_[i]);
+  for (size_t i = 0; i < tuned_.size(); ++i)
+    values[i] = low_[i] + (a[i] + 1.0) / 2.0 * (high_[i] - low_[i]);
   return values;
 }
 
-void TuningFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs, Info* info) {
+void TuningFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
+                       Info* info) {
   if (seed) random_ = Random(*seed);
   const World& world = worlds_->Pick(random_, options);
   episode_ = std::make_unique<NavigationEpisode>(world, nav_, random_.NextU64());
@@ -146,7 +179,8 @@ StepOutcome TuningFace::Step(const std::vector<float>& action, Observation* obs,
 
   const EpisodeResult& result = episode_->result();
   const Pose2 pose = episode_->robot_pose();
-  const double distance = std::hypot(episode_->world().goal.x - pose.x, episode_->world().goal.y - pose.y);
+  const double distance =
+      std::hypot(episode_->world().goal.x - pose.x, episode_->world().goal.y - pose.y);
   StepOutcome out;
   out.reward = TuningReward(weights_, result.success, result.collision, goal_distance_, distance);
   goal_distance_ = distance;
@@ -161,14 +195,16 @@ void TuningFace::Observe(Observation* obs) const {
   obs->clear();
   const std::vector<float>& scan = episode_->scan();
   std::vector<float> clipped(720, static_cast<float>(laser_clip_));
-  for (size_t i = 0; i < std::min<size_t>(720, scan.size()); ++i) clipped[i] = std::min(scan[i], static_cast<float>(laser_clip_));
+  for (size_t i = 0; i < std::min<size_t>(720, scan.size()); ++i)
+    clipped[i] = std::min(scan[i], static_cast<float>(laser_clip_));
   obs->push_back(std::move(clipped));
   const Pose2 pose = episode_->robot_pose();
   for (const std::string& key : observe_) {
     if (key == "goal") {
       const Point2 goal = episode_->world().goal;
       const double bearing = WrapAngle(std::atan2(goal.y - pose.y, goal.x - pose.x) - pose.yaw);
-      obs->push_back({static_cast<float>(std::hypot(goal.x - pose.x, goal.y - pose.y)), static_cast<float>(bearing)});
+      obs->push_back({static_cast<float>(std::hypot(goal.x - pose.x, goal.y - pose.y)),
+                      static_cast<float>(bearing)});
     } else if (key == "velocity") {
       const BodyTwist twist = episode_->robot_twist();
       obs->push_back({static_cast<float>(twist.forward), static_cast<float>(twist.yaw_rate)});
@@ -176,7 +212,8 @@ void TuningFace::Observe(Observation* obs) const {
       std::vector<float> normalised;
       for (size_t i = 0; i < tuned_.size(); ++i) {
         const double value = episode_->GetParameter(tuned_[i]);
-        normalised.push_back(static_cast<float>(std::clamp(2.0 * (value - low_[i]) / (high_[i] - low_[i]) - 1.0, -1.0, 1.0)));
+        normalised.push_back(static_cast<float>(
+            std::clamp(2.0 * (value - low_[i]) / (high_[i] - low_[i]) - 1.0, -1.0, 1.0)));
       }
       obs->push_back(std::move(normalised));
     }

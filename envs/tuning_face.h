@@ -18,8 +18,8 @@ struct TuningRewardWeights {
 };
 // R = R_g + R_c + R_f for one step that moved the robot from d_before to d_after (m) from
 // the goal.
-double TuningReward(const TuningRewardWeights& weights, bool success, bool collision, double d_before,
-                    double d_after);
+double TuningReward(const TuningRewardWeights& weights, bool success, bool collision,
+                    double d_before, double d_after);
 
 class TuningFace : public EnvFace {
  public:
@@ -29,7 +29,8 @@ class TuningFace : public EnvFace {
   explicit TuningFace(const ConfigMap& config);
 
   const FaceSpec& spec() const override { return spec_; }
-  void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs, Info* info) override;
+  void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
+             Info* info) override;
   StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) override;
 
   const NavigationEpisode* episode() const { return episode_.get(); }

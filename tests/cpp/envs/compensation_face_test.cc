@@ -16,8 +16,8 @@ TEST(CompensationFaceTest, SpecHasThePapersKeys) {
   EXPECT_EQ(spec.max_episode_steps, 5);
   std::vector<std::string> keys;
   for (const ArraySpec& a : spec.observation) keys.push_back(a.key);
-  EXPECT_EQ(keys, (std::vector<std::string>{"obs:scan", "obs:waypoints", "obs:step", "obs:pose", "obs:velocity",
-                                            "obs:feedforward"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"obs:scan", "obs:waypoints", "obs:step", "obs:pose",
+                                            "obs:velocity", "obs:feedforward"}));
   EXPECT_EQ(spec.observation[1].shape, (std::vector<int64_t>{5, 3}));
   EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
   EXPECT_THROW(CompensationFace::MakeSpec({{"w_tracking", 3.0}}), std::invalid_argument);
@@ -33,7 +33,8 @@ TEST(CompensationFaceTest, FiveStepEpisodesOverANavigationEpisodeThatRunsOn) {
   const std::string world = std::get<std::string>(info.back().second);
   for (int episode = 0; episode < 3; ++episode) {
     const double t0 = face.episode()->time();
-    EXPECT_NEAR(std::fmod(t0 + 1e-9, 0.1), 0.0, 1e-6) << "a tracking episode starts at a planning cycle";
+    EXPECT_NEAR(std::fmod(t0 + 1e-9, 0.1), 0.0, 1e-6)
+        << "a tracking episode starts at a planning cycle";
     EXPECT_EQ(obs[2][0], 0.0f);
     for (int step = 1; step <= 5; ++step) {
       const StepOutcome out = face.Step({0.0f, 0.0f}, &obs, &info);
@@ -41,11 +42,13 @@ TEST(CompensationFaceTest, FiveStepEpisodesOverANavigationEpisodeThatRunsOn) {
       EXPECT_FALSE(out.terminated);
       EXPECT_EQ(obs[2][0], static_cast<float>(step));
       EXPECT_NEAR(face.episode()->time(), t0 + 0.02 * step, 1e-9);
-      EXPECT_NEAR(out.reward, -10.0 * std::get<double>(info[4].second), 1e-12);  // w_tracking * error
+      EXPECT_NEAR(out.reward, -10.0 * std::get<double>(info[4].second),
+                  1e-12);  // w_tracking * error
     }
     EXPECT_THROW(face.Step({0.0f, 0.0f}, &obs, &info), std::invalid_argument);
     face.Reset(std::nullopt, {}, &obs, &info);
-    EXPECT_EQ(std::get<std::string>(info.back().second), world) << "the navigation episode continues";
+    EXPECT_EQ(std::get<std::string>(info.back().second), world)
+        << "the navigation episode continues";
   }
 }
 
@@ -87,7 +90,8 @@ TEST(CompensationFaceTest, ZeroFeedbackIsTheFeedforwardController) {
   NavigationConfig config;
   config.controller = ControllerKind::kFc50;
   config.laser_noise = false;
-  NavigationEpisode reference(WorldSet::Parse("gen:2:3", std::nullopt).Load(1), config, Random(seed).NextU64());
+  NavigationEpisode reference(WorldSet::Parse("gen:2:3", std::nullopt).Load(1), config,
+                              Random(seed).NextU64());
   reference.Advance(face.episode()->time());
   EXPECT_EQ(reference.robot_pose().x, face.episode()->robot_pose().x);
   EXPECT_EQ(reference.robot_pose().y, face.episode()->robot_pose().y);

@@ -7,9 +7,11 @@
 namespace barn {
 namespace {
 
-const std::vector<ConfigFieldSpec> kFields = {
-    {"speed", 1.5, "m/s", ""}, {"count", int64_t{3}, "1", ""}, {"name", std::string("x"), "", ""},
-    {"flag", false, "", ""},   {"list", std::vector<double>{1, 2}, "", ""}};
+const std::vector<ConfigFieldSpec> kFields = {{"speed", 1.5, "m/s", ""},
+                                              {"count", int64_t{3}, "1", ""},
+                                              {"name", std::string("x"), "", ""},
+                                              {"flag", false, "", ""},
+                                              {"list", std::vector<double>{1, 2}, "", ""}};
 
 TEST(EnvSpecTest, DefaultsAndOverrides) {
   const ConfigMap values{{"speed", int64_t{2}}, {"name", std::string("y")}};
@@ -29,7 +31,8 @@ TEST(EnvSpecTest, UnknownKeysAndWrongTypesAreNamed) {
     EXPECT_NE(std::string(error.what()).find("'sped'"), std::string::npos);
     EXPECT_NE(std::string(error.what()).find("speed"), std::string::npos);  // lists the known keys
   }
-  const ConfigMap values{{"count", 2.5}, {"speed", std::string("fast")}, {"list", std::vector<double>{NAN}}};
+  const ConfigMap values{
+      {"count", 2.5}, {"speed", std::string("fast")}, {"list", std::vector<double>{NAN}}};
   const ConfigReader read(kFields, values);
   EXPECT_THROW(read.Int("count"), std::invalid_argument);
   try {

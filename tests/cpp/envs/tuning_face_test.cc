@@ -23,17 +23,18 @@ TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
   EXPECT_DOUBLE_EQ(spec.action.high, 1);
   std::vector<std::string> info;
   for (const ArraySpec& a : spec.info) info.push_back(Key(a));
-  EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout", "info:time", "info:score",
-                                            "info:tracking_error", "info:world", "info:params"}));
+  EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
+                                            "info:time", "info:score", "info:tracking_error",
+                                            "info:world", "info:params"}));
 }
 
 TEST(TuningFaceTest, ConfigChangesTheSpec) {
-  const FaceSpec spec = TuningFace::MakeSpec(
-      {{"tuned_params", std::vector<std::string>{"max_vel_x", "dt_ref"}},
-       {"param_low", std::vector<double>{0.3, 0.1}},
-       {"param_high", std::vector<double>{1.5, 0.35}},
-       {"observe", std::vector<std::string>{"goal", "velocity", "params"}},
-       {"laser_clip", 5.0}});
+  const FaceSpec spec =
+      TuningFace::MakeSpec({{"tuned_params", std::vector<std::string>{"max_vel_x", "dt_ref"}},
+                            {"param_low", std::vector<double>{0.3, 0.1}},
+                            {"param_high", std::vector<double>{1.5, 0.35}},
+                            {"observe", std::vector<std::string>{"goal", "velocity", "params"}},
+                            {"laser_clip", 5.0}});
   EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
   ASSERT_EQ(spec.observation.size(), 4u);
   EXPECT_EQ(spec.observation[1].key, "obs:goal");
@@ -64,7 +65,8 @@ TEST(TuningFaceTest, BadConfigsNameTheProblem) {
                   "range of max_vel_x");
   ExpectBadConfig({{"observe", std::vector<std::string>{"lidar"}}}, "unknown key 'lidar'");
   EXPECT_THROW(TuningFace({{"controller", std::string("rc50")}}), std::invalid_argument);
-  EXPECT_THROW(TuningFace({{"world_set", std::string("barn:all")}, {"data_dir", std::string("/nonexistent")}}),
+  EXPECT_THROW(TuningFace({{"world_set", std::string("barn:all")},
+                           {"data_dir", std::string("/nonexistent")}}),
                std::runtime_error);
 }
 
@@ -84,7 +86,8 @@ TEST(TuningFaceTest, ActionsMapLinearlyOntoTheRanges) {
 TEST(TuningFaceTest, RewardTermsFollowThePaper) {
   const TuningRewardWeights w;  // 20, -20, 1, -1
   EXPECT_NEAR(TuningReward(w, false, false, 5.0, 4.2), -1 + 0.8, 1e-12);
-  EXPECT_NEAR(TuningReward(w, true, false, 1.5, 0.99), -1 + 20, 1e-12);  // arrival replaces progress
+  EXPECT_NEAR(TuningReward(w, true, false, 1.5, 0.99), -1 + 20,
+              1e-12);  // arrival replaces progress
   EXPECT_NEAR(TuningReward(w, false, true, 5.0, 4.9), -1 + 0.1 - 20, 1e-12);
   EXPECT_NEAR(TuningReward(w, false, false, 5.0, 5.3), -1 - 0.3, 1e-12);  // moving away costs
 }
@@ -128,7 +131,7 @@ TEST(TuningFaceTest, ReachingTheGoalTerminatesWithTheArrivalReward) {
   ASSERT_TRUE(out.terminated);
   EXPECT_TRUE(std::get<bool>(info[0].second));  // success
   EXPECT_NEAR(out.reward, -1 + 20, 1e-12);
-  EXPECT_GT(std::get<double>(info[4].second), 0.1);  // score
+  EXPECT_GT(std::get<double>(info[4].second), 0.1);                           // score
   EXPECT_THROW(face.Step({0, 0, 0, 0}, &obs, &info), std::invalid_argument);  // must reset
 }
 

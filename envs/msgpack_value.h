@@ -1,0 +1,49 @@
+// Reading typed values out of msgpack data with errors that name the field, shared by the
+// policy files and the server protocol. Arrays travel as raw little-endian bytes (msgpack
+// `bin`) with a dtype and shape, because msgpack-cxx packs whole floats as integers.
+#pragma once
+
+#include <msgpack.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace barn {
+
+// A view of one msgpack object; `path` names it in errors ("config.world_set").
+class MsgpackValue {
+ public:
+  MsgpackValue(const msgpack::object& object, std::string path) : object_(&object), path_(std::move(path)) {}
+
+  const std::string& path() const { return path_; }
+  const msgpack::object& object() const { return *object_; }
+  bool IsMap() const { return object_->type == msgpack::type::MAP; }
+  bool IsNil() const { return object_->type == msgpack::type::NIL; }
+
+  // Map access: Get throws std::invalid_argument when the key is missing; Find returns false.
+  MsgpackValue Get(const std::string& key) const;
+  bool Find(const std::string& key, MsgpackValue* out) const;
+  std::vector<std::string> Keys() const;  // of a map
+
+  std::string String() const;
+  double Number() const;   // ints and floats
+  int64_t Integer() const;
+  bool Bool() const;
+  std::vector<MsgpackValue> Array() const;
+  std::string Binary() const;  // bin bytes (str accepted too)
+  std::vector<double> NumberList() const;
+  std::vector<std::string> StringList() const;
+
+  [[noreturn]] void Fail(const std::string& what) const;
+
+ private:
+  const msgpack::object* object_;  // owned by the caller's object_handle
+  std::string path_;
+};
+
+// A float32 array: {"dtype": "float32", "shape": [..], "data": bin}. Throws naming the path
+// when the dtype, the shape or the byte count is wrong.
+std::vector<float> ReadFloat32Array(const MsgpackValue& value, std::vector<int64_t>* shape);
+
+}  // namespace barn
