@@ -76,6 +76,8 @@ add_library(barn_envs STATIC
   envs/compensation_face.cc
   envs/msgpack_value.cc
   envs/policy.cc
+  envs/face_observations.cc
+  envs/frozen_policies.cc
 )
 target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d msgpackc-cxx)
 

@@ -114,10 +114,12 @@ void CompensationFace::Feedback(const ControlContext&, double* linear, double* a
   *angular = feedback_angular_;
 }
 
-Pose2 CompensationFace::Relative(const Pose2& pose) const {
-  const double c = std::cos(start_pose_.yaw), s = std::sin(start_pose_.yaw);
-  const double dx = pose.x - start_pose_.x, dy = pose.y - start_pose_.y;
-  return {c * dx + s * dy, -s * dx + c * dy, WrapAngle(pose.yaw - start_pose_.yaw)};
+void CompensationFace::LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy) {
+  if (role != "tuning") {
+    throw std::invalid_argument(
+        "the compensation face takes a 'tuning' policy (the tuner above it), not '" + role + "'");
+  }
+  tuner_ = std::make_shared<FrozenTuner>(std::move(policy));
 }
 
 // Runs the navigation episode up to its next planning cycle and plans, so that the new
@@ -126,15 +128,7 @@ void CompensationFace::StartTrackingEpisode() {
   feedback_linear_ = feedback_angular_ = 0;
   while (!episode_->done() && !episode_->IsPlannerTick()) episode_->Step();
   episode_->BeginStep();
-  start_pose_ = episode_->robot_pose();
-  waypoints_.clear();
-  const TimedElasticBand* band = episode_->band();
-  const double since_plan = episode_->time() - episode_->plan_time();
-  for (int j = 1; j <= kCompensationSteps; ++j) {
-    const Pose2 target = band ? band->PoseAtTime(since_plan + j * spec_.step_seconds) : start_pose_;
-    waypoints_.push_back(Relative(target));
-  }
-  step_ = 0;
+  window_ = StartTrackingWindow(*episode_, kCompensationSteps, spec_.step_seconds);
 }
 
 void CompensationFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options,
@@ -144,6 +138,10 @@ void CompensationFace::Reset(std::optional<uint64_t> seed, const ResetOptions& o
     const World& world = worlds_->Pick(random_, options);
     episode_ = std::make_unique<NavigationEpisode>(world, nav_, random_.NextU64());
     episode_->SetFeedbackPolicy(this);
+    if (tuner_) {
+      std::shared_ptr<FrozenTuner> tuner = tuner_;
+      episode_->SetTuner([tuner](NavigationEpisode& e) { (*tuner)(e); });
+    }
   }
   StartTrackingEpisode();
   Observe(obs);
@@ -152,7 +150,7 @@ void CompensationFace::Reset(std::optional<uint64_t> seed, const ResetOptions& o
 
 StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation* obs, Info* info) {
   if (!episode_) throw std::logic_error("step before reset");
-  if (step_ >= kCompensationSteps || episode_->done()) {
+  if (window_.step >= kCompensationSteps || episode_->done()) {
     throw std::invalid_argument("the tracking episode has ended: reset first");
   }
   const std::vector<float> a = CheckedAction(action, 2);
@@ -161,16 +159,16 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
   const long steps = std::lround(spec_.step_seconds / episode_->config().robot.physics_step);
   episode_->FinishStep();  // the controller tick that applies this feedback
   for (long i = 1; i < steps && !episode_->done(); ++i) episode_->Step();
-  const Pose2 pose = Relative(episode_->robot_pose());
-  const Pose2& target = waypoints_[step_];
+  const Pose2 pose = RelativeTo(window_.start_pose, episode_->robot_pose());
+  const Pose2& target = window_.waypoints[window_.step];
   const double error = std::hypot(pose.x - target.x, pose.y - target.y);
-  ++step_;
+  ++window_.step;
   const EpisodeResult& result = episode_->result();
   StepOutcome out;
   out.reward = w_tracking_ * error + (result.collision ? r_collision_ : 0.0);
   out.terminated = result.collision;
-  out.truncated = !out.terminated && (step_ == kCompensationSteps || episode_->done());
-  if (!episode_->done() && step_ < kCompensationSteps)
+  out.truncated = !out.terminated && (window_.step == kCompensationSteps || episode_->done());
+  if (!episode_->done() && window_.step < kCompensationSteps)
     episode_->BeginStep();  // this instant's scan
   Observe(obs);
   Describe(info, error);
@@ -178,29 +176,10 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
 }
 
 void CompensationFace::Observe(Observation* obs) const {
+  std::map<std::string, std::vector<float>> values =
+      CompensationObservation(*episode_, window_, laser_clip_);
   obs->clear();
-  const std::vector<float>& scan = episode_->scan();
-  std::vector<float> clipped(720, static_cast<float>(laser_clip_));
-  for (size_t i = 0; i < std::min<size_t>(720, scan.size()); ++i)
-    clipped[i] = std::min(scan[i], static_cast<float>(laser_clip_));
-  obs->push_back(std::move(clipped));
-  std::vector<float> waypoints;
-  for (const Pose2& w : waypoints_) {
-    waypoints.push_back(static_cast<float>(w.x));
-    waypoints.push_back(static_cast<float>(w.y));
-    waypoints.push_back(static_cast<float>(w.yaw));
-  }
-  obs->push_back(std::move(waypoints));
-  obs->push_back({static_cast<float>(step_)});
-  const Pose2 pose = Relative(episode_->robot_pose());
-  obs->push_back(
-      {static_cast<float>(pose.x), static_cast<float>(pose.y), static_cast<float>(pose.yaw)});
-  const BodyTwist twist = episode_->robot_twist();
-  obs->push_back({static_cast<float>(twist.forward), static_cast<float>(twist.yaw_rate)});
-  double v = 0, w = 0;
-  if (const TimedElasticBand* band = episode_->band())
-    SampleBandVelocity(*band, episode_->time() - episode_->plan_time(), &v, &w);
-  obs->push_back({static_cast<float>(v), static_cast<float>(w)});
+  for (const ArraySpec& a : spec_.observation) obs->push_back(std::move(values[a.key]));
 }
 
 void CompensationFace::Describe(Info* info, double error) const {

@@ -12,6 +12,8 @@
 
 #include "envs/controller.h"
 #include "envs/env_face.h"
+#include "envs/face_observations.h"
+#include "envs/frozen_policies.h"
 #include "envs/navigation_episode.h"
 
 namespace barn {
@@ -31,12 +33,14 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
   const NavigationEpisode* episode() const { return episode_.get(); }
   // The 5 waypoints of the current tracking episode: the band's poses at 0.02 s, ..., 0.1 s
   // after the plan, by linear interpolation, in the frame of the episode's start pose.
-  const std::vector<Pose2>& waypoints() const { return waypoints_; }
+  const std::vector<Pose2>& waypoints() const { return window_.waypoints; }
+  // Loads a frozen policy: role "tuning" sets the planner parameters at 1 Hz from the next
+  // navigation episode on. Throws std::invalid_argument for another role or a misfit.
+  void LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy);
 
  private:
   void Feedback(const ControlContext& context, double* linear, double* angular) override;
   void StartTrackingEpisode();
-  Pose2 Relative(const Pose2& pose) const;  // in the frame of start_pose_
   void Observe(Observation* obs) const;
   void Describe(Info* info, double error) const;
 
@@ -47,9 +51,8 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
   std::unique_ptr<WorldPicker> worlds_;
   Random random_{0};
   std::unique_ptr<NavigationEpisode> episode_;
-  Pose2 start_pose_;
-  std::vector<Pose2> waypoints_;
-  int step_ = 0;
+  TrackingWindow window_;
+  std::shared_ptr<FrozenTuner> tuner_;
   double feedback_linear_ = 0, feedback_angular_ = 0;
 };
 

@@ -47,11 +47,15 @@ std::string MsgpackValue::String() const {
 
 double MsgpackValue::Number() const {
   switch (object_->type) {
-    case msgpack::type::POSITIVE_INTEGER: return static_cast<double>(object_->via.u64);
-    case msgpack::type::NEGATIVE_INTEGER: return static_cast<double>(object_->via.i64);
+    case msgpack::type::POSITIVE_INTEGER:
+      return static_cast<double>(object_->via.u64);
+    case msgpack::type::NEGATIVE_INTEGER:
+      return static_cast<double>(object_->via.i64);
     case msgpack::type::FLOAT32:
-    case msgpack::type::FLOAT64: return object_->via.f64;
-    default: Fail("expected a number");
+    case msgpack::type::FLOAT64:
+      return object_->via.f64;
+    default:
+      Fail("expected a number");
   }
 }
 
@@ -79,8 +83,10 @@ std::vector<MsgpackValue> MsgpackValue::Array() const {
 }
 
 std::string MsgpackValue::Binary() const {
-  if (object_->type == msgpack::type::BIN) return std::string(object_->via.bin.ptr, object_->via.bin.size);
-  if (object_->type == msgpack::type::STR) return std::string(object_->via.str.ptr, object_->via.str.size);
+  if (object_->type == msgpack::type::BIN)
+    return std::string(object_->via.bin.ptr, object_->via.bin.size);
+  if (object_->type == msgpack::type::STR)
+    return std::string(object_->via.str.ptr, object_->via.str.size);
   Fail("expected binary data");
 }
 
@@ -98,7 +104,8 @@ std::vector<std::string> MsgpackValue::StringList() const {
 
 std::vector<float> ReadFloat32Array(const MsgpackValue& value, std::vector<int64_t>* shape) {
   const std::string dtype = value.Get("dtype").String();
-  if (dtype != "float32" && dtype != "<f4") value.Fail("dtype must be float32, got '" + dtype + "'");
+  if (dtype != "float32" && dtype != "<f4")
+    value.Fail("dtype must be float32, got '" + dtype + "'");
   shape->clear();
   int64_t count = 1;
   for (const MsgpackValue& dim : value.Get("shape").Array()) {
@@ -110,7 +117,8 @@ std::vector<float> ReadFloat32Array(const MsgpackValue& value, std::vector<int64
   }
   const std::string bytes = value.Get("data").Binary();
   if (bytes.size() != static_cast<size_t>(count) * 4) {
-    value.Fail("data holds " + std::to_string(bytes.size()) + " bytes, the shape needs " + std::to_string(count * 4));
+    value.Fail("data holds " + std::to_string(bytes.size()) + " bytes, the shape needs " +
+               std::to_string(count * 4));
   }
   std::vector<float> out(static_cast<size_t>(count));
   std::memcpy(out.data(), bytes.data(), bytes.size());  // little-endian hosts (x86, ARM Linux)

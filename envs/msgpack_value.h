@@ -3,9 +3,8 @@
 // `bin`) with a dtype and shape, because msgpack-cxx packs whole floats as integers.
 #pragma once
 
-#include <msgpack.hpp>
-
 #include <cstdint>
+#include <msgpack.hpp>
 #include <string>
 #include <vector>
 
@@ -14,7 +13,8 @@ namespace barn {
 // A view of one msgpack object; `path` names it in errors ("config.world_set").
 class MsgpackValue {
  public:
-  MsgpackValue(const msgpack::object& object, std::string path) : object_(&object), path_(std::move(path)) {}
+  MsgpackValue(const msgpack::object& object, std::string path)
+      : object_(&object), path_(std::move(path)) {}
 
   const std::string& path() const { return path_; }
   const msgpack::object& object() const { return *object_; }
@@ -27,7 +27,7 @@ class MsgpackValue {
   std::vector<std::string> Keys() const;  // of a map
 
   std::string String() const;
-  double Number() const;   // ints and floats
+  double Number() const;  // ints and floats
   int64_t Integer() const;
   bool Bool() const;
   std::vector<MsgpackValue> Array() const;

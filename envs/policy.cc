@@ -21,12 +21,23 @@ Activation ParseActivation(const MsgpackValue& value) {
 
 void Apply(Activation activation, Eigen::VectorXf& x) {
   switch (activation) {
-    case Activation::kLinear: return;
-    case Activation::kRelu: x = x.cwiseMax(0.0f); return;
-    case Activation::kTanh: x = x.array().tanh(); return;
-    case Activation::kSigmoid: x = (1.0f / (1.0f + (-x.array()).exp())).matrix(); return;
-    case Activation::kElu: x = (x.array() > 0).select(x.array(), x.array().exp() - 1.0f).matrix(); return;
-    case Activation::kLeakyRelu: x = (x.array() > 0).select(x.array(), 0.01f * x.array()).matrix(); return;
+    case Activation::kLinear:
+      return;
+    case Activation::kRelu:
+      x = x.cwiseMax(0.0f);
+      return;
+    case Activation::kTanh:
+      x = x.array().tanh();
+      return;
+    case Activation::kSigmoid:
+      x = (1.0f / (1.0f + (-x.array()).exp())).matrix();
+      return;
+    case Activation::kElu:
+      x = (x.array() > 0).select(x.array(), x.array().exp() - 1.0f).matrix();
+      return;
+    case Activation::kLeakyRelu:
+      x = (x.array() > 0).select(x.array(), 0.01f * x.array()).matrix();
+      return;
   }
 }
 
@@ -40,7 +51,8 @@ Eigen::VectorXf ReadVector(const MsgpackValue& value, int expected_size) {
 }
 
 // A vector of `size` values, or a number meaning that value everywhere.
-Eigen::VectorXf ReadVectorOrNumber(const MsgpackValue& value, int size, float fallback, bool present) {
+Eigen::VectorXf ReadVectorOrNumber(const MsgpackValue& value, int size, float fallback,
+                                   bool present) {
   if (!present) return Eigen::VectorXf::Constant(size, fallback);
   if (value.IsMap()) return ReadVector(value, size);
   return Eigen::VectorXf::Constant(size, static_cast<float>(value.Number()));
@@ -56,8 +68,9 @@ std::vector<DenseLayer> ReadLayers(const MsgpackValue& value, int input_size, in
     if (shape.size() != 2 || shape[1] != width) {
       item.Get("weight").Fail("must have shape (out, " + std::to_string(width) + ")");
     }
-    layer.weight = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        w.data(), shape[0], shape[1]);
+    layer.weight =
+        Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+            w.data(), shape[0], shape[1]);
     layer.bias = ReadVector(item.Get("bias"), static_cast<int>(shape[0]));
     layer.activation = ParseActivation(item.Get("activation"));
     width = static_cast<int>(shape[0]);
@@ -85,7 +98,8 @@ Policy Policy::Parse(const std::string& bytes) {
     throw std::invalid_argument(std::string("policy: not msgpack data (") + error.what() + ")");
   }
   const MsgpackValue root(handle.get(), "policy");
-  if (root.Get("format").String() != "barn-gym-policy") root.Fail("format must be 'barn-gym-policy'");
+  if (root.Get("format").String() != "barn-gym-policy")
+    root.Fail("format must be 'barn-gym-policy'");
   if (root.Get("version").Integer() != 1) root.Fail("only version 1 is supported");
   Policy policy;
   int width = 0;
@@ -101,7 +115,8 @@ Policy Policy::Parse(const std::string& bytes) {
     if (item.Find("clip_low", &field)) input.clip_low = static_cast<float>(field.Number());
     if (item.Find("clip_high", &field)) input.clip_high = static_cast<float>(field.Number());
     int encoded = input.size;
-    if (item.Find("encoder", &field) && !field.IsNil()) input.encoder = ReadLayers(field, input.size, &encoded);
+    if (item.Find("encoder", &field) && !field.IsNil())
+      input.encoder = ReadLayers(field, input.size, &encoded);
     width += encoded;
     policy.inputs_.push_back(std::move(input));
   }
@@ -109,9 +124,34 @@ Policy Policy::Parse(const std::string& bytes) {
   int output = 0;
   policy.layers_ = ReadLayers(root.Get("layers"), width, &output);
   MsgpackValue field = root;
+  if (root.Find("face", &field)) policy.face_ = field.String();
+  if (root.Find("face_config", &field)) {
+    for (const std::string& key : field.Keys()) {
+      const MsgpackValue value = field.Get(key);
+      const msgpack::object& o = value.object();
+      if (o.type == msgpack::type::BOOLEAN)
+        policy.face_config_[key] = value.Bool();
+      else if (o.type == msgpack::type::POSITIVE_INTEGER ||
+               o.type == msgpack::type::NEGATIVE_INTEGER)
+        policy.face_config_[key] = value.Integer();
+      else if (o.type == msgpack::type::FLOAT32 || o.type == msgpack::type::FLOAT64)
+        policy.face_config_[key] = value.Number();
+      else if (o.type == msgpack::type::STR)
+        policy.face_config_[key] = value.String();
+      else if (o.type == msgpack::type::ARRAY && o.via.array.size > 0 &&
+               o.via.array.ptr[0].type == msgpack::type::STR)
+        policy.face_config_[key] = value.StringList();
+      else if (o.type == msgpack::type::ARRAY)
+        policy.face_config_[key] = value.NumberList();
+      else
+        value.Fail("face_config values must be booleans, numbers, strings or lists");
+    }
+  }
+  field = root;
   policy.output_scale_ = ReadVectorOrNumber(field, output, 1.0f, root.Find("output_scale", &field));
   field = root;
-  policy.output_offset_ = ReadVectorOrNumber(field, output, 0.0f, root.Find("output_offset", &field));
+  policy.output_offset_ =
+      ReadVectorOrNumber(field, output, 0.0f, root.Find("output_offset", &field));
   return policy;
 }
 
@@ -120,13 +160,17 @@ std::vector<float> Policy::Act(const std::map<std::string, std::vector<float>>& 
   Eigen::Index width = 0;
   for (const PolicyInput& input : inputs_) {
     const auto it = observation.find(input.key);
-    if (it == observation.end()) throw std::invalid_argument("policy input '" + input.key + "' is missing");
+    if (it == observation.end())
+      throw std::invalid_argument("policy input '" + input.key + "' is missing");
     if (static_cast<int>(it->second.size()) != input.size) {
-      throw std::invalid_argument("policy input '" + input.key + "' needs " + std::to_string(input.size) +
-                                  " values, got " + std::to_string(it->second.size()));
+      throw std::invalid_argument("policy input '" + input.key + "' needs " +
+                                  std::to_string(input.size) + " values, got " +
+                                  std::to_string(it->second.size()));
     }
     Eigen::VectorXf x = Eigen::Map<const Eigen::VectorXf>(it->second.data(), input.size);
-    x = ((x - input.offset).cwiseProduct(input.scale)).cwiseMax(input.clip_low).cwiseMin(input.clip_high);
+    x = ((x - input.offset).cwiseProduct(input.scale))
+            .cwiseMax(input.clip_low)
+            .cwiseMin(input.clip_high);
     if (!input.encoder.empty()) x = Forward(input.encoder, x);
     width += x.size();
     parts.push_back(std::move(x));

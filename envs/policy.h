@@ -7,10 +7,11 @@
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <map>
 #include <string>
 #include <vector>
+
+#include "envs/env_spec.h"
 
 namespace barn {
 
@@ -23,8 +24,8 @@ struct DenseLayer {
 };
 
 struct PolicyInput {
-  std::string key;              // an observation key, e.g. "obs:scan"
-  int size = 0;                 // its length
+  std::string key;                // an observation key, e.g. "obs:scan"
+  int size = 0;                   // its length
   Eigen::VectorXf offset, scale;  // x' = clip((x - offset) * scale, clip_low, clip_high)
   float clip_low = -1e30f, clip_high = 1e30f;
   std::vector<DenseLayer> encoder;  // empty: x' goes in as it is
@@ -36,6 +37,11 @@ class Policy {
   static Policy Parse(const std::string& bytes);
 
   const std::vector<PolicyInput>& inputs() const { return inputs_; }
+  // The face config the policy was trained under ("face_config" in the file): for a tuning
+  // policy its tuned_params, param_low, param_high, observe and laser_clip; for a
+  // compensation policy max_feedback_linear, max_feedback_angular and laser_clip.
+  const ConfigMap& face_config() const { return face_config_; }
+  const std::string& face() const { return face_; }
   int output_size() const { return static_cast<int>(output_scale_.size()); }
 
   // `observation[key]` for every input key; throws std::invalid_argument for a missing key
@@ -46,6 +52,8 @@ class Policy {
   std::vector<PolicyInput> inputs_;
   std::vector<DenseLayer> layers_;
   Eigen::VectorXf output_scale_, output_offset_;
+  ConfigMap face_config_;
+  std::string face_;
 };
 
 }  // namespace barn

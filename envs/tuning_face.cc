@@ -125,18 +125,13 @@ FaceSpec TuningFace::MakeSpec(const ConfigMap& config) {
 
 TuningFace::TuningFace(const ConfigMap& config) : spec_(MakeSpec(config)) {
   const ConfigReader read(spec_.config, config);
-  tuned_ = read.StringList("tuned_params");
-  low_ = read.FloatList("param_low");
-  high_ = read.FloatList("param_high");
+  action_ = {read.StringList("tuned_params"), read.FloatList("param_low"),
+             read.FloatList("param_high")};
   laser_clip_ = read.Float("laser_clip");
   weights_ = {read.Float("r_arrival"), read.Float("r_collision"), read.Float("w_progress"),
               read.Float("step_penalty")};
   observe_ = read.StringList("observe");
   nav_.controller = ParseController(read.String("controller"));
-  if (nav_.controller == ControllerKind::kRc50) {
-    throw std::invalid_argument(
-        "controller rc50 needs a frozen compensation policy loaded into the group");
-  }
   nav_.laser_noise = read.Bool("laser_noise");
   nav_.planner_latency = read.Float("planner_latency");
   nav_.Validate();
@@ -145,20 +140,29 @@ TuningFace::TuningFace(const ConfigMap& config) : spec_(MakeSpec(config)) {
 }
 
 std::vector<double> TuningFace::ParametersFor(const std::vector<float>& action) const {
-  const std::vector<float> a = CheckedAction(action, tuned_.size());
-  std::vector<double> values(tuned_.size());
-  for (size_t i = 0; i < tuned_.size(); ++i)
-    values[i] = low_[i] + (a[i] + 1.0) / 2.0 * (high_[i] - low_[i]);
+  const std::vector<float> a = CheckedAction(action, action_.params.size());
+  std::vector<double> values(action_.params.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    values[i] = action_.low[i] + (a[i] + 1.0) / 2.0 * (action_.high[i] - action_.low[i]);
+  }
   return values;
 }
 
 void TuningFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
                        Info* info) {
   if (seed) random_ = Random(*seed);
+  if (nav_.controller == ControllerKind::kRc50 && !compensator_) {
+    throw std::invalid_argument(
+        "controller rc50 needs a frozen compensation policy: load one first");
+  }
   const World& world = worlds_->Pick(random_, options);
   episode_ = std::make_unique<NavigationEpisode>(world, nav_, random_.NextU64());
+  if (compensator_) {
+    compensator_->Attach(episode_.get());
+    episode_->SetFeedbackPolicy(compensator_.get());
+  }
   applied_.clear();
-  for (const std::string& name : tuned_) applied_.push_back(episode_->GetParameter(name));
+  for (const std::string& name : action_.params) applied_.push_back(episode_->GetParameter(name));
   const Pose2 pose = episode_->robot_pose();
   goal_distance_ = std::hypot(world.goal.x - pose.x, world.goal.y - pose.y);
   // The first scan (and plan) of the episode, for the first observation.
@@ -171,7 +175,8 @@ StepOutcome TuningFace::Step(const std::vector<float>& action, Observation* obs,
   if (!episode_) throw std::logic_error("step before reset");
   if (episode_->done()) throw std::invalid_argument("the episode has ended: reset first");
   applied_ = ParametersFor(action);
-  for (size_t i = 0; i < tuned_.size(); ++i) episode_->SetParameter(tuned_[i], applied_[i]);
+  for (size_t i = 0; i < applied_.size(); ++i)
+    episode_->SetParameter(action_.params[i], applied_[i]);
   // Parameters apply from the next planning cycle: the first of this second unless the
   // reset already ran it (the first step of an episode then starts with the defaults).
   const long steps = std::lround(spec_.step_seconds / episode_->config().robot.physics_step);
@@ -192,32 +197,18 @@ StepOutcome TuningFace::Step(const std::vector<float>& action, Observation* obs,
 }
 
 void TuningFace::Observe(Observation* obs) const {
+  std::map<std::string, std::vector<float>> values =
+      TuningObservation(*episode_, observe_, action_, laser_clip_);
   obs->clear();
-  const std::vector<float>& scan = episode_->scan();
-  std::vector<float> clipped(720, static_cast<float>(laser_clip_));
-  for (size_t i = 0; i < std::min<size_t>(720, scan.size()); ++i)
-    clipped[i] = std::min(scan[i], static_cast<float>(laser_clip_));
-  obs->push_back(std::move(clipped));
-  const Pose2 pose = episode_->robot_pose();
-  for (const std::string& key : observe_) {
-    if (key == "goal") {
-      const Point2 goal = episode_->world().goal;
-      const double bearing = WrapAngle(std::atan2(goal.y - pose.y, goal.x - pose.x) - pose.yaw);
-      obs->push_back({static_cast<float>(std::hypot(goal.x - pose.x, goal.y - pose.y)),
-                      static_cast<float>(bearing)});
-    } else if (key == "velocity") {
-      const BodyTwist twist = episode_->robot_twist();
-      obs->push_back({static_cast<float>(twist.forward), static_cast<float>(twist.yaw_rate)});
-    } else if (key == "params") {
-      std::vector<float> normalised;
-      for (size_t i = 0; i < tuned_.size(); ++i) {
-        const double value = episode_->GetParameter(tuned_[i]);
-        normalised.push_back(static_cast<float>(
-            std::clamp(2.0 * (value - low_[i]) / (high_[i] - low_[i]) - 1.0, -1.0, 1.0)));
-      }
-      obs->push_back(std::move(normalised));
-    }
+  for (const ArraySpec& a : spec_.observation) obs->push_back(std::move(values[a.key]));
+}
+
+void TuningFace::LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy) {
+  if (role != "compensation") {
+    throw std::invalid_argument(
+        "the tuning face takes a 'compensation' policy (for controller rc50), not '" + role + "'");
   }
+  compensator_ = std::make_shared<FrozenCompensator>(std::move(policy));
 }
 
 void TuningFace::Describe(Info* info) const {

@@ -9,6 +9,8 @@
 #include <memory>
 
 #include "envs/env_face.h"
+#include "envs/face_observations.h"
+#include "envs/frozen_policies.h"
 #include "envs/navigation_episode.h"
 
 namespace barn {
@@ -34,6 +36,10 @@ class TuningFace : public EnvFace {
   StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) override;
 
   const NavigationEpisode* episode() const { return episode_.get(); }
+  // Loads a frozen policy into the face: role "compensation" drives controller rc50 (it
+  // takes effect at the next reset). Throws std::invalid_argument for another role or a
+  // policy that does not fit.
+  void LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy);
   // The physical parameter values for an action (after clipping).
   std::vector<double> ParametersFor(const std::vector<float>& action) const;
 
@@ -43,8 +49,7 @@ class TuningFace : public EnvFace {
 
   FaceSpec spec_;
   NavigationConfig nav_;
-  std::vector<std::string> tuned_;
-  std::vector<double> low_, high_;
+  TuningAction action_;
   double laser_clip_;
   TuningRewardWeights weights_;
   std::vector<std::string> observe_;
@@ -53,6 +58,7 @@ class TuningFace : public EnvFace {
   std::unique_ptr<NavigationEpisode> episode_;
   double goal_distance_ = 0;
   std::vector<double> applied_;
+  std::shared_ptr<FrozenCompensator> compensator_;
 };
 
 }  // namespace barn

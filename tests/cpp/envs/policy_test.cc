@@ -8,7 +8,9 @@
 namespace barn {
 namespace {
 
-std::string Vector(const std::string& name) { return ReadFileBytes(std::string(BARN_SOURCE_DIR) + "/proto/vectors/" + name); }
+std::string Vector(const std::string& name) {
+  return ReadFileBytes(std::string(BARN_SOURCE_DIR) + "/proto/vectors/" + name);
+}
 
 // The engine reproduces the NumPy forward pass of proto/make_policy_vectors.py.
 TEST(PolicyTest, MatchesTheNumpyForwardPassOnTheSharedVectors) {
@@ -31,7 +33,8 @@ TEST(PolicyTest, MatchesTheNumpyForwardPassOnTheSharedVectors) {
     const std::vector<float> expected = ReadFloat32Array(c.Get("expected"), &shape);
     const std::vector<float> actual = policy.Act(observation);
     ASSERT_EQ(actual.size(), expected.size());
-    for (size_t i = 0; i < actual.size(); ++i) EXPECT_NEAR(actual[i], expected[i], 1e-5) << "case " << checked;
+    for (size_t i = 0; i < actual.size(); ++i)
+      EXPECT_NEAR(actual[i], expected[i], 1e-5) << "case " << checked;
     ++checked;
   }
   EXPECT_EQ(checked, 8);
@@ -44,7 +47,8 @@ std::string Pack(const std::function<void(msgpack::packer<msgpack::sbuffer>&)>& 
   return std::string(buffer.data(), buffer.size());
 }
 
-void PackArray(msgpack::packer<msgpack::sbuffer>& p, const std::vector<float>& values, std::vector<int> shape) {
+void PackArray(msgpack::packer<msgpack::sbuffer>& p, const std::vector<float>& values,
+               std::vector<int> shape) {
   p.pack_map(3);
   p.pack("dtype");
   p.pack("float32");
@@ -52,7 +56,8 @@ void PackArray(msgpack::packer<msgpack::sbuffer>& p, const std::vector<float>& v
   p.pack(shape);
   p.pack("data");
   p.pack_bin(static_cast<uint32_t>(values.size() * 4));
-  p.pack_bin_body(reinterpret_cast<const char*>(values.data()), static_cast<uint32_t>(values.size() * 4));
+  p.pack_bin_body(reinterpret_cast<const char*>(values.data()),
+                  static_cast<uint32_t>(values.size() * 4));
 }
 
 // y = tanh(W x + b) with W = [[1, 2]], b = [0.5], x = (obs:a - 1) * 2.

@@ -64,7 +64,6 @@ TEST(TuningFaceTest, BadConfigsNameTheProblem) {
                    {"param_high", std::vector<double>{9.0}}},
                   "range of max_vel_x");
   ExpectBadConfig({{"observe", std::vector<std::string>{"lidar"}}}, "unknown key 'lidar'");
-  EXPECT_THROW(TuningFace({{"controller", std::string("rc50")}}), std::invalid_argument);
   EXPECT_THROW(TuningFace({{"world_set", std::string("barn:all")},
                            {"data_dir", std::string("/nonexistent")}}),
                std::runtime_error);
