@@ -32,6 +32,8 @@ find_package(box2d REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(msgpack REQUIRED)  # msgpack-cxx 4.x: target msgpackc-cxx
+find_package(cppzmq REQUIRED)
+find_package(spdlog REQUIRED)
 
 # World model, BARN dataset loader, generator, difficulty metrics.
 add_library(barn_worlds STATIC
@@ -83,6 +85,17 @@ target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d ms
 
 add_executable(barn-worlds worlds/barn_worlds_main.cc)
 target_link_libraries(barn-worlds PRIVATE barn_worlds)
+# The env server: wire format, a worker's env host, the supervising process.
+add_library(barn_server STATIC
+  server/wire.cc
+  server/env_host.cc
+  server/supervisor.cc
+)
+target_link_libraries(barn_server PUBLIC barn_envs cppzmq spdlog::spdlog)
+
+add_executable(barn-server server/barn_server_main.cc)
+target_link_libraries(barn-server PRIVATE barn_server)
+
 add_executable(barn-eval envs/barn_eval_main.cc)
 target_link_libraries(barn-eval PRIVATE barn_envs)
 

@@ -17,14 +17,17 @@ Pose2 RelativeTo(const Pose2& origin, const Pose2& pose);
 // One 0.1 s tracking episode of the compensation face.
 struct TrackingWindow {
   Pose2 start_pose;
-  std::vector<Pose2> waypoints;  // band poses at (j + 1) * step_seconds after now, in the start frame
+  std::vector<Pose2>
+      waypoints;  // band poses at (j + 1) * step_seconds after now, in the start frame
   int step = 0;
 };
-TrackingWindow StartTrackingWindow(const NavigationEpisode& episode, int steps, double step_seconds);
+TrackingWindow StartTrackingWindow(const NavigationEpisode& episode, int steps,
+                                   double step_seconds);
 
 // The compensation face's observation keys and values ("obs:scan", "obs:waypoints", ...).
 std::map<std::string, std::vector<float>> CompensationObservation(const NavigationEpisode& episode,
-                                                                  const TrackingWindow& window, double laser_clip);
+                                                                  const TrackingWindow& window,
+                                                                  double laser_clip);
 
 // The tuning face's parameterisation: which parameters its action sets and their ranges.
 struct TuningAction {
@@ -34,6 +37,7 @@ struct TuningAction {
 // "obs:scan" plus the optional keys in `observe` ("goal", "velocity", "params").
 std::map<std::string, std::vector<float>> TuningObservation(const NavigationEpisode& episode,
                                                             const std::vector<std::string>& observe,
-                                                            const TuningAction& action, double laser_clip);
+                                                            const TuningAction& action,
+                                                            double laser_clip);
 
 }  // namespace barn

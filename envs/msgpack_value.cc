@@ -68,6 +68,12 @@ int64_t MsgpackValue::Integer() const {
   Fail("expected an integer");
 }
 
+uint64_t MsgpackValue::Unsigned() const {
+  if (object_->type == msgpack::type::POSITIVE_INTEGER) return object_->via.u64;
+  if (object_->type == msgpack::type::NEGATIVE_INTEGER) Fail("must be >= 0");
+  Fail("expected an integer");
+}
+
 bool MsgpackValue::Bool() const {
   if (object_->type != msgpack::type::BOOLEAN) Fail("expected true or false");
   return object_->via.boolean;

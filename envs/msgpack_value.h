@@ -29,6 +29,7 @@ class MsgpackValue {
   std::string String() const;
   double Number() const;  // ints and floats
   int64_t Integer() const;
+  uint64_t Unsigned() const;  // 0 .. 2^64 - 1 (seeds)
   bool Bool() const;
   std::vector<MsgpackValue> Array() const;
   std::string Binary() const;  // bin bytes (str accepted too)

@@ -18,9 +18,12 @@ std::shared_ptr<const Policy> Load(const std::string& bytes) {
 // rc50 under the tuning face: a constant compensation action (0, +0.5), i.e. +0.5 rad/s,
 // turns the robot left compared with the feedforward-only controller.
 TEST(FrozenPoliciesTest, CompensationPolicyDrivesRc50UnderTheTuningFace) {
-  const auto policy = Load(BuildPolicy("compensation", {{"obs:feedforward", 2}, {"obs:step", 1}}, 2, {}, {0.0f, 0.5f}));
+  const auto policy = Load(
+      BuildPolicy("compensation", {{"obs:feedforward", 2}, {"obs:step", 1}}, 2, {}, {0.0f, 0.5f}));
   auto yaw_after = [&](const std::string& controller) {
-    TuningFace face({{"world_set", std::string("gen:2:3")}, {"controller", controller}, {"laser_noise", false}});
+    TuningFace face({{"world_set", std::string("gen:2:3")},
+                     {"controller", controller},
+                     {"laser_noise", false}});
     if (controller == "rc50") face.LoadPolicy("compensation", policy);
     Observation obs;
     Info info;
@@ -39,14 +42,18 @@ TEST(FrozenPoliciesTest, Rc50WithoutAPolicyAndMisfitsAreRejected) {
   Info info;
   EXPECT_THROW(face.Reset(1, {}, &obs, &info), std::invalid_argument);
   // A compensation policy that reads a key the compensation face does not have.
-  EXPECT_THROW(face.LoadPolicy("compensation", Load(BuildPolicy("compensation", {{"obs:goal", 2}}, 2, {}, {0, 0}))),
+  EXPECT_THROW(face.LoadPolicy("compensation",
+                               Load(BuildPolicy("compensation", {{"obs:goal", 2}}, 2, {}, {0, 0}))),
                std::invalid_argument);
   // The wrong size of a known key, the wrong output size, the wrong role.
-  EXPECT_THROW(face.LoadPolicy("compensation", Load(BuildPolicy("compensation", {{"obs:pose", 2}}, 2, {}, {0, 0}))),
+  EXPECT_THROW(face.LoadPolicy("compensation",
+                               Load(BuildPolicy("compensation", {{"obs:pose", 2}}, 2, {}, {0, 0}))),
                std::invalid_argument);
-  EXPECT_THROW(face.LoadPolicy("compensation", Load(BuildPolicy("compensation", {{"obs:pose", 3}}, 1, {}, {0}))),
+  EXPECT_THROW(face.LoadPolicy("compensation",
+                               Load(BuildPolicy("compensation", {{"obs:pose", 3}}, 1, {}, {0}))),
                std::invalid_argument);
-  EXPECT_THROW(face.LoadPolicy("tuning", Load(BuildPolicy("compensation", {{"obs:pose", 3}}, 2, {}, {0, 0}))),
+  EXPECT_THROW(face.LoadPolicy("tuning",
+                               Load(BuildPolicy("compensation", {{"obs:pose", 3}}, 2, {}, {0, 0}))),
                std::invalid_argument);
 }
 
@@ -66,10 +73,11 @@ TEST(FrozenPoliciesTest, TuningPolicySetsTheParametersUnderTheCompensationFace) 
     face.Reset(std::nullopt, {}, &obs, &info);
   }
   EXPECT_DOUBLE_EQ(face.episode()->GetParameter("max_vel_x"), 1.5);
-  EXPECT_THROW(face.LoadPolicy("tuning", Load(BuildPolicy("tuning", {{"obs:scan", 720}}, 2, {}, {1.0f, 0.0f},
-                                                          {{"tuned_params", {"max_vel_x"}}},
-                                                          {{"param_low", {0.2}}, {"param_high", {1.5}}}))),
-               std::invalid_argument);  // two outputs for one parameter
+  EXPECT_THROW(
+      face.LoadPolicy("tuning", Load(BuildPolicy("tuning", {{"obs:scan", 720}}, 2, {}, {1.0f, 0.0f},
+                                                 {{"tuned_params", {"max_vel_x"}}},
+                                                 {{"param_low", {0.2}}, {"param_high", {1.5}}}))),
+      std::invalid_argument);  // two outputs for one parameter
 }
 
 }  // namespace

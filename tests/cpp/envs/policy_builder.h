@@ -3,7 +3,6 @@
 #pragma once
 
 #include <msgpack.hpp>
-
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,7 +14,8 @@ struct PolicyInputSpec {
   int size;
 };
 
-inline void PackFloat32(msgpack::packer<msgpack::sbuffer>& p, const std::vector<float>& values, std::vector<int> shape) {
+inline void PackFloat32(msgpack::packer<msgpack::sbuffer>& p, const std::vector<float>& values,
+                        std::vector<int> shape) {
   p.pack_map(3);
   p.pack("dtype");
   p.pack("float32");
@@ -23,14 +23,16 @@ inline void PackFloat32(msgpack::packer<msgpack::sbuffer>& p, const std::vector<
   p.pack(shape);
   p.pack("data");
   p.pack_bin(static_cast<uint32_t>(values.size() * 4));
-  p.pack_bin_body(reinterpret_cast<const char*>(values.data()), static_cast<uint32_t>(values.size() * 4));
+  p.pack_bin_body(reinterpret_cast<const char*>(values.data()),
+                  static_cast<uint32_t>(values.size() * 4));
 }
 
 // `config` entries are packed as given (strings, numbers or string lists).
-inline std::string BuildPolicy(const std::string& face, const std::vector<PolicyInputSpec>& inputs, int outputs,
-                               const std::vector<float>& weight, const std::vector<float>& bias,
-                               const std::vector<std::pair<std::string, std::vector<std::string>>>& string_lists = {},
-                               const std::vector<std::pair<std::string, std::vector<double>>>& number_lists = {}) {
+inline std::string BuildPolicy(
+    const std::string& face, const std::vector<PolicyInputSpec>& inputs, int outputs,
+    const std::vector<float>& weight, const std::vector<float>& bias,
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& string_lists = {},
+    const std::vector<std::pair<std::string, std::vector<double>>>& number_lists = {}) {
   msgpack::sbuffer buffer;
   msgpack::packer<msgpack::sbuffer> p(buffer);
   p.pack_map(6);
@@ -66,8 +68,9 @@ inline std::string BuildPolicy(const std::string& face, const std::vector<Policy
   p.pack_array(1);
   p.pack_map(3);
   p.pack("weight");
-  PackFloat32(p, weight.empty() ? std::vector<float>(static_cast<size_t>(outputs * width), 0.0f) : weight,
-              {outputs, width});
+  PackFloat32(
+      p, weight.empty() ? std::vector<float>(static_cast<size_t>(outputs * width), 0.0f) : weight,
+      {outputs, width});
   p.pack("bias");
   PackFloat32(p, bias, {outputs});
   p.pack("activation");

@@ -1,0 +1,252 @@
+#include "server/env_host.h"
+
+#include <cstring>
+
+#include "envs/compensation_face.h"
+#include "envs/policy.h"
+#include "envs/tuning_face.h"
+
+namespace barn {
+
+using wire::Packer;
+using wire::RequestError;
+
+namespace {
+
+std::unique_ptr<EnvFace> MakeFace(const std::string& face, const ConfigMap& config) {
+  try {
+    if (face == "tuning") return std::make_unique<TuningFace>(config);
+    if (face == "compensation") return std::make_unique<CompensationFace>(config);
+  } catch (const std::invalid_argument& error) {
+    throw RequestError("bad_config", error.what());
+  } catch (const std::runtime_error& error) {
+    throw RequestError("bad_config", error.what());
+  }
+  throw RequestError("bad_request", "unknown face '" + face + "' (expected tuning or compensation)");
+}
+
+std::optional<uint64_t> OptionalSeed(const MsgpackValue& value) {
+  if (value.IsNil()) return std::nullopt;
+  return value.Unsigned();
+}
+
+}  // namespace
+
+int EnvHost::env_count() const {
+  int n = 0;
+  for (const auto& [id, group] : groups_) n += static_cast<int>(group.envs.size());
+  return n;
+}
+
+std::string EnvHost::Handle(const std::string& request) {
+  try {
+    const msgpack::object_handle handle = msgpack::unpack(request.data(), request.size());
+    return HandleParsed(MsgpackValue(handle.get(), ""));
+  } catch (const RequestError& error) {
+    return wire::ErrorReply(nullptr, error.code, error.what());
+  } catch (const std::invalid_argument& error) {
+    return wire::ErrorReply(nullptr, "bad_request", error.what());
+  } catch (const std::exception& error) {
+    return wire::ErrorReply(nullptr, "internal", error.what());
+  }
+}
+
+std::string EnvHost::HandleParsed(const MsgpackValue& request) {
+  const std::string op = request.Get("op").String();
+  if (op == "make") return Make(request);
+  if (op == "reset") return Reset(request);
+  if (op == "step") return Step(request);
+  if (op == "load_policy") return LoadPolicy(request);
+  if (op == "close") {
+    groups_.erase(request.Get("group").Integer());
+    msgpack::sbuffer buffer;
+    Packer p(buffer);
+    p.pack_map(1);
+    p.pack("ok");
+    p.pack(true);
+    return std::string(buffer.data(), buffer.size());
+  }
+  throw RequestError("unknown_op", "unknown worker op '" + op + "'");
+}
+
+EnvHost::Group& EnvHost::Find(const MsgpackValue& request) {
+  const int64_t id = request.Get("group").Integer();
+  auto it = groups_.find(id);
+  if (it == groups_.end()) throw RequestError("unknown_group", "no env group " + std::to_string(id) + " on this worker");
+  return it->second;
+}
+
+std::string EnvHost::Make(const MsgpackValue& request) {
+  const int64_t id = request.Get("group").Integer();
+  const std::string face = request.Get("face").String();
+  MsgpackValue config_value = request;
+  const ConfigMap config = request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
+  const std::vector<MsgpackValue> seeds = request.Get("seeds").Array();
+  Group group;
+  for (const MsgpackValue& seed : seeds) {
+    Env env;
+    env.face = MakeFace(face, config);
+    env.pending_seed = OptionalSeed(seed);
+    group.envs.push_back(std::move(env));
+  }
+  if (group.envs.empty()) throw RequestError("bad_request", "make needs at least one env");
+  group.spec = group.envs.front().face->spec();
+  groups_[id] = std::move(group);
+  msgpack::sbuffer buffer;
+  Packer p(buffer);
+  p.pack_map(1);
+  p.pack("ok");
+  p.pack(true);
+  return std::string(buffer.data(), buffer.size());
+}
+
+std::string EnvHost::Reset(const MsgpackValue& request) {
+  Group& group = Find(request);
+  const std::vector<MsgpackValue> envs = request.Get("envs").Array();
+  MsgpackValue seeds = request, options = request;
+  const bool has_seeds = request.Find("seeds", &seeds) && !seeds.IsNil();
+  const bool has_options = request.Find("options", &options) && !options.IsNil();
+  const std::vector<MsgpackValue> seed_list = has_seeds ? seeds.Array() : std::vector<MsgpackValue>{};
+  const std::vector<MsgpackValue> option_list = has_options ? options.Array() : std::vector<MsgpackValue>{};
+  if ((has_seeds && seed_list.size() != envs.size()) || (has_options && option_list.size() != envs.size())) {
+    throw RequestError("bad_request", "reset: seeds and options need one entry per reset env");
+  }
+  for (size_t k = 0; k < envs.size(); ++k) {
+    const int64_t local = envs[k].Integer();
+    if (local < 0 || local >= static_cast<int64_t>(group.envs.size())) throw RequestError("bad_request", "bad env index");
+    Env& env = group.envs[static_cast<size_t>(local)];
+    std::optional<uint64_t> seed = has_seeds ? OptionalSeed(seed_list[k]) : std::nullopt;
+    if (!seed && env.pending_seed) seed = env.pending_seed;
+    env.pending_seed.reset();
+    ResetOptions reset_options;
+    MsgpackValue index = request;
+    if (has_options && !option_list[k].IsNil() && option_list[k].Find("world_index", &index)) {
+      reset_options.world_index = static_cast<int>(index.Integer());
+    }
+    try {
+      env.face->Reset(seed, reset_options, &env.obs, &env.info);
+    } catch (const std::invalid_argument& error) {
+      throw RequestError("bad_request", error.what());
+    }
+    env.has_obs = true;
+  }
+  return Reply(group, nullptr);
+}
+
+std::string EnvHost::Step(const MsgpackValue& request) {
+  Group& group = Find(request);
+  const wire::Array action = wire::ReadArray(request.Get("action"));
+  const int64_t width = group.spec.action.size();
+  const int64_t count = static_cast<int64_t>(group.envs.size());
+  if (action.dtype != DType::kFloat32 || action.shape.size() != 2 || action.shape[0] != count || action.shape[1] != width) {
+    throw RequestError("invalid_action", "action must be float32 of shape (" + std::to_string(count) + ", " +
+                                             std::to_string(width) + ")");
+  }
+  std::vector<StepOutcome> outcomes;
+  for (int64_t i = 0; i < count; ++i) {
+    Env& env = group.envs[static_cast<size_t>(i)];
+    if (!env.has_obs) throw RequestError("bad_request", "env " + std::to_string(i) + " was never reset");
+    std::vector<float> a(static_cast<size_t>(width));
+    std::memcpy(a.data(), action.bytes.data() + i * width * 4, static_cast<size_t>(width) * 4);
+    try {
+      outcomes.push_back(env.face->Step(a, &env.obs, &env.info));
+    } catch (const std::invalid_argument& error) {
+      throw RequestError("invalid_action", "env " + std::to_string(i) + ": " + error.what());
+    }
+  }
+  return Reply(group, &outcomes);
+}
+
+std::string EnvHost::LoadPolicy(const MsgpackValue& request) {
+  Group& group = Find(request);
+  const std::string role = request.Get("role").String();
+  std::shared_ptr<const Policy> policy;
+  try {
+    policy = std::make_shared<const Policy>(Policy::Parse(request.Get("policy").Binary()));
+    for (Env& env : group.envs) {
+      if (auto* tuning = dynamic_cast<TuningFace*>(env.face.get())) tuning->LoadPolicy(role, policy);
+      else if (auto* compensation = dynamic_cast<CompensationFace*>(env.face.get())) compensation->LoadPolicy(role, policy);
+    }
+  } catch (const std::invalid_argument& error) {
+    throw RequestError("bad_policy", error.what());
+  }
+  msgpack::sbuffer buffer;
+  Packer p(buffer);
+  p.pack_map(1);
+  p.pack("ok");
+  p.pack(true);
+  return std::string(buffer.data(), buffer.size());
+}
+
+std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* outcomes) const {
+  const int64_t n = static_cast<int64_t>(group.envs.size());
+  msgpack::sbuffer buffer;
+  Packer p(buffer);
+  p.pack_map(outcomes ? 6 : 3);
+  p.pack("ok");
+  p.pack(true);
+  p.pack("obs");
+  p.pack_map(static_cast<uint32_t>(group.spec.observation.size()));
+  for (size_t k = 0; k < group.spec.observation.size(); ++k) {
+    const ArraySpec& spec = group.spec.observation[k];
+    std::vector<float> data;
+    data.reserve(static_cast<size_t>(n * spec.size()));
+    for (const Env& env : group.envs) {
+      if (env.has_obs) data.insert(data.end(), env.obs[k].begin(), env.obs[k].end());
+      else data.insert(data.end(), static_cast<size_t>(spec.size()), 0.0f);  // never reset yet
+    }
+    std::vector<int64_t> shape{n};
+    shape.insert(shape.end(), spec.shape.begin(), spec.shape.end());
+    p.pack(spec.key);
+    wire::PackArray(p, DType::kFloat32, shape, data.data(), data.size() * 4);
+  }
+  p.pack("info");
+  p.pack_map(static_cast<uint32_t>(group.spec.info.size()));
+  for (size_t k = 0; k < group.spec.info.size(); ++k) {
+    const ArraySpec& spec = group.spec.info[k];
+    p.pack(spec.key);
+    if (spec.dtype == DType::kString) {
+      p.pack_array(static_cast<uint32_t>(n));
+      for (const Env& env : group.envs) p.pack(env.has_obs ? std::get<std::string>(env.info[k].second) : std::string());
+      continue;
+    }
+    if (spec.dtype == DType::kBool) {
+      std::vector<uint8_t> data;
+      for (const Env& env : group.envs) data.push_back(env.has_obs && std::get<bool>(env.info[k].second));
+      wire::PackArray(p, DType::kBool, {n}, data.data(), data.size());
+      continue;
+    }
+    std::vector<double> data;
+    for (const Env& env : group.envs) {
+      if (!env.has_obs) {
+        data.insert(data.end(), static_cast<size_t>(spec.size()), 0.0);
+      } else if (const double* d = std::get_if<double>(&env.info[k].second)) {
+        data.push_back(*d);
+      } else {
+        const auto& v = std::get<std::vector<double>>(env.info[k].second);
+        data.insert(data.end(), v.begin(), v.end());
+      }
+    }
+    std::vector<int64_t> shape{n};
+    shape.insert(shape.end(), spec.shape.begin(), spec.shape.end());
+    wire::PackArray(p, DType::kFloat64, shape, data.data(), data.size() * 8);
+  }
+  if (outcomes) {
+    std::vector<double> reward;
+    std::vector<uint8_t> terminated, truncated;
+    for (const StepOutcome& o : *outcomes) {
+      reward.push_back(o.reward);
+      terminated.push_back(o.terminated);
+      truncated.push_back(o.truncated);
+    }
+    p.pack("reward");
+    wire::PackArray(p, DType::kFloat64, {n}, reward.data(), reward.size() * 8);
+    p.pack("terminated");
+    wire::PackArray(p, DType::kBool, {n}, terminated.data(), terminated.size());
+    p.pack("truncated");
+    wire::PackArray(p, DType::kBool, {n}, truncated.data(), truncated.size());
+  }
+  return std::string(buffer.data(), buffer.size());
+}
+
+}  // namespace barn

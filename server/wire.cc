@@ -1,0 +1,204 @@
+#include "server/wire.h"
+
+#include <cstring>
+
+namespace barn::wire {
+
+size_t ItemBytes(DType dtype) {
+  switch (dtype) {
+    case DType::kFloat32: return 4;
+    case DType::kFloat64: return 8;
+    case DType::kInt32: return 4;
+    case DType::kBool: return 1;
+    case DType::kString: return 0;
+  }
+  return 0;
+}
+
+size_t Array::row_bytes() const {
+  size_t n = ItemBytes(dtype);
+  for (size_t i = 1; i < shape.size(); ++i) n *= static_cast<size_t>(shape[i]);
+  return n;
+}
+
+DType ParseDType(const MsgpackValue& value) {
+  const std::string name = value.String();
+  if (name == "float32" || name == "<f4") return DType::kFloat32;
+  if (name == "float64" || name == "<f8") return DType::kFloat64;
+  if (name == "int32" || name == "<i4") return DType::kInt32;
+  if (name == "bool" || name == "|b1") return DType::kBool;
+  throw RequestError("bad_request", value.path() + ": unsupported dtype '" + name + "'");
+}
+
+Array ReadArray(const MsgpackValue& value) {
+  Array array;
+  try {
+    array.dtype = ParseDType(value.Get("dtype"));
+    int64_t count = 1;
+    for (const MsgpackValue& dim : value.Get("shape").Array()) {
+      const int64_t d = dim.Integer();
+      if (d < 0 || d > (int64_t{1} << 31)) throw RequestError("bad_request", dim.path() + ": bad dimension");
+      array.shape.push_back(d);
+      count *= d;
+      if (count > (int64_t{1} << 32)) throw RequestError("bad_request", value.path() + ": array too large");
+    }
+    array.bytes = value.Get("data").Binary();
+    if (array.bytes.size() != static_cast<size_t>(count) * ItemBytes(array.dtype)) {
+      throw RequestError("bad_request", value.path() + ": data holds " + std::to_string(array.bytes.size()) +
+                                            " bytes, dtype and shape need " +
+                                            std::to_string(count * static_cast<int64_t>(ItemBytes(array.dtype))));
+    }
+  } catch (const std::invalid_argument& error) {
+    throw RequestError("bad_request", error.what());
+  }
+  return array;
+}
+
+void PackArray(Packer& p, DType dtype, const std::vector<int64_t>& shape, const void* data, size_t bytes) {
+  p.pack_map(3);
+  p.pack("dtype");
+  p.pack(DTypeName(dtype));
+  p.pack("shape");
+  p.pack(shape);
+  p.pack("data");
+  p.pack_bin(static_cast<uint32_t>(bytes));
+  p.pack_bin_body(static_cast<const char*>(data), static_cast<uint32_t>(bytes));
+}
+
+void PackArray(Packer& p, const Array& array) {
+  PackArray(p, array.dtype, array.shape, array.bytes.data(), array.bytes.size());
+}
+
+namespace {
+
+void PackConfigValue(Packer& p, const ConfigValue& value) {
+  std::visit(
+      [&](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>) p.pack_double(v);  // keep floats floats
+        else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          p.pack_array(static_cast<uint32_t>(v.size()));
+          for (double x : v) p.pack_double(x);
+        } else {
+          p.pack(v);
+        }
+      },
+      value);
+}
+
+void PackArraySpec(Packer& p, const ArraySpec& a) {
+  p.pack_map(7);
+  p.pack("key");
+  p.pack(a.key);
+  p.pack("dtype");
+  p.pack(DTypeName(a.dtype));
+  p.pack("shape");
+  p.pack(a.shape);
+  p.pack("low");
+  p.pack_double(a.low);
+  p.pack("high");
+  p.pack_double(a.high);
+  p.pack("unit");
+  p.pack(a.unit);
+  p.pack("help");
+  p.pack(a.help);
+}
+
+}  // namespace
+
+void PackSpec(Packer& p, const FaceSpec& spec) {
+  p.pack_map(7);
+  p.pack("name");
+  p.pack(spec.name);
+  p.pack("step_seconds");
+  p.pack_double(spec.step_seconds);
+  p.pack("max_episode_steps");
+  p.pack(spec.max_episode_steps);
+  p.pack("config");
+  p.pack_array(static_cast<uint32_t>(spec.config.size()));
+  for (const ConfigFieldSpec& field : spec.config) {
+    p.pack_map(5);
+    p.pack("name");
+    p.pack(field.name);
+    p.pack("type");
+    p.pack(ConfigTypeName(field.default_value));
+    p.pack("default");
+    PackConfigValue(p, field.default_value);
+    p.pack("unit");
+    p.pack(field.unit);
+    p.pack("help");
+    p.pack(field.help);
+  }
+  p.pack("observation");
+  p.pack_array(static_cast<uint32_t>(spec.observation.size()));
+  for (const ArraySpec& a : spec.observation) PackArraySpec(p, a);
+  p.pack("action");
+  PackArraySpec(p, spec.action);
+  p.pack("info");
+  p.pack_array(static_cast<uint32_t>(spec.info.size()));
+  for (const ArraySpec& a : spec.info) PackArraySpec(p, a);
+}
+
+ConfigMap ReadConfig(const MsgpackValue& value) {
+  ConfigMap config;
+  try {
+    if (value.IsNil()) return config;
+    for (const std::string& key : value.Keys()) {
+      const MsgpackValue item = value.Get(key);
+      const msgpack::object& o = item.object();
+      switch (o.type) {
+        case msgpack::type::BOOLEAN: config[key] = item.Bool(); break;
+        case msgpack::type::POSITIVE_INTEGER:
+        case msgpack::type::NEGATIVE_INTEGER: config[key] = item.Integer(); break;
+        case msgpack::type::FLOAT32:
+        case msgpack::type::FLOAT64: config[key] = item.Number(); break;
+        case msgpack::type::STR: config[key] = item.String(); break;
+        case msgpack::type::ARRAY:
+          if (o.via.array.size > 0 && o.via.array.ptr[0].type == msgpack::type::STR) config[key] = item.StringList();
+          else config[key] = item.NumberList();
+          break;
+        default: throw RequestError("bad_config", item.path() + ": unsupported value type");
+      }
+    }
+  } catch (const std::invalid_argument& error) {
+    throw RequestError("bad_config", error.what());
+  }
+  return config;
+}
+
+Array Gather(const std::vector<const Array*>& parts, const std::vector<std::pair<int, int64_t>>& order) {
+  Array out;
+  const Array& first = *parts.at(static_cast<size_t>(order.at(0).first));
+  out.dtype = first.dtype;
+  out.shape = first.shape;
+  if (out.shape.empty()) out.shape.push_back(1);
+  out.shape[0] = static_cast<int64_t>(order.size());
+  const size_t row = first.row_bytes();
+  out.bytes.resize(row * order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    const Array& part = *parts[static_cast<size_t>(order[k].first)];
+    std::memcpy(&out.bytes[k * row], &part.bytes[static_cast<size_t>(order[k].second) * row], row);
+  }
+  return out;
+}
+
+std::string ErrorReply(const msgpack::object* id, const std::string& code, const std::string& message) {
+  msgpack::sbuffer buffer;
+  Packer p(buffer);
+  p.pack_map(id ? 3 : 2);
+  p.pack("ok");
+  p.pack(false);
+  if (id) {
+    p.pack("id");
+    p.pack(*id);
+  }
+  p.pack("error");
+  p.pack_map(2);
+  p.pack("code");
+  p.pack(code);
+  p.pack("message");
+  p.pack(message);
+  return std::string(buffer.data(), buffer.size());
+}
+
+}  // namespace barn::wire
