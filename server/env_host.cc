@@ -22,7 +22,8 @@ std::unique_ptr<EnvFace> MakeFace(const std::string& face, const ConfigMap& conf
   } catch (const std::runtime_error& error) {
     throw RequestError("bad_config", error.what());
   }
-  throw RequestError("bad_request", "unknown face '" + face + "' (expected tuning or compensation)");
+  throw RequestError("bad_request",
+                     "unknown face '" + face + "' (expected tuning or compensation)");
 }
 
 std::optional<uint64_t> OptionalSeed(const MsgpackValue& value) {
@@ -39,8 +40,14 @@ int EnvHost::env_count() const {
 }
 
 std::string EnvHost::Handle(const std::string& request) {
+  msgpack::object_handle handle;
   try {
-    const msgpack::object_handle handle = msgpack::unpack(request.data(), request.size());
+    handle = msgpack::unpack(request.data(), request.size());
+  } catch (const std::exception& error) {
+    return wire::ErrorReply(nullptr, "bad_message",
+                            std::string("not a msgpack message: ") + error.what());
+  }
+  try {
     return HandleParsed(MsgpackValue(handle.get(), ""));
   } catch (const RequestError& error) {
     return wire::ErrorReply(nullptr, error.code, error.what());
@@ -72,7 +79,8 @@ std::string EnvHost::HandleParsed(const MsgpackValue& request) {
 EnvHost::Group& EnvHost::Find(const MsgpackValue& request) {
   const int64_t id = request.Get("group").Integer();
   auto it = groups_.find(id);
-  if (it == groups_.end()) throw RequestError("unknown_group", "no env group " + std::to_string(id) + " on this worker");
+  if (it == groups_.end())
+    throw RequestError("unknown_group", "no env group " + std::to_string(id) + " on this worker");
   return it->second;
 }
 
@@ -80,7 +88,8 @@ std::string EnvHost::Make(const MsgpackValue& request) {
   const int64_t id = request.Get("group").Integer();
   const std::string face = request.Get("face").String();
   MsgpackValue config_value = request;
-  const ConfigMap config = request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
+  const ConfigMap config =
+      request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
   const std::vector<MsgpackValue> seeds = request.Get("seeds").Array();
   Group group;
   for (const MsgpackValue& seed : seeds) {
@@ -106,14 +115,18 @@ std::string EnvHost::Reset(const MsgpackValue& request) {
   MsgpackValue seeds = request, options = request;
   const bool has_seeds = request.Find("seeds", &seeds) && !seeds.IsNil();
   const bool has_options = request.Find("options", &options) && !options.IsNil();
-  const std::vector<MsgpackValue> seed_list = has_seeds ? seeds.Array() : std::vector<MsgpackValue>{};
-  const std::vector<MsgpackValue> option_list = has_options ? options.Array() : std::vector<MsgpackValue>{};
-  if ((has_seeds && seed_list.size() != envs.size()) || (has_options && option_list.size() != envs.size())) {
+  const std::vector<MsgpackValue> seed_list =
+      has_seeds ? seeds.Array() : std::vector<MsgpackValue>{};
+  const std::vector<MsgpackValue> option_list =
+      has_options ? options.Array() : std::vector<MsgpackValue>{};
+  if ((has_seeds && seed_list.size() != envs.size()) ||
+      (has_options && option_list.size() != envs.size())) {
     throw RequestError("bad_request", "reset: seeds and options need one entry per reset env");
   }
   for (size_t k = 0; k < envs.size(); ++k) {
     const int64_t local = envs[k].Integer();
-    if (local < 0 || local >= static_cast<int64_t>(group.envs.size())) throw RequestError("bad_request", "bad env index");
+    if (local < 0 || local >= static_cast<int64_t>(group.envs.size()))
+      throw RequestError("bad_request", "bad env index");
     Env& env = group.envs[static_cast<size_t>(local)];
     std::optional<uint64_t> seed = has_seeds ? OptionalSeed(seed_list[k]) : std::nullopt;
     if (!seed && env.pending_seed) seed = env.pending_seed;
@@ -138,14 +151,17 @@ std::string EnvHost::Step(const MsgpackValue& request) {
   const wire::Array action = wire::ReadArray(request.Get("action"));
   const int64_t width = group.spec.action.size();
   const int64_t count = static_cast<int64_t>(group.envs.size());
-  if (action.dtype != DType::kFloat32 || action.shape.size() != 2 || action.shape[0] != count || action.shape[1] != width) {
-    throw RequestError("invalid_action", "action must be float32 of shape (" + std::to_string(count) + ", " +
-                                             std::to_string(width) + ")");
+  if (action.dtype != DType::kFloat32 || action.shape.size() != 2 || action.shape[0] != count ||
+      action.shape[1] != width) {
+    throw RequestError("invalid_action", "action must be float32 of shape (" +
+                                             std::to_string(count) + ", " + std::to_string(width) +
+                                             ")");
   }
   std::vector<StepOutcome> outcomes;
   for (int64_t i = 0; i < count; ++i) {
     Env& env = group.envs[static_cast<size_t>(i)];
-    if (!env.has_obs) throw RequestError("bad_request", "env " + std::to_string(i) + " was never reset");
+    if (!env.has_obs)
+      throw RequestError("bad_request", "env " + std::to_string(i) + " was never reset");
     std::vector<float> a(static_cast<size_t>(width));
     std::memcpy(a.data(), action.bytes.data() + i * width * 4, static_cast<size_t>(width) * 4);
     try {
@@ -164,8 +180,10 @@ std::string EnvHost::LoadPolicy(const MsgpackValue& request) {
   try {
     policy = std::make_shared<const Policy>(Policy::Parse(request.Get("policy").Binary()));
     for (Env& env : group.envs) {
-      if (auto* tuning = dynamic_cast<TuningFace*>(env.face.get())) tuning->LoadPolicy(role, policy);
-      else if (auto* compensation = dynamic_cast<CompensationFace*>(env.face.get())) compensation->LoadPolicy(role, policy);
+      if (auto* tuning = dynamic_cast<TuningFace*>(env.face.get()))
+        tuning->LoadPolicy(role, policy);
+      else if (auto* compensation = dynamic_cast<CompensationFace*>(env.face.get()))
+        compensation->LoadPolicy(role, policy);
     }
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_policy", error.what());
@@ -192,8 +210,10 @@ std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* o
     std::vector<float> data;
     data.reserve(static_cast<size_t>(n * spec.size()));
     for (const Env& env : group.envs) {
-      if (env.has_obs) data.insert(data.end(), env.obs[k].begin(), env.obs[k].end());
-      else data.insert(data.end(), static_cast<size_t>(spec.size()), 0.0f);  // never reset yet
+      if (env.has_obs)
+        data.insert(data.end(), env.obs[k].begin(), env.obs[k].end());
+      else
+        data.insert(data.end(), static_cast<size_t>(spec.size()), 0.0f);  // never reset yet
     }
     std::vector<int64_t> shape{n};
     shape.insert(shape.end(), spec.shape.begin(), spec.shape.end());
@@ -207,12 +227,14 @@ std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* o
     p.pack(spec.key);
     if (spec.dtype == DType::kString) {
       p.pack_array(static_cast<uint32_t>(n));
-      for (const Env& env : group.envs) p.pack(env.has_obs ? std::get<std::string>(env.info[k].second) : std::string());
+      for (const Env& env : group.envs)
+        p.pack(env.has_obs ? std::get<std::string>(env.info[k].second) : std::string());
       continue;
     }
     if (spec.dtype == DType::kBool) {
       std::vector<uint8_t> data;
-      for (const Env& env : group.envs) data.push_back(env.has_obs && std::get<bool>(env.info[k].second));
+      for (const Env& env : group.envs)
+        data.push_back(env.has_obs && std::get<bool>(env.info[k].second));
       wire::PackArray(p, DType::kBool, {n}, data.data(), data.size());
       continue;
     }

@@ -1,6 +1,7 @@
 #include "server/supervisor.h"
 
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,7 +9,6 @@
 #include <atomic>
 #include <cstring>
 #include <filesystem>
-#include <spdlog/spdlog.h>
 
 #include "envs/compensation_face.h"
 #include "envs/tuning_face.h"
@@ -24,7 +24,8 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-std::string OkReply(const msgpack::object* id, const std::function<void(Packer&)>& body, int fields) {
+std::string OkReply(const msgpack::object* id, const std::function<void(Packer&)>& body,
+                    int fields) {
   msgpack::sbuffer buffer;
   Packer p(buffer);
   p.pack_map(static_cast<uint32_t>(fields + 1 + (id ? 1 : 0)));
@@ -45,7 +46,8 @@ FaceSpec SpecFor(const std::string& face, const ConfigMap& config) {
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_config", error.what());
   }
-  throw RequestError("bad_request", "unknown face '" + face + "' (expected tuning or compensation)");
+  throw RequestError("bad_request",
+                     "unknown face '" + face + "' (expected tuning or compensation)");
 }
 
 }  // namespace
@@ -53,8 +55,10 @@ FaceSpec SpecFor(const std::string& face, const ConfigMap& config) {
 void Supervisor::RequestStop() { g_stop = true; }
 
 Supervisor::Supervisor(ServerOptions options) : options_(std::move(options)), context_(1) {
-  if (options_.workers < 1 || options_.workers > 256) throw std::invalid_argument("--workers must be in [1, 256]");
-  if (options_.worker_executable.empty()) options_.worker_executable = std::filesystem::read_symlink("/proc/self/exe");
+  if (options_.workers < 1 || options_.workers > 256)
+    throw std::invalid_argument("--workers must be in [1, 256]");
+  if (options_.worker_executable.empty())
+    options_.worker_executable = std::filesystem::read_symlink("/proc/self/exe");
 }
 
 Supervisor::~Supervisor() { Shutdown(); }
@@ -67,8 +71,8 @@ void Supervisor::StartWorker(int slot) {
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     // A fresh process image: ZeroMQ contexts must not cross a fork.
-    execl(options_.worker_executable.c_str(), "barn-server", "--worker", backend_endpoint_.c_str(), "--worker-id",
-          worker.id.c_str(), static_cast<char*>(nullptr));
+    execl(options_.worker_executable.c_str(), "barn-server", "--worker", backend_endpoint_.c_str(),
+          "--worker-id", worker.id.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   worker.pid = pid;
@@ -87,7 +91,8 @@ void Supervisor::StartWorker(int slot) {
       continue;  // a late reply from a dead worker's generation
     }
     int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) throw std::runtime_error("worker " + worker.id + " exited at start");
+    if (waitpid(pid, &status, WNOHANG) == pid)
+      throw std::runtime_error("worker " + worker.id + " exited at start");
   }
   throw std::runtime_error("worker " + worker.id + " did not start within 20 s");
 }
@@ -98,8 +103,8 @@ void Supervisor::WorkerDied(int slot, const std::string& why) {
   for (auto& [id, group] : groups_) {
     if (group.envs_of.count(slot) && !group.lost) {
       group.lost = true;
-      group.lost_reason = "the worker hosting part of env group " + std::to_string(id) + " died (" + why +
-                          "); make the group again";
+      group.lost_reason = "the worker hosting part of env group " + std::to_string(id) + " died (" +
+                          why + "); make the group again";
     }
   }
   worker.pid = -1;
@@ -109,9 +114,11 @@ void Supervisor::WorkerDied(int slot, const std::string& why) {
 void Supervisor::CheckWorkers() {
   for (size_t slot = 0; slot < workers_.size(); ++slot) {
     int status = 0;
-    if (workers_[slot].pid > 0 && waitpid(workers_[slot].pid, &status, WNOHANG) == workers_[slot].pid) {
-      WorkerDied(static_cast<int>(slot), WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
-                                                             : "exited with status " + std::to_string(WEXITSTATUS(status)));
+    if (workers_[slot].pid > 0 &&
+        waitpid(workers_[slot].pid, &status, WNOHANG) == workers_[slot].pid) {
+      WorkerDied(static_cast<int>(slot),
+                 WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                                     : "exited with status " + std::to_string(WEXITSTATUS(status)));
     }
   }
 }
@@ -125,7 +132,8 @@ std::map<int, std::string> Supervisor::CallWorkers(const std::map<int, std::stri
     zmq::send_multipart(*backend_, frames);
   }
   std::map<int, std::string> replies;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.worker_timeout);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.worker_timeout);
   while (replies.size() < requests.size()) {
     zmq::pollitem_t item{static_cast<void*>(*backend_), 0, ZMQ_POLLIN, 0};
     zmq::poll(&item, 1, std::chrono::milliseconds(50));
@@ -142,9 +150,11 @@ std::map<int, std::string> Supervisor::CallWorkers(const std::map<int, std::stri
       int status = 0;
       const pid_t pid = workers_[static_cast<size_t>(slot)].pid;
       if (!replies.count(slot) && waitpid(pid, &status, WNOHANG) == pid) {
-        WorkerDied(slot, WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
-                                             : "exited with status " + std::to_string(WEXITSTATUS(status)));
-        throw RequestError("worker_lost", "a worker died while serving this request; make the group again");
+        WorkerDied(slot, WIFSIGNALED(status)
+                             ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                             : "exited with status " + std::to_string(WEXITSTATUS(status)));
+        throw RequestError("worker_lost",
+                           "a worker died while serving this request; make the group again");
       }
     }
     if (std::chrono::steady_clock::now() > deadline) {
@@ -152,7 +162,8 @@ std::map<int, std::string> Supervisor::CallWorkers(const std::map<int, std::stri
         if (!replies.count(slot)) kill(workers_[static_cast<size_t>(slot)].pid, SIGKILL);
       }
       CheckWorkers();
-      throw RequestError("worker_lost", "a worker did not answer within the worker timeout; make the group again");
+      throw RequestError("worker_lost",
+                         "a worker did not answer within the worker timeout; make the group again");
     }
   }
   // Worker-side errors travel back as they are.
@@ -170,7 +181,8 @@ std::map<int, std::string> Supervisor::CallWorkers(const std::map<int, std::stri
 Supervisor::Group& Supervisor::FindGroup(const MsgpackValue& request, int64_t* group_id) {
   *group_id = request.Get("group").Integer();
   auto it = groups_.find(*group_id);
-  if (it == groups_.end()) throw RequestError("unknown_group", "no env group " + std::to_string(*group_id));
+  if (it == groups_.end())
+    throw RequestError("unknown_group", "no env group " + std::to_string(*group_id));
   if (it->second.lost) throw RequestError("worker_lost", it->second.lost_reason);
   it->second.last_used = std::chrono::steady_clock::now();
   return it->second;
@@ -179,34 +191,40 @@ Supervisor::Group& Supervisor::FindGroup(const MsgpackValue& request, int64_t* g
 std::string Supervisor::Hello(const MsgpackValue& request, const msgpack::object* id) {
   MsgpackValue version = request;
   if (request.Find("protocol", &version) && version.Integer() != wire::kProtocolVersion) {
-    throw RequestError("version_mismatch", "server speaks protocol " + std::to_string(wire::kProtocolVersion) +
-                                               ", client asked for " + std::to_string(version.Integer()));
+    throw RequestError("version_mismatch",
+                       "server speaks protocol " + std::to_string(wire::kProtocolVersion) +
+                           ", client asked for " + std::to_string(version.Integer()));
   }
-  return OkReply(id, [&](Packer& p) {
-    p.pack("protocol");
-    p.pack(wire::kProtocolVersion);
-    p.pack("server");
-    p.pack("barn-gym 0.1.0");
-    p.pack("faces");
-    p.pack(std::vector<std::string>{"tuning", "compensation"});
-    p.pack("limits");
-    p.pack_map(3);
-    p.pack("max_message_bytes");
-    p.pack(options_.max_message_bytes);
-    p.pack("max_envs_per_group");
-    p.pack(options_.max_envs_per_group);
-    p.pack("workers");
-    p.pack(options_.workers);
-  }, 4);
+  return OkReply(
+      id,
+      [&](Packer& p) {
+        p.pack("protocol");
+        p.pack(wire::kProtocolVersion);
+        p.pack("server");
+        p.pack("barn-gym 0.1.0");
+        p.pack("faces");
+        p.pack(std::vector<std::string>{"tuning", "compensation"});
+        p.pack("limits");
+        p.pack_map(3);
+        p.pack("max_message_bytes");
+        p.pack(options_.max_message_bytes);
+        p.pack("max_envs_per_group");
+        p.pack(options_.max_envs_per_group);
+        p.pack("workers");
+        p.pack(options_.workers);
+      },
+      4);
 }
 
 std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object* id) {
   const std::string face = request.Get("face").String();
   MsgpackValue config_value = request;
-  const ConfigMap config = request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
+  const ConfigMap config =
+      request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
   const int64_t count = request.Get("count").Integer();
   if (count < 1 || count > options_.max_envs_per_group) {
-    throw RequestError("bad_request", "count must be in [1, " + std::to_string(options_.max_envs_per_group) + "], got " +
+    throw RequestError("bad_request", "count must be in [1, " +
+                                          std::to_string(options_.max_envs_per_group) + "], got " +
                                           std::to_string(count));
   }
   MsgpackValue seed_value = request;
@@ -220,7 +238,8 @@ std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object*
   // groups stay on few workers (a worker crash then touches only those).
   std::vector<int> load(workers_.size(), 0);
   for (const auto& [gid, g] : groups_) {
-    for (const auto& [slot, envs] : g.envs_of) load[static_cast<size_t>(slot)] += static_cast<int>(envs.size());
+    for (const auto& [slot, envs] : g.envs_of)
+      load[static_cast<size_t>(slot)] += static_cast<int>(envs.size());
   }
   const int start = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
   for (int j = 0; j < group.count; ++j) {
@@ -245,8 +264,10 @@ std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object*
     p.pack("seeds");
     p.pack_array(static_cast<uint32_t>(envs.size()));
     for (int j : envs) {
-      if (seed) p.pack(MixSeed(*seed, static_cast<uint64_t>(j)));
-      else p.pack_nil();
+      if (seed)
+        p.pack(MixSeed(*seed, static_cast<uint64_t>(j)));
+      else
+        p.pack_nil();
     }
     requests[slot] = std::string(buffer.data(), buffer.size());
   }
@@ -254,18 +275,21 @@ std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object*
   group.last_used = std::chrono::steady_clock::now();
   const FaceSpec spec = group.spec;
   groups_[group_id] = std::move(group);
-  return OkReply(id, [&](Packer& p) {
-    p.pack("group");
-    p.pack(group_id);
-    p.pack("count");
-    p.pack(count);
-    p.pack("spec");
-    wire::PackSpec(p, spec);
-  }, 3);
+  return OkReply(
+      id,
+      [&](Packer& p) {
+        p.pack("group");
+        p.pack(group_id);
+        p.pack("count");
+        p.pack(count);
+        p.pack("spec");
+        wire::PackSpec(p, spec);
+      },
+      3);
 }
 
-std::string Supervisor::MergeReplies(const Group& group, const std::map<int, std::string>& replies, bool step,
-                                     const msgpack::object* id) {
+std::string Supervisor::MergeReplies(const Group& group, const std::map<int, std::string>& replies,
+                                     bool step, const msgpack::object* id) {
   std::vector<msgpack::object_handle> handles;
   std::vector<int> slot_index(workers_.size(), -1);
   for (const auto& [slot, reply] : replies) {
@@ -273,7 +297,8 @@ std::string Supervisor::MergeReplies(const Group& group, const std::map<int, std
     handles.push_back(msgpack::unpack(reply.data(), reply.size()));
   }
   std::vector<std::pair<int, int64_t>> order;
-  for (const auto& [slot, local] : group.placement) order.emplace_back(slot_index[static_cast<size_t>(slot)], local);
+  for (const auto& [slot, local] : group.placement)
+    order.emplace_back(slot_index[static_cast<size_t>(slot)], local);
   auto part = [&](size_t k) { return MsgpackValue(handles[k].get(), ""); };
   auto gather = [&](const std::string& section, const std::string& key) {
     std::vector<wire::Array> arrays;
@@ -286,33 +311,38 @@ std::string Supervisor::MergeReplies(const Group& group, const std::map<int, std
     for (const wire::Array& a : arrays) pointers.push_back(&a);
     return wire::Gather(pointers, order);
   };
-  return OkReply(id, [&](Packer& p) {
-    p.pack("obs");
-    p.pack_map(static_cast<uint32_t>(group.spec.observation.size()));
-    for (const ArraySpec& spec : group.spec.observation) {
-      p.pack(spec.key);
-      wire::PackArray(p, gather("obs", spec.key));
-    }
-    p.pack("info");
-    p.pack_map(static_cast<uint32_t>(group.spec.info.size()));
-    for (const ArraySpec& spec : group.spec.info) {
-      p.pack(spec.key);
-      if (spec.dtype == DType::kString) {
-        std::vector<std::vector<std::string>> lists;
-        for (size_t k = 0; k < handles.size(); ++k) lists.push_back(part(k).Get("info").Get(spec.key).StringList());
-        p.pack_array(static_cast<uint32_t>(order.size()));
-        for (const auto& [k, row] : order) p.pack(lists[static_cast<size_t>(k)][static_cast<size_t>(row)]);
-      } else {
-        wire::PackArray(p, gather("info", spec.key));
-      }
-    }
-    if (step) {
-      for (const char* key : {"reward", "terminated", "truncated"}) {
-        p.pack(key);
-        wire::PackArray(p, gather("", key));
-      }
-    }
-  }, step ? 5 : 2);
+  return OkReply(
+      id,
+      [&](Packer& p) {
+        p.pack("obs");
+        p.pack_map(static_cast<uint32_t>(group.spec.observation.size()));
+        for (const ArraySpec& spec : group.spec.observation) {
+          p.pack(spec.key);
+          wire::PackArray(p, gather("obs", spec.key));
+        }
+        p.pack("info");
+        p.pack_map(static_cast<uint32_t>(group.spec.info.size()));
+        for (const ArraySpec& spec : group.spec.info) {
+          p.pack(spec.key);
+          if (spec.dtype == DType::kString) {
+            std::vector<std::vector<std::string>> lists;
+            for (size_t k = 0; k < handles.size(); ++k)
+              lists.push_back(part(k).Get("info").Get(spec.key).StringList());
+            p.pack_array(static_cast<uint32_t>(order.size()));
+            for (const auto& [k, row] : order)
+              p.pack(lists[static_cast<size_t>(k)][static_cast<size_t>(row)]);
+          } else {
+            wire::PackArray(p, gather("info", spec.key));
+          }
+        }
+        if (step) {
+          for (const char* key : {"reward", "terminated", "truncated"}) {
+            p.pack(key);
+            wire::PackArray(p, gather("", key));
+          }
+        }
+      },
+      step ? 5 : 2);
 }
 
 std::string Supervisor::Reset(const MsgpackValue& request, const msgpack::object* id) {
@@ -324,7 +354,8 @@ std::string Supervisor::Reset(const MsgpackValue& request, const msgpack::object
   if (request.Find("mask", &field) && !field.IsNil()) {
     const wire::Array m = wire::ReadArray(field);
     if (m.dtype != DType::kBool || m.shape != std::vector<int64_t>{static_cast<int64_t>(n)}) {
-      throw RequestError("bad_request", "mask must be a bool array of shape (" + std::to_string(n) + ",)");
+      throw RequestError("bad_request",
+                         "mask must be a bool array of shape (" + std::to_string(n) + ",)");
     }
     for (size_t j = 0; j < n; ++j) mask[j] = m.bytes[j] != 0;
   }
@@ -336,7 +367,8 @@ std::string Supervisor::Reset(const MsgpackValue& request, const msgpack::object
   field = request;
   if (request.Find("seeds", &field) && !field.IsNil()) {
     const std::vector<MsgpackValue> list = field.Array();
-    if (list.size() != n) throw RequestError("bad_request", "seeds needs " + std::to_string(n) + " entries");
+    if (list.size() != n)
+      throw RequestError("bad_request", "seeds needs " + std::to_string(n) + " entries");
     for (size_t j = 0; j < n; ++j) {
       if (!list[j].IsNil()) seeds[j] = list[j].Unsigned();
     }
@@ -345,12 +377,15 @@ std::string Supervisor::Reset(const MsgpackValue& request, const msgpack::object
   field = request;
   if (request.Find("options", &field) && !field.IsNil()) {
     const std::vector<MsgpackValue> list = field.Array();
-    if (list.size() != n) throw RequestError("bad_request", "options needs " + std::to_string(n) + " entries");
+    if (list.size() != n)
+      throw RequestError("bad_request", "options needs " + std::to_string(n) + " entries");
     for (size_t j = 0; j < n; ++j) {
       if (!list[j].IsNil()) {
-        if (!list[j].IsMap()) throw RequestError("bad_request", list[j].path() + ": expected a map or nil");
+        if (!list[j].IsMap())
+          throw RequestError("bad_request", list[j].path() + ": expected a map or nil");
         MsgpackValue index = list[j];
-        if (list[j].Find("world_index", &index)) index.Integer();  // type check here, range on the worker
+        if (list[j].Find("world_index", &index))
+          index.Integer();  // type check here, range on the worker
         options[j] = &list[j].object();
       }
     }
@@ -374,15 +409,19 @@ std::string Supervisor::Reset(const MsgpackValue& request, const msgpack::object
     p.pack_array(static_cast<uint32_t>(locals.size()));
     for (int local : locals) {
       const auto& s = seeds[static_cast<size_t>(envs[static_cast<size_t>(local)])];
-      if (s) p.pack(*s);
-      else p.pack_nil();
+      if (s)
+        p.pack(*s);
+      else
+        p.pack_nil();
     }
     p.pack("options");
     p.pack_array(static_cast<uint32_t>(locals.size()));
     for (int local : locals) {
       const msgpack::object* o = options[static_cast<size_t>(envs[static_cast<size_t>(local)])];
-      if (o) p.pack(*o);
-      else p.pack_nil();
+      if (o)
+        p.pack(*o);
+      else
+        p.pack_nil();
     }
     requests[slot] = std::string(buffer.data(), buffer.size());
   }
@@ -397,9 +436,10 @@ std::string Supervisor::Step(const MsgpackValue& request, const msgpack::object*
   if (action.dtype != DType::kFloat32 || action.shape != std::vector<int64_t>{group.count, width}) {
     std::string shape;
     for (int64_t d : action.shape) shape += (shape.empty() ? "" : ", ") + std::to_string(d);
-    throw RequestError("invalid_action", std::string("action must be float32 of shape (") + std::to_string(group.count) +
-                                             ", " + std::to_string(width) + "), got " + DTypeName(action.dtype) + " (" +
-                                             shape + ")");
+    throw RequestError("invalid_action", std::string("action must be float32 of shape (") +
+                                             std::to_string(group.count) + ", " +
+                                             std::to_string(width) + "), got " +
+                                             DTypeName(action.dtype) + " (" + shape + ")");
   }
   const size_t row = static_cast<size_t>(width) * 4;
   for (int64_t j = 0; j < group.count; ++j) {
@@ -407,8 +447,9 @@ std::string Supervisor::Step(const MsgpackValue& request, const msgpack::object*
       float v;
       std::memcpy(&v, action.bytes.data() + j * static_cast<int64_t>(row) + k * 4, 4);
       if (!std::isfinite(v)) {
-        throw RequestError("invalid_action", "action[" + std::to_string(j) + ", " + std::to_string(k) + "] is " +
-                                                 std::to_string(v) + ": actions must be finite");
+        throw RequestError("invalid_action", "action[" + std::to_string(j) + ", " +
+                                                 std::to_string(k) + "] is " + std::to_string(v) +
+                                                 ": actions must be finite");
       }
     }
   }
@@ -424,7 +465,8 @@ std::string Supervisor::Step(const MsgpackValue& request, const msgpack::object*
     p.pack("group");
     p.pack(group_id);
     p.pack("action");
-    wire::PackArray(p, DType::kFloat32, {static_cast<int64_t>(envs.size()), width}, rows.data(), rows.size());
+    wire::PackArray(p, DType::kFloat32, {static_cast<int64_t>(envs.size()), width}, rows.data(),
+                    rows.size());
     requests[slot] = std::string(buffer.data(), buffer.size());
   }
   std::string reply = MergeReplies(group, CallWorkers(requests), true, id);
@@ -460,7 +502,8 @@ std::string Supervisor::LoadPolicy(const MsgpackValue& request, const msgpack::o
 std::string Supervisor::Close(const MsgpackValue& request, const msgpack::object* id) {
   const int64_t group_id = request.Get("group").Integer();
   auto it = groups_.find(group_id);
-  if (it == groups_.end()) throw RequestError("unknown_group", "no env group " + std::to_string(group_id));
+  if (it == groups_.end())
+    throw RequestError("unknown_group", "no env group " + std::to_string(group_id));
   std::map<int, std::string> requests;
   if (!it->second.lost) {
     for (const auto& [slot, envs] : it->second.envs_of) {
@@ -482,40 +525,44 @@ std::string Supervisor::Close(const MsgpackValue& request, const msgpack::object
 std::string Supervisor::Stats(const msgpack::object* id) {
   int envs = 0;
   for (const auto& [gid, g] : groups_) envs += g.lost ? 0 : g.count;
-  return OkReply(id, [&](Packer& p) {
-    p.pack("workers");
-    p.pack(static_cast<int>(workers_.size()));
-    p.pack("worker_pids");
-    std::vector<int> pids;
-    for (const Worker& w : workers_) pids.push_back(static_cast<int>(w.pid));
-    p.pack(pids);
-    p.pack("groups");
-    p.pack(static_cast<int>(groups_.size()));
-    p.pack("envs");
-    p.pack(envs);
-    p.pack("requests");
-    p.pack(requests_);
-    p.pack("errors");
-    p.pack(errors_);
-    p.pack("env_steps");
-    p.pack(env_steps_);
-    p.pack("latency_us");
-    p.pack_map(static_cast<uint32_t>(latency_.size()));
-    for (const auto& [op, l] : latency_) {
-      std::vector<double> sorted = l.samples;
-      std::sort(sorted.begin(), sorted.end());
-      p.pack(op);
-      p.pack_map(4);
-      p.pack("count");
-      p.pack(l.count);
-      p.pack("mean");
-      p.pack_double(l.count ? l.total / static_cast<double>(l.count) : 0.0);
-      p.pack("p50");
-      p.pack_double(sorted.empty() ? 0.0 : sorted[sorted.size() / 2]);
-      p.pack("p99");
-      p.pack_double(sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)]);
-    }
-  }, 8);
+  return OkReply(
+      id,
+      [&](Packer& p) {
+        p.pack("workers");
+        p.pack(static_cast<int>(workers_.size()));
+        p.pack("worker_pids");
+        std::vector<int> pids;
+        for (const Worker& w : workers_) pids.push_back(static_cast<int>(w.pid));
+        p.pack(pids);
+        p.pack("groups");
+        p.pack(static_cast<int>(groups_.size()));
+        p.pack("envs");
+        p.pack(envs);
+        p.pack("requests");
+        p.pack(requests_);
+        p.pack("errors");
+        p.pack(errors_);
+        p.pack("env_steps");
+        p.pack(env_steps_);
+        p.pack("latency_us");
+        p.pack_map(static_cast<uint32_t>(latency_.size()));
+        for (const auto& [op, l] : latency_) {
+          std::vector<double> sorted = l.samples;
+          std::sort(sorted.begin(), sorted.end());
+          p.pack(op);
+          p.pack_map(4);
+          p.pack("count");
+          p.pack(l.count);
+          p.pack("mean");
+          p.pack_double(l.count ? l.total / static_cast<double>(l.count) : 0.0);
+          p.pack("p50");
+          p.pack_double(sorted.empty() ? 0.0 : sorted[sorted.size() / 2]);
+          p.pack("p99");
+          p.pack_double(
+              sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)]);
+        }
+      },
+      8);
 }
 
 std::string Supervisor::Dispatch(const MsgpackValue& request, const msgpack::object* id) {
@@ -524,12 +571,16 @@ std::string Supervisor::Dispatch(const MsgpackValue& request, const msgpack::obj
   if (op == "ping") return OkReply(id, nullptr, 0);
   if (op == "spec") {
     MsgpackValue config_value = request;
-    const ConfigMap config = request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
+    const ConfigMap config =
+        request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
     const FaceSpec spec = SpecFor(request.Get("face").String(), config);
-    return OkReply(id, [&](Packer& p) {
-      p.pack("spec");
-      wire::PackSpec(p, spec);
-    }, 1);
+    return OkReply(
+        id,
+        [&](Packer& p) {
+          p.pack("spec");
+          wire::PackSpec(p, spec);
+        },
+        1);
   }
   if (op == "make") return Make(request, id);
   if (op == "reset") return Reset(request, id);
@@ -537,24 +588,27 @@ std::string Supervisor::Dispatch(const MsgpackValue& request, const msgpack::obj
   if (op == "load_policy") return LoadPolicy(request, id);
   if (op == "close") return Close(request, id);
   if (op == "stats") return Stats(id);
-  throw RequestError("unknown_op", "unknown op '" + op +
-                                       "' (hello, ping, spec, make, reset, step, load_policy, close, stats)");
+  throw RequestError(
+      "unknown_op",
+      "unknown op '" + op + "' (hello, ping, spec, make, reset, step, load_policy, close, stats)");
 }
 
 std::string Supervisor::HandleRequest(const std::string& payload) {
   ++requests_;
   if (payload.size() > options_.max_message_bytes) {
     ++errors_;
-    return wire::ErrorReply(nullptr, "too_large", "request of " + std::to_string(payload.size()) +
-                                                      " bytes exceeds the limit of " +
-                                                      std::to_string(options_.max_message_bytes));
+    return wire::ErrorReply(nullptr, "too_large",
+                            "request of " + std::to_string(payload.size()) +
+                                " bytes exceeds the limit of " +
+                                std::to_string(options_.max_message_bytes));
   }
   msgpack::object_handle handle;
   try {
     handle = msgpack::unpack(payload.data(), payload.size());
   } catch (const std::exception& error) {
     ++errors_;
-    return wire::ErrorReply(nullptr, "bad_message", std::string("not a msgpack message: ") + error.what());
+    return wire::ErrorReply(nullptr, "bad_message",
+                            std::string("not a msgpack message: ") + error.what());
   }
   const msgpack::object& root = handle.get();
   if (root.type != msgpack::type::MAP) {
@@ -567,7 +621,8 @@ std::string Supervisor::HandleRequest(const std::string& payload) {
   const auto start = std::chrono::steady_clock::now();
   std::string op = "?";
   MsgpackValue op_value = request;
-  if (request.Find("op", &op_value) && op_value.object().type == msgpack::type::STR) op = op_value.String();
+  if (request.Find("op", &op_value) && op_value.object().type == msgpack::type::STR)
+    op = op_value.String();
   std::string reply;
   try {
     reply = Dispatch(request, id);
@@ -583,7 +638,8 @@ std::string Supervisor::HandleRequest(const std::string& payload) {
     spdlog::error("request {} failed unexpectedly: {}", op, error.what());
     reply = wire::ErrorReply(id, "internal", error.what());
   }
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   Latency& l = latency_[op.size() <= 16 ? op : "?"];
   ++l.count;
   l.total += us;
@@ -596,7 +652,8 @@ void Supervisor::ReclaimIdleGroups() {
   const auto now = std::chrono::steady_clock::now();
   std::vector<int64_t> idle;
   for (const auto& [id, g] : groups_) {
-    if (std::chrono::duration<double>(now - g.last_used).count() > options_.idle_timeout) idle.push_back(id);
+    if (std::chrono::duration<double>(now - g.last_used).count() > options_.idle_timeout)
+      idle.push_back(id);
   }
   for (int64_t id : idle) {
     spdlog::info("reclaiming env group {} after {} s idle", id, options_.idle_timeout);
@@ -625,7 +682,8 @@ int Supervisor::Run() {
   frontend_->bind(options_.bind);
   const std::string endpoint = frontend_->get(zmq::sockopt::last_endpoint);
   char dir_template[] = "/tmp/barn-server-XXXXXX";
-  if (!mkdtemp(dir_template)) throw std::runtime_error("cannot create a private directory for the workers");
+  if (!mkdtemp(dir_template))
+    throw std::runtime_error("cannot create a private directory for the workers");
   private_dir_ = dir_template;
   backend_endpoint_ = "ipc://" + private_dir_ + "/workers";
   backend_ = std::make_unique<zmq::socket_t>(context_, zmq::socket_type::router);
@@ -646,13 +704,15 @@ int Supervisor::Run() {
       throw;
     }
     CheckWorkers();
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_reclaim).count() > 1.0) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_reclaim).count() >
+        1.0) {
       ReclaimIdleGroups();
       last_reclaim = std::chrono::steady_clock::now();
     }
     if (!(item.revents & ZMQ_POLLIN)) continue;
     std::vector<zmq::message_t> frames;
-    if (!zmq::recv_multipart(*frontend_, std::back_inserter(frames), zmq::recv_flags::dontwait)) continue;
+    if (!zmq::recv_multipart(*frontend_, std::back_inserter(frames), zmq::recv_flags::dontwait))
+      continue;
     if (frames.size() < 2) continue;
     // DEALER clients send [payload]; REQ clients [empty, payload]: answer in kind.
     const bool req_style = frames.size() >= 3 && frames[1].size() == 0;

@@ -13,7 +13,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
@@ -26,9 +25,9 @@ struct ServerOptions {
   int workers = 2;
   size_t max_message_bytes = 64u << 20;  // larger requests get "too_large" (up to twice this)
   int max_envs_per_group = 4096;
-  double idle_timeout = 600;             // s without a request before a group is reclaimed
-  double worker_timeout = 120;           // s a worker may take for one request
-  std::string worker_executable;         // re-executed with --worker (default /proc/self/exe)
+  double idle_timeout = 600;      // s without a request before a group is reclaimed
+  double worker_timeout = 120;    // s a worker may take for one request
+  std::string worker_executable;  // re-executed with --worker (default /proc/self/exe)
 };
 
 class Supervisor {

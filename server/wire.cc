@@ -6,11 +6,16 @@ namespace barn::wire {
 
 size_t ItemBytes(DType dtype) {
   switch (dtype) {
-    case DType::kFloat32: return 4;
-    case DType::kFloat64: return 8;
-    case DType::kInt32: return 4;
-    case DType::kBool: return 1;
-    case DType::kString: return 0;
+    case DType::kFloat32:
+      return 4;
+    case DType::kFloat64:
+      return 8;
+    case DType::kInt32:
+      return 4;
+    case DType::kBool:
+      return 1;
+    case DType::kString:
+      return 0;
   }
   return 0;
 }
@@ -37,16 +42,19 @@ Array ReadArray(const MsgpackValue& value) {
     int64_t count = 1;
     for (const MsgpackValue& dim : value.Get("shape").Array()) {
       const int64_t d = dim.Integer();
-      if (d < 0 || d > (int64_t{1} << 31)) throw RequestError("bad_request", dim.path() + ": bad dimension");
+      if (d < 0 || d > (int64_t{1} << 31))
+        throw RequestError("bad_request", dim.path() + ": bad dimension");
       array.shape.push_back(d);
       count *= d;
-      if (count > (int64_t{1} << 32)) throw RequestError("bad_request", value.path() + ": array too large");
+      if (count > (int64_t{1} << 32))
+        throw RequestError("bad_request", value.path() + ": array too large");
     }
     array.bytes = value.Get("data").Binary();
     if (array.bytes.size() != static_cast<size_t>(count) * ItemBytes(array.dtype)) {
-      throw RequestError("bad_request", value.path() + ": data holds " + std::to_string(array.bytes.size()) +
-                                            " bytes, dtype and shape need " +
-                                            std::to_string(count * static_cast<int64_t>(ItemBytes(array.dtype))));
+      throw RequestError("bad_request",
+                         value.path() + ": data holds " + std::to_string(array.bytes.size()) +
+                             " bytes, dtype and shape need " +
+                             std::to_string(count * static_cast<int64_t>(ItemBytes(array.dtype))));
     }
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_request", error.what());
@@ -54,7 +62,8 @@ Array ReadArray(const MsgpackValue& value) {
   return array;
 }
 
-void PackArray(Packer& p, DType dtype, const std::vector<int64_t>& shape, const void* data, size_t bytes) {
+void PackArray(Packer& p, DType dtype, const std::vector<int64_t>& shape, const void* data,
+               size_t bytes) {
   p.pack_map(3);
   p.pack("dtype");
   p.pack(DTypeName(dtype));
@@ -75,7 +84,8 @@ void PackConfigValue(Packer& p, const ConfigValue& value) {
   std::visit(
       [&](const auto& v) {
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, double>) p.pack_double(v);  // keep floats floats
+        if constexpr (std::is_same_v<T, double>)
+          p.pack_double(v);  // keep floats floats
         else if constexpr (std::is_same_v<T, std::vector<double>>) {
           p.pack_array(static_cast<uint32_t>(v.size()));
           for (double x : v) p.pack_double(x);
@@ -147,17 +157,28 @@ ConfigMap ReadConfig(const MsgpackValue& value) {
       const MsgpackValue item = value.Get(key);
       const msgpack::object& o = item.object();
       switch (o.type) {
-        case msgpack::type::BOOLEAN: config[key] = item.Bool(); break;
-        case msgpack::type::POSITIVE_INTEGER:
-        case msgpack::type::NEGATIVE_INTEGER: config[key] = item.Integer(); break;
-        case msgpack::type::FLOAT32:
-        case msgpack::type::FLOAT64: config[key] = item.Number(); break;
-        case msgpack::type::STR: config[key] = item.String(); break;
-        case msgpack::type::ARRAY:
-          if (o.via.array.size > 0 && o.via.array.ptr[0].type == msgpack::type::STR) config[key] = item.StringList();
-          else config[key] = item.NumberList();
+        case msgpack::type::BOOLEAN:
+          config[key] = item.Bool();
           break;
-        default: throw RequestError("bad_config", item.path() + ": unsupported value type");
+        case msgpack::type::POSITIVE_INTEGER:
+        case msgpack::type::NEGATIVE_INTEGER:
+          config[key] = item.Integer();
+          break;
+        case msgpack::type::FLOAT32:
+        case msgpack::type::FLOAT64:
+          config[key] = item.Number();
+          break;
+        case msgpack::type::STR:
+          config[key] = item.String();
+          break;
+        case msgpack::type::ARRAY:
+          if (o.via.array.size > 0 && o.via.array.ptr[0].type == msgpack::type::STR)
+            config[key] = item.StringList();
+          else
+            config[key] = item.NumberList();
+          break;
+        default:
+          throw RequestError("bad_config", item.path() + ": unsupported value type");
       }
     }
   } catch (const std::invalid_argument& error) {
@@ -166,7 +187,8 @@ ConfigMap ReadConfig(const MsgpackValue& value) {
   return config;
 }
 
-Array Gather(const std::vector<const Array*>& parts, const std::vector<std::pair<int, int64_t>>& order) {
+Array Gather(const std::vector<const Array*>& parts,
+             const std::vector<std::pair<int, int64_t>>& order) {
   Array out;
   const Array& first = *parts.at(static_cast<size_t>(order.at(0).first));
   out.dtype = first.dtype;
@@ -182,7 +204,8 @@ Array Gather(const std::vector<const Array*>& parts, const std::vector<std::pair
   return out;
 }
 
-std::string ErrorReply(const msgpack::object* id, const std::string& code, const std::string& message) {
+std::string ErrorReply(const msgpack::object* id, const std::string& code,
+                       const std::string& message) {
   msgpack::sbuffer buffer;
   Packer p(buffer);
   p.pack_map(id ? 3 : 2);

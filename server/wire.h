@@ -2,9 +2,8 @@
 // with raw little-endian bytes, and errors as {"ok": false, "error": {"code", "message"}}.
 #pragma once
 
-#include <msgpack.hpp>
-
 #include <cstdint>
+#include <msgpack.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,7 +20,8 @@ using Packer = msgpack::packer<msgpack::sbuffer>;
 
 // A request failure that becomes an error reply with this code.
 struct RequestError : std::runtime_error {
-  RequestError(std::string code, const std::string& message) : std::runtime_error(message), code(std::move(code)) {}
+  RequestError(std::string code, const std::string& message)
+      : std::runtime_error(message), code(std::move(code)) {}
   std::string code;
 };
 
@@ -38,7 +38,8 @@ size_t ItemBytes(DType dtype);
 DType ParseDType(const MsgpackValue& value);  // throws RequestError("bad_request")
 Array ReadArray(const MsgpackValue& value);   // checks byte count against shape and dtype
 void PackArray(Packer& p, const Array& array);
-void PackArray(Packer& p, DType dtype, const std::vector<int64_t>& shape, const void* data, size_t bytes);
+void PackArray(Packer& p, DType dtype, const std::vector<int64_t>& shape, const void* data,
+               size_t bytes);
 
 // The face spec as a msgpack map (see PROTOCOL.md "spec").
 void PackSpec(Packer& p, const FaceSpec& spec);
@@ -47,8 +48,10 @@ ConfigMap ReadConfig(const MsgpackValue& value);
 
 // Rows `rows` of several arrays (same dtype and trailing shape) in the order given by
 // `order`: order[k] = (part, row) for global row k.
-Array Gather(const std::vector<const Array*>& parts, const std::vector<std::pair<int, int64_t>>& order);
+Array Gather(const std::vector<const Array*>& parts,
+             const std::vector<std::pair<int, int64_t>>& order);
 
-std::string ErrorReply(const msgpack::object* id, const std::string& code, const std::string& message);
+std::string ErrorReply(const msgpack::object* id, const std::string& code,
+                       const std::string& message);
 
 }  // namespace barn::wire

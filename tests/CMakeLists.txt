@@ -24,3 +24,6 @@ foreach(test IN ITEMS drive_model_test physics_world_test physics_deterministic_
     frozen_policies_test)
   barn_add_test(cpp/envs/${test}.cc barn_envs)
 endforeach()
+foreach(test IN ITEMS wire_test env_host_test)
+  barn_add_test(cpp/server/${test}.cc barn_server)
+endforeach()

@@ -1,0 +1,203 @@
+"""barn-server over the raw protocol (proto/PROTOCOL.md): every op, the bad-input list,
+a killed worker, determinism across worker counts, clean shutdown."""
+
+import os
+import signal
+import time
+
+import msgpack
+import numpy as np
+import pytest
+
+from barn_raw_client import Client, Server, array, unarray
+
+
+@pytest.fixture(scope="module")
+def server():
+    with Server(workers=2, extra=("--max-message-bytes", "65536")) as s:
+        yield s
+        assert s.stop() == 0, "SIGTERM shuts the server down cleanly"
+
+
+@pytest.fixture
+def client(server):
+    c = Client(server.endpoint)
+    yield c
+    c.close()
+
+
+def test_hello_ping_spec_stats(client):
+    hello = client.ok(op="hello", protocol=1, id=42)
+    assert hello["id"] == 42 and hello["protocol"] == 1
+    assert set(hello["faces"]) == {"tuning", "compensation"}
+    assert hello["limits"]["workers"] == 2
+    assert client.ok(op="ping", id="x")["id"] == "x"
+    spec = client.ok(op="spec", face="compensation")["spec"]
+    keys = [o["key"] for o in spec["observation"]]
+    assert keys == ["obs:scan", "obs:waypoints", "obs:step", "obs:pose", "obs:velocity", "obs:feedforward"]
+    assert spec["action"]["shape"] == [2] and spec["step_seconds"] == 0.02
+    assert isinstance(spec["config"][0]["default"], str)
+    assert client.call(op="hello", protocol=99)["error"]["code"] == "version_mismatch"
+    stats = client.ok(op="stats")
+    assert stats["workers"] == 2 and stats["requests"] >= 4 and "hello" in stats["latency_us"]
+
+
+@pytest.mark.parametrize("face, action_width", [("tuning", 4), ("compensation", 2)])
+def test_make_reset_step_close(client, face, action_width):
+    made = client.ok(op="make", face=face, count=3, seed=5, config={"world_set": "gen:0:4"})
+    group, spec = made["group"], made["spec"]
+    reset = client.ok(op="reset", group=group)
+    for o in spec["observation"]:
+        obs = unarray(reset["obs"][o["key"]])
+        assert obs.dtype == np.float32 and list(obs.shape) == [3, *o["shape"]]
+    step = client.ok(op="step", group=group, action=array(np.zeros((3, action_width), np.float32)))
+    assert unarray(step["reward"]).shape == (3,) and unarray(step["reward"]).dtype == np.float64
+    assert unarray(step["terminated"]).dtype == np.bool_
+    assert len(step["info"]["info:world"]) == 3
+    assert set(step["info"]) == {i["key"] for i in spec["info"]}
+    client.ok(op="close", group=group)
+    assert client.call(op="step", group=group, action=array(np.zeros((3, action_width), np.float32)))["error"]["code"] == "unknown_group"
+
+
+def test_masked_and_seeded_resets(client):
+    group = client.ok(op="make", face="tuning", count=2, config={"world_set": "gen:0:10"})["group"]
+    first = client.ok(op="reset", group=group, seeds=[3, 4])
+    client.ok(op="step", group=group, action=array(np.zeros((2, 4), np.float32)))
+    again = client.ok(op="reset", group=group, seeds=[3, None], mask=array(np.array([True, False])))
+    a0, b0 = unarray(first["obs"]["obs:scan"]), unarray(again["obs"]["obs:scan"])
+    assert (a0[0] == b0[0]).all(), "the same seed gives the same first observation"
+    assert not (a0[1] == b0[1]).all(), "the unmasked env kept its stepped observation"
+    chosen = client.ok(op="reset", group=group, options=[{"world_index": 7}, None])
+    assert chosen["info"]["info:world"][0] == "gen:0:7"
+    bad = client.call(op="reset", group=group, options=[{"world_index": 70}, None])
+    assert bad["error"]["code"] == "bad_request" and "world_index 70" in bad["error"]["message"]
+    client.ok(op="close", group=group)
+
+
+def trajectory(endpoint, face, width, steps=6):
+    c = Client(endpoint)
+    try:
+        group = c.ok(op="make", face=face, count=4, config={"world_set": "gen:1:8"})["group"]
+        reply = c.ok(op="reset", group=group, seed=11)
+        frames = [reply["obs"]["obs:scan"]["data"]]
+        rng = np.random.default_rng(0)
+        for _ in range(steps):
+            action = rng.uniform(-1, 1, (4, width)).astype(np.float32)
+            reply = c.ok(op="step", group=group, action=array(action))
+            frames += [reply["obs"]["obs:scan"]["data"], reply["reward"]["data"]]
+            done = unarray(reply["terminated"]) | unarray(reply["truncated"])
+            if done.any():
+                reply = c.ok(op="reset", group=group, mask=array(done))
+                frames.append(reply["obs"]["obs:scan"]["data"])
+        return frames
+    finally:
+        c.close()
+
+
+@pytest.mark.parametrize("face, width", [("tuning", 4), ("compensation", 2)])
+def test_same_seeds_same_observations_with_one_and_two_workers(server, face, width):
+    with Server(workers=1) as single:
+        one = trajectory(single.endpoint, face, width)
+        assert single.stop() == 0
+    assert one == trajectory(server.endpoint, face, width)
+
+
+BAD_REQUESTS = [
+    (b"\xc1\x00not msgpack", "bad_message"),
+    (msgpack.packb([1, 2, 3]), "bad_message"),
+    (msgpack.packb({"op": "warp"}), "unknown_op"),
+    (msgpack.packb({"id": 1}), "bad_request"),
+    (msgpack.packb({"op": 5}), "bad_request"),
+    (msgpack.packb({"op": "make", "face": "tuning"}), "bad_request"),
+    (msgpack.packb({"op": "make", "face": "tuning", "count": "many"}), "bad_request"),
+    (msgpack.packb({"op": "make", "face": "tuning", "count": 0}), "bad_request"),
+    (msgpack.packb({"op": "make", "face": "flying", "count": 1}), "bad_request"),
+    (msgpack.packb({"op": "make", "face": "tuning", "count": 1, "config": {"speed": 3}}), "bad_config"),
+    (msgpack.packb({"op": "make", "face": "tuning", "count": 1, "config": {"laser_clip": "far"}}), "bad_config"),
+    (msgpack.packb({"op": "make", "face": "tuning", "count": 1, "config": {"world_set": "barn:all"}}), "bad_config"),
+    (msgpack.packb({"op": "reset", "group": 999}), "unknown_group"),
+    (msgpack.packb({"op": "step", "group": 999, "action": array(np.zeros((1, 4), np.float32))}), "unknown_group"),
+    (b"\x81\xa2op\xa4ping" + b"\x00" * 70000, "too_large"),
+]
+
+
+@pytest.mark.parametrize("payload, code", BAD_REQUESTS)
+def test_bad_requests_get_error_replies_and_the_server_serves_on(client, payload, code):
+    reply = client.raw(payload)
+    assert reply["ok"] is False
+    assert reply["error"]["code"] == code, reply
+    assert reply["error"]["message"]
+    assert client.ok(op="ping")
+
+
+@pytest.fixture
+def tuning_group(client):
+    group = client.ok(op="make", face="tuning", count=2, config={"world_set": "gen:0:4"})["group"]
+    client.ok(op="reset", group=group)
+    yield group
+    client.call(op="close", group=group)
+
+
+@pytest.mark.parametrize("action, needle", [
+    (array(np.zeros((2, 3), np.float32)), "shape (2, 4)"),
+    (array(np.zeros((2, 4), np.float64)), "float32"),
+    (array(np.array([[0, np.nan, 0, 0], [0, 0, 0, 0]], np.float32)), "must be finite"),
+    (array(np.array([[0, 0, 0, 0], [np.inf, 0, 0, 0]], np.float32)), "must be finite"),
+    ({"dtype": "float32", "shape": [2, 4], "data": b"\x00" * 5}, "bytes"),
+    ({"dtype": "complex64", "shape": [2, 4], "data": b""}, "dtype"),
+    ("not an array", "expected a map"),
+])
+def test_bad_actions_are_rejected(client, tuning_group, action, needle):
+    reply = client.call(op="step", group=tuning_group, action=action)
+    assert not reply["ok"] and reply["error"]["code"] in ("invalid_action", "bad_request")
+    assert needle in reply["error"]["message"], reply
+    assert client.ok(op="step", group=tuning_group, action=array(np.zeros((2, 4), np.float32)))
+
+
+def compensation_policy(dw=0.5):
+    """One linear layer from obs:feedforward: a constant feedback (0, dw)."""
+    def f32(a):
+        a = np.ascontiguousarray(a, "<f4")
+        return {"dtype": "float32", "shape": list(a.shape), "data": a.tobytes()}
+    return msgpack.packb({
+        "format": "barn-gym-policy", "version": 1, "face": "compensation", "face_config": {},
+        "inputs": [{"key": "obs:feedforward", "size": 2}],
+        "layers": [{"weight": f32(np.zeros((2, 2))), "bias": f32([0.0, dw]), "activation": "linear"}],
+    }, use_bin_type=True)
+
+
+def test_load_policy_enables_rc50(client):
+    group = client.ok(op="make", face="tuning", count=2, config={"world_set": "gen:0:4", "controller": "rc50"})["group"]
+    assert client.call(op="reset", group=group)["error"]["code"] == "bad_request"  # no policy yet
+    bad = client.call(op="load_policy", group=group, role="compensation", policy=b"junk")
+    assert bad["error"]["code"] == "bad_policy"
+    assert client.call(op="load_policy", group=group, role="tuning", policy=compensation_policy())["error"]["code"] == "bad_policy"
+    client.ok(op="load_policy", group=group, role="compensation", policy=compensation_policy())
+    client.ok(op="reset", group=group, seed=1)
+    client.ok(op="step", group=group, action=array(np.zeros((2, 4), np.float32)))
+    client.ok(op="close", group=group)
+
+
+def test_a_killed_worker_is_replaced_and_only_its_groups_are_lost():
+    with Server(workers=2) as s:
+        c = Client(s.endpoint)
+        a = c.ok(op="make", face="tuning", count=1, config={"world_set": "gen:0:2"})["group"]  # worker 0
+        b = c.ok(op="make", face="tuning", count=1, config={"world_set": "gen:0:2"})["group"]  # worker 1
+        for g in (a, b):
+            c.ok(op="reset", group=g)
+        pids = c.ok(op="stats")["worker_pids"]
+        os.kill(pids[0], signal.SIGKILL)
+        time.sleep(0.5)
+        lost = c.call(op="step", group=a, action=array(np.zeros((1, 4), np.float32)))
+        assert lost["error"]["code"] == "worker_lost" and "make the group again" in lost["error"]["message"]
+        assert c.ok(op="step", group=b, action=array(np.zeros((1, 4), np.float32)))
+        new_pids = c.ok(op="stats")["worker_pids"]
+        assert new_pids[0] != pids[0] and new_pids[1] == pids[1]
+        again = c.ok(op="make", face="tuning", count=2, config={"world_set": "gen:0:2"})["group"]
+        c.ok(op="reset", group=again)
+        c.ok(op="step", group=again, action=array(np.zeros((2, 4), np.float32)))
+        c.close()
+        assert s.stop(signal.SIGINT) == 0
+        for pid in new_pids:
+            with pytest.raises(ProcessLookupError):
+                os.kill(pid, 0)  # no worker outlives the server
