@@ -7,6 +7,7 @@ add_executable(barn-bench
   physics_bench.cc
   world_generator_bench.cc
   pipeline_bench.cc
+  face_bench.cc
 )
 target_link_libraries(barn-bench PRIVATE barn_envs benchmark::benchmark)
 target_compile_definitions(barn-bench PRIVATE BARN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -219,8 +219,8 @@ std::string Supervisor::Hello(const MsgpackValue& request, const msgpack::object
 std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object* id) {
   const std::string face = request.Get("face").String();
   MsgpackValue config_value = request;
-  const ConfigMap config =
-      request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
+  const bool has_config = request.Find("config", &config_value) && !config_value.IsNil();
+  const ConfigMap config = has_config ? wire::ReadConfig(config_value) : ConfigMap{};
   const int64_t count = request.Get("count").Integer();
   if (count < 1 || count > options_.max_envs_per_group) {
     throw RequestError("bad_request", "count must be in [1, " +
@@ -260,7 +260,11 @@ std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object*
     p.pack("face");
     p.pack(face);
     p.pack("config");
-    p.pack(config_value.IsMap() ? config_value.object() : msgpack::object());
+    if (has_config) {
+      p.pack(config_value.object());
+    } else {
+      p.pack_map(0);
+    }
     p.pack("seeds");
     p.pack_array(static_cast<uint32_t>(envs.size()));
     for (int j : envs) {

@@ -59,6 +59,14 @@ def test_make_reset_step_close(client, face, action_width):
     assert client.call(op="step", group=group, action=array(np.zeros((3, action_width), np.float32)))["error"]["code"] == "unknown_group"
 
 
+def test_make_without_config_uses_the_defaults(client):
+    made = client.ok(op="make", face="compensation", count=1)
+    assert made["spec"]["observation"][0]["high"] == 2.0
+    reply = client.ok(op="reset", group=made["group"])
+    assert reply["info"]["info:world"][0].startswith("gen:0:")
+    client.ok(op="close", group=made["group"])
+
+
 def test_masked_and_seeded_resets(client):
     group = client.ok(op="make", face="tuning", count=2, config={"world_set": "gen:0:10"})["group"]
     first = client.ok(op="reset", group=group, seeds=[3, 4])
@@ -201,3 +209,29 @@ def test_a_killed_worker_is_replaced_and_only_its_groups_are_lost():
         for pid in new_pids:
             with pytest.raises(ProcessLookupError):
                 os.kill(pid, 0)  # no worker outlives the server
+
+
+def test_idle_groups_are_reclaimed():
+    with Server(workers=1, extra=("--idle-timeout", "1")) as s:
+        c = Client(s.endpoint)
+        group = c.ok(op="make", face="tuning", count=1)["group"]
+        c.ok(op="reset", group=group)
+        time.sleep(2.5)
+        reply = c.call(op="step", group=group, action=array(np.zeros((1, 4), np.float32)))
+        assert reply["error"]["code"] == "unknown_group"
+        assert c.ok(op="stats")["groups"] == 0
+        c.close()
+        assert s.stop() == 0
+
+
+def test_bad_command_lines_are_refused():
+    import subprocess
+    from conftest import build_dir
+    exe = str(build_dir() / "bin" / "barn-server")
+    for args, needle in ((["--workers", "0"], "--workers"), (["--frobnicate"], "unknown argument"),
+                         (["--log-level", "loud"], "--log-level")):
+        result = subprocess.run([exe, *args], capture_output=True, text=True, timeout=30)
+        assert result.returncode == 2 and needle in result.stderr
+    result = subprocess.run([exe, "--bind", "tcp://256.1.1.1:1", "--workers", "1"], capture_output=True, text=True,
+                            timeout=30)
+    assert result.returncode == 1 and result.stderr

@@ -77,7 +77,8 @@ TEST(EnvHostTest, FailuresBecomeErrorReplies) {
     p.pack("group");
     p.pack(4);
   });
-  EXPECT_EQ(Decode(host.Handle(unknown), &handle).Get("error").Get("code").String(), "unknown_group");
+  EXPECT_EQ(Decode(host.Handle(unknown), &handle).Get("error").Get("code").String(),
+            "unknown_group");
   auto bad_config = Request([](wire::Packer& p) {
     p.pack_map(5);
     p.pack("op");

@@ -37,11 +37,13 @@ void ExpectMatches(const MsgpackValue& actual, const MsgpackValue& expected) {
     }
     return;
   }
-  EXPECT_EQ(actual.object().type == msgpack::type::MAP, e.type == msgpack::type::MAP) << actual.path();
+  EXPECT_EQ(actual.object().type == msgpack::type::MAP, e.type == msgpack::type::MAP)
+      << actual.path();
   switch (e.type) {
     case msgpack::type::MAP:
       EXPECT_EQ(actual.Keys().size(), expected.Keys().size()) << actual.path();
-      for (const std::string& key : expected.Keys()) ExpectMatches(actual.Get(key), expected.Get(key));
+      for (const std::string& key : expected.Keys())
+        ExpectMatches(actual.Get(key), expected.Get(key));
       return;
     case msgpack::type::ARRAY: {
       const auto a = actual.Array(), b = expected.Array();
@@ -55,7 +57,8 @@ void ExpectMatches(const MsgpackValue& actual, const MsgpackValue& expected) {
 }
 
 TEST(WireTest, SharedVectorsDecodeAsDocumented) {
-  const std::string bytes = ReadFileBytes(std::string(BARN_SOURCE_DIR) + "/proto/vectors/protocol.msgpack");
+  const std::string bytes =
+      ReadFileBytes(std::string(BARN_SOURCE_DIR) + "/proto/vectors/protocol.msgpack");
   const msgpack::object_handle handle = msgpack::unpack(bytes.data(), bytes.size());
   const MsgpackValue vectors(handle.get(), "vectors");
   int checked = 0;
@@ -70,7 +73,8 @@ TEST(WireTest, SharedVectorsDecodeAsDocumented) {
 }
 
 std::string VectorBytes(const std::string& name) {
-  const std::string bytes = ReadFileBytes(std::string(BARN_SOURCE_DIR) + "/proto/vectors/protocol.msgpack");
+  const std::string bytes =
+      ReadFileBytes(std::string(BARN_SOURCE_DIR) + "/proto/vectors/protocol.msgpack");
   const msgpack::object_handle handle = msgpack::unpack(bytes.data(), bytes.size());
   for (const MsgpackValue& v : MsgpackValue(handle.get(), "vectors").Array()) {
     if (v.Get("name").String() == name) return v.Get("message").Binary();
@@ -106,7 +110,7 @@ TEST(WireTest, ArraysWithTheWrongByteCountOrDtypeAreRejected) {
 
 TEST(WireTest, GatherReordersRowsFromParts) {
   wire::Array a{DType::kFloat32, {2}, std::string("\0\0\x80\x3f\0\0\0\x40", 8)};  // 1, 2
-  wire::Array b{DType::kFloat32, {1}, std::string("\0\0\x40\x40", 4)};             // 3
+  wire::Array b{DType::kFloat32, {1}, std::string("\0\0\x40\x40", 4)};            // 3
   const wire::Array out = wire::Gather({&a, &b}, {{1, 0}, {0, 1}, {0, 0}});
   float v[3];
   std::memcpy(v, out.bytes.data(), 12);
