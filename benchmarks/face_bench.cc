@@ -31,11 +31,27 @@ void RunFaceStep(benchmark::State& state, int width) {
 }
 
 void BM_FaceStepInProcess_tuning(benchmark::State& state) { RunFaceStep<TuningFace>(state, 4); }
-void BM_FaceStepInProcess_compensation(benchmark::State& state) { RunFaceStep<CompensationFace>(state, 2); }
+void BM_FaceStepInProcess_compensation(benchmark::State& state) {
+  RunFaceStep<CompensationFace>(state, 2);
+}
 
 }  // namespace
 }  // namespace barn::bench
 
 // Named BM_FaceStepInProcess/<face>/<batch> for the server benchmark's parser.
-BENCHMARK(barn::bench::BM_FaceStepInProcess_tuning)->Name("BM_FaceStepInProcess/tuning")->Arg(1)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(barn::bench::BM_FaceStepInProcess_compensation)->Name("BM_FaceStepInProcess/compensation")->Arg(1)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(barn::bench::BM_FaceStepInProcess_tuning)
+    ->Name("BM_FaceStepInProcess/tuning")
+    ->Arg(1)
+    ->Arg(16)
+    ->Arg(64)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK(barn::bench::BM_FaceStepInProcess_compensation)
+    ->Name("BM_FaceStepInProcess/compensation")
+    ->Arg(1)
+    ->Arg(16)
+    ->Arg(64)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);

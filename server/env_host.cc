@@ -26,6 +26,16 @@ std::unique_ptr<EnvFace> MakeFace(const std::string& face, const ConfigMap& conf
                      "unknown face '" + face + "' (expected tuning or compensation)");
 }
 
+// {"ok": true}: the reply of the ops that return nothing else.
+std::string OkOnly() {
+  msgpack::sbuffer buffer;
+  Packer p(buffer);
+  p.pack_map(1);
+  p.pack("ok");
+  p.pack(true);
+  return std::string(buffer.data(), buffer.size());
+}
+
 std::optional<uint64_t> OptionalSeed(const MsgpackValue& value) {
   if (value.IsNil()) return std::nullopt;
   return value.Unsigned();
@@ -66,12 +76,7 @@ std::string EnvHost::HandleParsed(const MsgpackValue& request) {
   if (op == "load_policy") return LoadPolicy(request);
   if (op == "close") {
     groups_.erase(request.Get("group").Integer());
-    msgpack::sbuffer buffer;
-    Packer p(buffer);
-    p.pack_map(1);
-    p.pack("ok");
-    p.pack(true);
-    return std::string(buffer.data(), buffer.size());
+    return OkOnly();
   }
   throw RequestError("unknown_op", "unknown worker op '" + op + "'");
 }
@@ -101,12 +106,7 @@ std::string EnvHost::Make(const MsgpackValue& request) {
   if (group.envs.empty()) throw RequestError("bad_request", "make needs at least one env");
   group.spec = group.envs.front().face->spec();
   groups_[id] = std::move(group);
-  msgpack::sbuffer buffer;
-  Packer p(buffer);
-  p.pack_map(1);
-  p.pack("ok");
-  p.pack(true);
-  return std::string(buffer.data(), buffer.size());
+  return OkOnly();
 }
 
 std::string EnvHost::Reset(const MsgpackValue& request) {
@@ -188,12 +188,7 @@ std::string EnvHost::LoadPolicy(const MsgpackValue& request) {
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_policy", error.what());
   }
-  msgpack::sbuffer buffer;
-  Packer p(buffer);
-  p.pack_map(1);
-  p.pack("ok");
-  p.pack(true);
-  return std::string(buffer.data(), buffer.size());
+  return OkOnly();
 }
 
 std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* outcomes) const {

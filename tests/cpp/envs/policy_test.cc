@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "envs/msgpack_value.h"
+#include "tests/cpp/envs/policy_builder.h"
 #include "worlds/npy.h"
 
 namespace barn {
@@ -49,15 +50,7 @@ std::string Pack(const std::function<void(msgpack::packer<msgpack::sbuffer>&)>& 
 
 void PackArray(msgpack::packer<msgpack::sbuffer>& p, const std::vector<float>& values,
                std::vector<int> shape) {
-  p.pack_map(3);
-  p.pack("dtype");
-  p.pack("float32");
-  p.pack("shape");
-  p.pack(shape);
-  p.pack("data");
-  p.pack_bin(static_cast<uint32_t>(values.size() * 4));
-  p.pack_bin_body(reinterpret_cast<const char*>(values.data()),
-                  static_cast<uint32_t>(values.size() * 4));
+  testing::PackFloat32(p, values, std::move(shape));
 }
 
 // y = tanh(W x + b) with W = [[1, 2]], b = [0.5], x = (obs:a - 1) * 2.
