@@ -18,7 +18,10 @@ class FrozenCompensator : public FeedbackPolicy {
   // Throws std::invalid_argument when the policy's inputs are not compensation-face keys.
   explicit FrozenCompensator(std::shared_ptr<const Policy> policy);
   // The episode it drives (the observations are read from it).
-  void Attach(const NavigationEpisode* episode) { episode_ = episode; }
+  void Attach(const NavigationEpisode* episode) {
+    episode_ = episode;
+    window_plan_time_ = -1;  // a new episode starts a new tracking window at its first plan
+  }
   void Feedback(const ControlContext& context, double* linear, double* angular) override;
 
  private:
