@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -30,10 +31,7 @@ int Main(int argc, char** argv) {
   options.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   std::string out, data_dir;
   bool quiet = false;
-  auto value = [&](int& i) -> std::string {
-    if (i + 1 >= argc) throw UsageError(std::string(argv[i]) + " needs a value");
-    return argv[++i];
-  };
+  auto value = [&](int& i) { return OptionValue(argc, argv, &i); };
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--worlds")
@@ -99,10 +97,13 @@ int Main(int argc, char** argv) {
   }
   if (out.empty()) throw UsageError("--out FILE is required");
   options.data_dir = BarnDataDirFromEnvironment(data_dir);
+  // Fail before hours of work, not after, and leave no empty report behind on failure.
+  const bool existed = std::filesystem::exists(out);
   {
-    std::ofstream probe(out, std::ios::app);  // fail before hours of work, not after
+    std::ofstream probe(out, std::ios::app);
     if (!probe) throw std::runtime_error(out + ": cannot open for writing");
   }
+  if (!existed) std::filesystem::remove(out);
   const EvaluationReport report =
       RunEvaluation(options, [&](int done, int total, const WorldRecord& record) {
         if (quiet) return;

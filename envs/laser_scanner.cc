@@ -117,14 +117,13 @@ void LaserScanner::IntersectCylinders(double sensor_x, double sensor_y, double y
   const double inverse_increment = 1.0 / increment;
   const double reach2 = params_.range_max * params_.range_max;
   candidates_.clear();
-  auto add_interval = [&](int k, double dx, double dy, double r2, double lo, double hi) {
+  auto add_interval = [&](double dx, double dy, double r2, double lo, double hi) {
     // lo, hi: bearings relative to the first beam (rad).
     if (hi < 0 || lo > (beams - 1) * increment) return;
     const int first = std::max(0, static_cast<int>(std::ceil(lo * inverse_increment)));
     const int last = std::min(beams - 1, static_cast<int>(std::floor(hi * inverse_increment)));
     if (first > last) return;
     candidates_.push_back({first, last, dx, dy, r2});
-    (void)k;
   };
   for (int k = 0; k < n; ++k) {
     const double wx = cx_[k] - sensor_x, wy = cy_[k] - sensor_y;
@@ -142,11 +141,11 @@ void LaserScanner::IntersectCylinders(double sensor_x, double sensor_y, double y
     center -= 2 * M_PI * std::floor((center + M_PI) / (2 * M_PI));
     const double half = half_width[k] + kAngleMargin;
     if (half_width[k] < kWideHalfAngle) {
-      add_interval(k, dx, dy, r2, center - half - params_.angle_min,
+      add_interval(dx, dy, r2, center - half - params_.angle_min,
                    center + half - params_.angle_min);
     } else {
       for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
-        add_interval(k, dx, dy, r2, center + shift - std::min(half, M_PI) - params_.angle_min,
+        add_interval(dx, dy, r2, center + shift - std::min(half, M_PI) - params_.angle_min,
                      center + shift + std::min(half, M_PI) - params_.angle_min);
       }
     }

@@ -20,7 +20,6 @@ constexpr double kJacobianStep = 1e-6;  // forward differences
 const double kCosStep = std::cos(kJacobianStep), kSinStep = std::sin(kJacobianStep);
 constexpr int kMaxLmRetries = 10;
 constexpr double kConvergedGradient = 1e-9;  // cost units per variable unit
-constexpr double kNegligibleStep = 1e-9;     // m, rad or s
 
 enum class EdgeKind {
   kVelocity,
@@ -786,11 +785,6 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
         }
         for (int k = 0; k < count; ++k) step[k] = -g[k];
         damped.Solve(step);
-        // A step below numerical significance cannot change the band: LM has converged,
-        // and more retries (each growing lambda) would only shrink it further.
-        double largest_step = 0;
-        for (int k = 0; k < count; ++k) largest_step = std::max(largest_step, std::abs(step[k]));
-        if (largest_step < kNegligibleStep) break;
         for (int k = 0; k < count; ++k) vars.x()[k] = saved[k] + step[k];
         vars.Normalize();
         const double new_cost = graph.Cost(vars);
@@ -827,14 +821,6 @@ double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,
   TebGraph graph(problem, params, 1.0);
   graph.Build(vars);
   return graph.MaxJacobianError(vars);
-}
-
-double TebCost(const TimedElasticBand& band, const TebProblem& problem, const TebParams& params) {
-  if (band.size() < 3) return 0;
-  Variables vars(band);
-  TebGraph graph(problem, params, 1.0);
-  graph.Build(vars);
-  return graph.Cost(vars);
 }
 
 }  // namespace barn

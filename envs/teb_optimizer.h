@@ -47,7 +47,4 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
 double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,
                         const TebParams& params);
 
-// The weighted squared cost of the band under the problem (all edges, multiplier 1).
-double TebCost(const TimedElasticBand& band, const TebProblem& problem, const TebParams& params);
-
 }  // namespace barn

@@ -27,10 +27,7 @@ int Main(int argc, char** argv) {
   ServerOptions options;
   options.workers = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   std::string log_level = "info";
-  auto value = [&](int& i) -> std::string {
-    if (i + 1 >= argc) throw UsageError(std::string(argv[i]) + " needs a value");
-    return argv[++i];
-  };
+  auto value = [&](int& i) { return OptionValue(argc, argv, &i); };
   std::string worker_endpoint, worker_id;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

@@ -39,6 +39,20 @@ std::string OkReply(const msgpack::object* id, const std::function<void(Packer&)
   return std::string(buffer.data(), buffer.size());
 }
 
+// A request to a worker: {"op": op, "group": group, ...`extra` more fields from `fields`}.
+std::string WorkerRequest(const char* op, int64_t group, uint32_t extra,
+                          const std::function<void(Packer&)>& fields) {
+  msgpack::sbuffer buffer;
+  Packer p(buffer);
+  p.pack_map(2 + extra);
+  p.pack("op");
+  p.pack(op);
+  p.pack("group");
+  p.pack(group);
+  if (fields) fields(p);
+  return std::string(buffer.data(), buffer.size());
+}
+
 FaceSpec SpecFor(const std::string& face, const ConfigMap& config) {
   try {
     if (face == "tuning") return TuningFace::MakeSpec(config);
@@ -250,30 +264,24 @@ std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object*
   const int64_t group_id = next_group_++;
   std::map<int, std::string> requests;
   for (const auto& [slot, envs] : group.envs_of) {
-    msgpack::sbuffer buffer;
-    Packer p(buffer);
-    p.pack_map(5);
-    p.pack("op");
-    p.pack("make");
-    p.pack("group");
-    p.pack(group_id);
-    p.pack("face");
-    p.pack(face);
-    p.pack("config");
-    if (has_config) {
-      p.pack(config_value.object());
-    } else {
-      p.pack_map(0);
-    }
-    p.pack("seeds");
-    p.pack_array(static_cast<uint32_t>(envs.size()));
-    for (int j : envs) {
-      if (seed)
-        p.pack(MixSeed(*seed, static_cast<uint64_t>(j)));
-      else
-        p.pack_nil();
-    }
-    requests[slot] = std::string(buffer.data(), buffer.size());
+    requests[slot] = WorkerRequest("make", group_id, 3, [&](Packer& p) {
+      p.pack("face");
+      p.pack(face);
+      p.pack("config");
+      if (has_config) {
+        p.pack(config_value.object());
+      } else {
+        p.pack_map(0);
+      }
+      p.pack("seeds");
+      p.pack_array(static_cast<uint32_t>(envs.size()));
+      for (int j : envs) {
+        if (seed)
+          p.pack(MixSeed(*seed, static_cast<uint64_t>(j)));
+        else
+          p.pack_nil();
+      }
+    });
   }
   CallWorkers(requests);
   group.last_used = std::chrono::steady_clock::now();
@@ -400,34 +408,28 @@ std::string Supervisor::Reset(const MsgpackValue& request, const msgpack::object
     for (size_t local = 0; local < envs.size(); ++local) {
       if (mask[static_cast<size_t>(envs[local])]) locals.push_back(static_cast<int>(local));
     }
-    msgpack::sbuffer buffer;
-    Packer p(buffer);
-    p.pack_map(5);
-    p.pack("op");
-    p.pack("reset");
-    p.pack("group");
-    p.pack(group_id);
-    p.pack("envs");
-    p.pack(locals);
-    p.pack("seeds");
-    p.pack_array(static_cast<uint32_t>(locals.size()));
-    for (int local : locals) {
-      const auto& s = seeds[static_cast<size_t>(envs[static_cast<size_t>(local)])];
-      if (s)
-        p.pack(*s);
-      else
-        p.pack_nil();
-    }
-    p.pack("options");
-    p.pack_array(static_cast<uint32_t>(locals.size()));
-    for (int local : locals) {
-      const msgpack::object* o = options[static_cast<size_t>(envs[static_cast<size_t>(local)])];
-      if (o)
-        p.pack(*o);
-      else
-        p.pack_nil();
-    }
-    requests[slot] = std::string(buffer.data(), buffer.size());
+    requests[slot] = WorkerRequest("reset", group_id, 3, [&](Packer& p) {
+      p.pack("envs");
+      p.pack(locals);
+      p.pack("seeds");
+      p.pack_array(static_cast<uint32_t>(locals.size()));
+      for (int local : locals) {
+        const auto& s = seeds[static_cast<size_t>(envs[static_cast<size_t>(local)])];
+        if (s)
+          p.pack(*s);
+        else
+          p.pack_nil();
+      }
+      p.pack("options");
+      p.pack_array(static_cast<uint32_t>(locals.size()));
+      for (int local : locals) {
+        const msgpack::object* o = options[static_cast<size_t>(envs[static_cast<size_t>(local)])];
+        if (o)
+          p.pack(*o);
+        else
+          p.pack_nil();
+      }
+    });
   }
   return MergeReplies(group, CallWorkers(requests), false, id);
 }
@@ -461,17 +463,11 @@ std::string Supervisor::Step(const MsgpackValue& request, const msgpack::object*
   for (const auto& [slot, envs] : group.envs_of) {
     std::string rows;
     for (int j : envs) rows.append(action.bytes, static_cast<size_t>(j) * row, row);
-    msgpack::sbuffer buffer;
-    Packer p(buffer);
-    p.pack_map(3);
-    p.pack("op");
-    p.pack("step");
-    p.pack("group");
-    p.pack(group_id);
-    p.pack("action");
-    wire::PackArray(p, DType::kFloat32, {static_cast<int64_t>(envs.size()), width}, rows.data(),
-                    rows.size());
-    requests[slot] = std::string(buffer.data(), buffer.size());
+    requests[slot] = WorkerRequest("step", group_id, 1, [&](Packer& p) {
+      p.pack("action");
+      wire::PackArray(p, DType::kFloat32, {static_cast<int64_t>(envs.size()), width}, rows.data(),
+                      rows.size());
+    });
   }
   std::string reply = MergeReplies(group, CallWorkers(requests), true, id);
   env_steps_ += group.count;
@@ -485,19 +481,13 @@ std::string Supervisor::LoadPolicy(const MsgpackValue& request, const msgpack::o
   const std::string policy = request.Get("policy").Binary();
   std::map<int, std::string> requests;
   for (const auto& [slot, envs] : group.envs_of) {
-    msgpack::sbuffer buffer;
-    Packer p(buffer);
-    p.pack_map(4);
-    p.pack("op");
-    p.pack("load_policy");
-    p.pack("group");
-    p.pack(group_id);
-    p.pack("role");
-    p.pack(role);
-    p.pack("policy");
-    p.pack_bin(static_cast<uint32_t>(policy.size()));
-    p.pack_bin_body(policy.data(), static_cast<uint32_t>(policy.size()));
-    requests[slot] = std::string(buffer.data(), buffer.size());
+    requests[slot] = WorkerRequest("load_policy", group_id, 2, [&](Packer& p) {
+      p.pack("role");
+      p.pack(role);
+      p.pack("policy");
+      p.pack_bin(static_cast<uint32_t>(policy.size()));
+      p.pack_bin_body(policy.data(), static_cast<uint32_t>(policy.size()));
+    });
   }
   CallWorkers(requests);
   return OkReply(id, nullptr, 0);
@@ -505,25 +495,23 @@ std::string Supervisor::LoadPolicy(const MsgpackValue& request, const msgpack::o
 
 std::string Supervisor::Close(const MsgpackValue& request, const msgpack::object* id) {
   const int64_t group_id = request.Get("group").Integer();
-  auto it = groups_.find(group_id);
-  if (it == groups_.end())
+  if (!groups_.count(group_id)) {
     throw RequestError("unknown_group", "no env group " + std::to_string(group_id));
+  }
+  CloseGroup(group_id);
+  return OkReply(id, nullptr, 0);
+}
+
+void Supervisor::CloseGroup(int64_t group_id) {
+  auto it = groups_.find(group_id);
   std::map<int, std::string> requests;
-  if (!it->second.lost) {
+  if (!it->second.lost) {  // a lost group's envs went with their worker
     for (const auto& [slot, envs] : it->second.envs_of) {
-      msgpack::sbuffer buffer;
-      Packer p(buffer);
-      p.pack_map(2);
-      p.pack("op");
-      p.pack("close");
-      p.pack("group");
-      p.pack(group_id);
-      requests[slot] = std::string(buffer.data(), buffer.size());
+      requests[slot] = WorkerRequest("close", group_id, 0, nullptr);
     }
   }
   groups_.erase(it);
   if (!requests.empty()) CallWorkers(requests);
-  return OkReply(id, nullptr, 0);
 }
 
 std::string Supervisor::Stats(const msgpack::object* id) {
@@ -661,17 +649,9 @@ void Supervisor::ReclaimIdleGroups() {
   }
   for (int64_t id : idle) {
     spdlog::info("reclaiming env group {} after {} s idle", id, options_.idle_timeout);
-    msgpack::sbuffer buffer;
-    Packer p(buffer);
-    p.pack_map(2);
-    p.pack("op");
-    p.pack("close");
-    p.pack("group");
-    p.pack(id);
     try {
-      Close(MsgpackValue(msgpack::unpack(buffer.data(), buffer.size()).get(), ""), nullptr);
+      CloseGroup(id);
     } catch (const std::exception& error) {
-      groups_.erase(id);
       spdlog::warn("reclaiming group {}: {}", id, error.what());
     }
   }

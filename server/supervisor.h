@@ -73,6 +73,8 @@ class Supervisor {
   std::string Step(const MsgpackValue& request, const msgpack::object* id);
   std::string LoadPolicy(const MsgpackValue& request, const msgpack::object* id);
   std::string Close(const MsgpackValue& request, const msgpack::object* id);
+  // Forgets the group and tells its workers (the group must exist).
+  void CloseGroup(int64_t group_id);
   std::string Stats(const msgpack::object* id);
   Group& FindGroup(const MsgpackValue& request, int64_t* group_id);
   // Merges the workers' obs/info(/step) replies into one client reply for the group.

@@ -42,10 +42,7 @@ struct Arguments {
 
 Arguments ParseArguments(int argc, char** argv) {
   Arguments args;
-  auto value = [&](int& i) -> std::string {
-    if (i + 1 >= argc) throw UsageError(std::string(argv[i]) + " needs a value");
-    return argv[++i];
-  };
+  auto value = [&](int& i) { return OptionValue(argc, argv, &i); };
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--worlds")

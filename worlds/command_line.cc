@@ -5,6 +5,11 @@
 
 namespace barn {
 
+std::string OptionValue(int argc, char** argv, int* i) {
+  if (*i + 1 >= argc) throw UsageError(std::string(argv[*i]) + " needs a value");
+  return argv[++*i];
+}
+
 long ParseInteger(const std::string& text, const std::string& what, long min, long max) {
   size_t used = 0;
   long value = 0;

@@ -13,6 +13,9 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The value after option argv[*i] (advancing *i); throws UsageError when it is missing.
+std::string OptionValue(int argc, char** argv, int* i);
+
 // The whole of `text` as an integer in [min, max]; throws UsageError naming `what`.
 long ParseInteger(const std::string& text, const std::string& what, long min, long max);
 // The whole of `text` as a finite number; throws UsageError naming `what`.

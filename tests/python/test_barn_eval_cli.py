@@ -98,9 +98,12 @@ def test_list_params_names_ranges(barn_eval):
     (["--bogus"], "unknown argument '--bogus'"),
 ])
 def test_bad_arguments_get_a_clear_error(barn_eval, tmp_path, args, needle):
+    report = tmp_path / "x.json"
+    args = [str(report) if a == "x.json" else a for a in args]
     result = run(barn_eval, *args, check=False)
     assert result.returncode == 2, result.stderr
     assert needle in result.stderr
+    assert not report.exists(), "a failed run leaves no report file behind"
 
 
 def test_unwritable_output_fails_before_work(barn_eval, tmp_path):
