@@ -74,6 +74,7 @@ add_library(barn_envs STATIC
   envs/evaluation.cc
   envs/env_spec.cc
   envs/env_face.cc
+  envs/episode_render.cc
   envs/tuning_face.cc
   envs/compensation_face.cc
   envs/msgpack_value.cc

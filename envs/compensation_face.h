@@ -30,7 +30,7 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
              Info* info) override;
   StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) override;
 
-  const NavigationEpisode* episode() const { return episode_.get(); }
+  const NavigationEpisode* episode() const override { return episode_.get(); }
   // The 5 waypoints of the current tracking episode: the band's poses at 0.02 s, ..., 0.1 s
   // after the plan, by linear interpolation, in the frame of the episode's start pose.
   const std::vector<Pose2>& waypoints() const { return window_.waypoints; }

@@ -17,6 +17,8 @@
 
 namespace barn {
 
+class NavigationEpisode;
+
 using InfoValue = std::variant<bool, double, std::string, std::vector<double>>;
 // Info entries in the order of FaceSpec::info, keyed without the "info:" prefix.
 using Info = std::vector<std::pair<std::string, InfoValue>>;
@@ -43,6 +45,8 @@ class EnvFace {
   // `action` has the spec's size; non-finite values are rejected (std::invalid_argument),
   // values outside [-1, 1] are clipped.
   virtual StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) = 0;
+  // The navigation episode underneath (for rendering); null before the first reset.
+  virtual const NavigationEpisode* episode() const = 0;
 };
 
 // Worlds of a set, chosen by the env's generator and cached once loaded.

@@ -15,6 +15,8 @@ const char* DTypeName(DType dtype) {
       return "int32";
     case DType::kBool:
       return "bool";
+    case DType::kUInt8:
+      return "uint8";
     case DType::kString:
       return "str";
   }

@@ -13,8 +13,8 @@
 
 namespace barn {
 
-enum class DType { kFloat32, kFloat64, kInt32, kBool, kString };  // kString: info only
-const char* DTypeName(DType dtype);  // numpy's name: "float32", "float64", "int32", "bool"
+enum class DType { kFloat32, kFloat64, kInt32, kBool, kUInt8, kString };  // kString: info only
+const char* DTypeName(DType dtype);  // numpy's name: "float32", "float64", "int32", "bool", "uint8"
 
 struct ArraySpec {
   std::string key;  // "obs:scan", "action", "info:time"

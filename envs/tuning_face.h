@@ -35,7 +35,7 @@ class TuningFace : public EnvFace {
              Info* info) override;
   StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) override;
 
-  const NavigationEpisode* episode() const { return episode_.get(); }
+  const NavigationEpisode* episode() const override { return episode_.get(); }
   // Loads a frozen policy into the face: role "compensation" drives controller rc50 (it
   // takes effect at the next reset). Throws std::invalid_argument for another role or a
   // policy that does not fit.

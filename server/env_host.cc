@@ -74,6 +74,7 @@ std::string EnvHost::HandleParsed(const MsgpackValue& request) {
   if (op == "reset") return Reset(request);
   if (op == "step") return Step(request);
   if (op == "load_policy") return LoadPolicy(request);
+  if (op == "render") return Render(request);
   if (op == "close") {
     groups_.erase(request.Get("group").Integer());
     return OkOnly();
@@ -189,6 +190,35 @@ std::string EnvHost::LoadPolicy(const MsgpackValue& request) {
     throw RequestError("bad_policy", error.what());
   }
   return OkOnly();
+}
+
+std::string EnvHost::Render(const MsgpackValue& request) {
+  Group& group = Find(request);
+  const std::vector<MsgpackValue> envs = request.Get("envs").Array();
+  std::string pixels;
+  int64_t height = 0, width = 0;
+  for (const MsgpackValue& index : envs) {
+    const int64_t local = index.Integer();
+    if (local < 0 || local >= static_cast<int64_t>(group.envs.size()))
+      throw RequestError("bad_request", "bad env index");
+    Env& env = group.envs[static_cast<size_t>(local)];
+    const NavigationEpisode* episode = env.face->episode();
+    if (!episode) throw RequestError("bad_request", "render: the env was never reset");
+    if (!env.renderer) env.renderer = std::make_unique<EpisodeRenderer>();
+    const Image frame = env.renderer->Render(*episode);
+    height = frame.height();
+    width = frame.width();
+    pixels += frame.RgbBytes();
+  }
+  msgpack::sbuffer buffer;
+  Packer p(buffer);
+  p.pack_map(2);
+  p.pack("ok");
+  p.pack(true);
+  p.pack("frames");
+  wire::PackArray(p, DType::kUInt8, {static_cast<int64_t>(envs.size()), height, width, 3},
+                  pixels.data(), pixels.size());
+  return std::string(buffer.data(), buffer.size());
 }
 
 std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* outcomes) const {

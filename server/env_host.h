@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "envs/env_face.h"
+#include "envs/episode_render.h"
 #include "server/wire.h"
 
 namespace barn {
@@ -27,6 +28,7 @@ class EnvHost {
     Observation obs;
     Info info;
     bool has_obs = false;
+    std::unique_ptr<EpisodeRenderer> renderer;  // made at the first render
   };
   struct Group {
     FaceSpec spec;
@@ -38,6 +40,7 @@ class EnvHost {
   std::string Reset(const MsgpackValue& request);
   std::string Step(const MsgpackValue& request);
   std::string LoadPolicy(const MsgpackValue& request);
+  std::string Render(const MsgpackValue& request);
   Group& Find(const MsgpackValue& request);
   // Packs obs and info of every env of the group (plus step results when given).
   std::string Reply(const Group& group, const std::vector<StepOutcome>* outcomes) const;

@@ -493,6 +493,63 @@ std::string Supervisor::LoadPolicy(const MsgpackValue& request, const msgpack::o
   return OkReply(id, nullptr, 0);
 }
 
+std::string Supervisor::Render(const MsgpackValue& request, const msgpack::object* id) {
+  int64_t group_id;
+  Group& group = FindGroup(request, &group_id);
+  std::vector<int64_t> wanted;
+  MsgpackValue field = request;
+  if (request.Find("envs", &field) && !field.IsNil()) {
+    for (const MsgpackValue& v : field.Array()) {
+      const int64_t j = v.Integer();
+      if (j < 0 || j >= group.count) {
+        throw RequestError("bad_request", field.path() + ": env " + std::to_string(j) +
+                                              " is outside the group of " +
+                                              std::to_string(group.count));
+      }
+      wanted.push_back(j);
+    }
+    if (wanted.empty()) throw RequestError("bad_request", "render: envs names no env");
+  } else {
+    for (int64_t j = 0; j < group.count; ++j) wanted.push_back(j);
+  }
+  // Each worker renders its own envs among those wanted; the frames come back in that order.
+  std::map<int, std::vector<int>> locals_of;
+  std::vector<std::pair<int, int64_t>> slot_row;  // wanted k -> (slot, row in its reply)
+  for (int64_t j : wanted) {
+    const auto [slot, local] = group.placement[static_cast<size_t>(j)];
+    slot_row.emplace_back(slot, static_cast<int64_t>(locals_of[slot].size()));
+    locals_of[slot].push_back(local);
+  }
+  std::map<int, std::string> requests;
+  for (const auto& [slot, locals] : locals_of) {
+    requests[slot] = WorkerRequest("render", group_id, 1, [&](Packer& p) {
+      p.pack("envs");
+      p.pack(locals);
+    });
+  }
+  const std::map<int, std::string> replies = CallWorkers(requests);
+  std::vector<msgpack::object_handle> handles;
+  std::vector<wire::Array> parts;
+  std::map<int, int> part_of_slot;
+  for (const auto& [slot, reply] : replies) {
+    handles.push_back(msgpack::unpack(reply.data(), reply.size()));
+    part_of_slot[slot] = static_cast<int>(parts.size());
+    parts.push_back(wire::ReadArray(MsgpackValue(handles.back().get(), "").Get("frames")));
+  }
+  std::vector<const wire::Array*> pointers;
+  for (const wire::Array& a : parts) pointers.push_back(&a);
+  std::vector<std::pair<int, int64_t>> order;
+  for (const auto& [slot, row] : slot_row) order.emplace_back(part_of_slot[slot], row);
+  const wire::Array frames = wire::Gather(pointers, order);
+  return OkReply(
+      id,
+      [&](Packer& p) {
+        p.pack("frames");
+        wire::PackArray(p, frames);
+      },
+      1);
+}
+
 std::string Supervisor::Close(const MsgpackValue& request, const msgpack::object* id) {
   const int64_t group_id = request.Get("group").Integer();
   if (!groups_.count(group_id)) {
@@ -578,11 +635,13 @@ std::string Supervisor::Dispatch(const MsgpackValue& request, const msgpack::obj
   if (op == "reset") return Reset(request, id);
   if (op == "step") return Step(request, id);
   if (op == "load_policy") return LoadPolicy(request, id);
+  if (op == "render") return Render(request, id);
   if (op == "close") return Close(request, id);
   if (op == "stats") return Stats(id);
   throw RequestError(
       "unknown_op",
-      "unknown op '" + op + "' (hello, ping, spec, make, reset, step, load_policy, close, stats)");
+      "unknown op '" + op +
+          "' (hello, ping, spec, make, reset, step, load_policy, render, close, stats)");
 }
 
 std::string Supervisor::HandleRequest(const std::string& payload) {

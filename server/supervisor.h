@@ -72,6 +72,7 @@ class Supervisor {
   std::string Reset(const MsgpackValue& request, const msgpack::object* id);
   std::string Step(const MsgpackValue& request, const msgpack::object* id);
   std::string LoadPolicy(const MsgpackValue& request, const msgpack::object* id);
+  std::string Render(const MsgpackValue& request, const msgpack::object* id);
   std::string Close(const MsgpackValue& request, const msgpack::object* id);
   // Forgets the group and tells its workers (the group must exist).
   void CloseGroup(int64_t group_id);

@@ -13,6 +13,7 @@ size_t ItemBytes(DType dtype) {
     case DType::kInt32:
       return 4;
     case DType::kBool:
+    case DType::kUInt8:
       return 1;
     case DType::kString:
       return 0;
@@ -32,6 +33,7 @@ DType ParseDType(const MsgpackValue& value) {
   if (name == "float64" || name == "<f8") return DType::kFloat64;
   if (name == "int32" || name == "<i4") return DType::kInt32;
   if (name == "bool" || name == "|b1") return DType::kBool;
+  if (name == "uint8" || name == "|u1") return DType::kUInt8;
   throw RequestError("bad_request", value.path() + ": unsupported dtype '" + name + "'");
 }
 

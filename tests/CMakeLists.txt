@@ -21,7 +21,7 @@ endforeach()
 foreach(test IN ITEMS drive_model_test physics_world_test physics_deterministic_test laser_scanner_test
     teb_planner_test navigation_episode_test costmap_test global_planner_test banded_cholesky_test
     evaluation_deterministic_test env_spec_test tuning_face_test compensation_face_test policy_test
-    frozen_policies_test)
+    frozen_policies_test episode_render_test)
   barn_add_test(cpp/envs/${test}.cc barn_envs)
 endforeach()
 foreach(test IN ITEMS wire_test env_host_test)

@@ -69,6 +69,17 @@ void Image::FillRect(double x0, double y0, double x1, double y1, Rgb color) {
   }
 }
 
+std::string Image::RgbBytes() const {
+  std::string bytes;
+  bytes.reserve(pixels_.size() * 3);
+  for (const Rgb& p : pixels_) {
+    bytes.push_back(static_cast<char>(p.r));
+    bytes.push_back(static_cast<char>(p.g));
+    bytes.push_back(static_cast<char>(p.b));
+  }
+  return bytes;
+}
+
 std::string Image::EncodePng() const {
   std::string raw;
   raw.reserve(static_cast<size_t>(height_) * (1 + 3 * width_));

@@ -25,6 +25,8 @@ class Image {
   void DrawLine(double x0, double y0, double x1, double y1, double width, Rgb color);
   void FillRect(double x0, double y0, double x1, double y1, Rgb color);
 
+  // The pixels row by row, 3 bytes (r, g, b) each: a numpy (height, width, 3) uint8 array.
+  std::string RgbBytes() const;
   std::string EncodePng() const;
   void WritePng(const std::string& path) const;  // throws naming the path on failure
 

@@ -82,6 +82,22 @@ def test_masked_and_seeded_resets(client):
     client.ok(op="close", group=group)
 
 
+def test_render_returns_frames_in_the_order_asked_across_workers(client):
+    group = client.ok(op="make", face="compensation", count=3, seed=5,
+                      config={"world_set": "gen:0:10"})["group"]
+    client.ok(op="reset", group=group)
+    client.ok(op="step", group=group, action=array(np.zeros((3, 2), np.float32)))
+    every = unarray(client.ok(op="render", group=group)["frames"])
+    assert every.shape == (3, 600, 260, 3) and every.dtype == np.uint8
+    assert not (every[0] == every[1]).all(), "different envs, different frames"
+    picked = unarray(client.ok(op="render", group=group, envs=[2, 0])["frames"])
+    assert (picked[0] == every[2]).all() and (picked[1] == every[0]).all()
+    for envs, needle in [([3], "outside the group"), ([], "names no env")]:
+        bad = client.call(op="render", group=group, envs=envs)
+        assert bad["error"]["code"] == "bad_request" and needle in bad["error"]["message"]
+    client.ok(op="close", group=group)
+
+
 def trajectory(endpoint, face, width, steps=6):
     c = Client(endpoint)
     try:

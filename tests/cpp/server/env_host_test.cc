@@ -64,6 +64,21 @@ TEST(EnvHostTest, MakeResetStepInProcess) {
   const MsgpackValue stepped = Decode(host.Handle(step), &handle);
   ASSERT_TRUE(stepped.Get("ok").Bool());
   EXPECT_EQ(wire::ReadArray(stepped.Get("reward")).shape, (std::vector<int64_t>{2}));
+
+  auto render = Request([](wire::Packer& p) {
+    p.pack_map(3);
+    p.pack("op");
+    p.pack("render");
+    p.pack("group");
+    p.pack(1);
+    p.pack("envs");
+    p.pack(std::vector<int>{1});
+  });
+  const MsgpackValue rendered = Decode(host.Handle(render), &handle);
+  ASSERT_TRUE(rendered.Get("ok").Bool());
+  const wire::Array frames = wire::ReadArray(rendered.Get("frames"));
+  EXPECT_EQ(frames.dtype, DType::kUInt8);
+  EXPECT_EQ(frames.shape, (std::vector<int64_t>{1, 600, 260, 3}));
 }
 
 TEST(EnvHostTest, FailuresBecomeErrorReplies) {
