@@ -38,4 +38,10 @@ if [ ! -f "$stamp" ] || ! cmp -s "$requirements" "$stamp"; then
   .venv/bin/python -m pip install --quiet -r "$requirements"
   cp "$requirements" "$stamp"
 fi
+# The client package, editable, so that the venv runs the checkout's barn_gym and finds the
+# barn-server built beside it (build/bin). Its pinned dependencies are already there.
+if ! .venv/bin/python -c "import barn_gym" 2>/dev/null; then
+  echo "setup: installing the barn_gym client (client_py/) into .venv"
+  .venv/bin/python -m pip install --quiet --no-deps -e ./client_py
+fi
 echo "setup: ok"

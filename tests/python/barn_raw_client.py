@@ -9,7 +9,7 @@ import msgpack
 import numpy as np
 import zmq
 
-from conftest import build_dir
+from barn_paths import build_dir
 
 
 def array(a):
@@ -24,12 +24,12 @@ def unarray(a):
 class Server:
     """barn-server on an ephemeral loopback port, stopped by stop() or the context exit."""
 
-    def __init__(self, workers=2, extra=()):
+    def __init__(self, workers=2, extra=(), bind="tcp://127.0.0.1:*"):
         exe = build_dir() / "bin" / "barn-server"
         env = dict(os.environ)
         env.pop("BARN_DATA_DIR", None)
         self.process = subprocess.Popen(
-            [str(exe), "--bind", "tcp://127.0.0.1:*", "--workers", str(workers), "--log-level", "warn", *extra],
+            [str(exe), "--bind", bind, "--workers", str(workers), "--log-level", "warn", *extra],
             stdout=subprocess.PIPE, text=True, env=env)
         line = self.process.stdout.readline()
         if not line.startswith("listening on "):
@@ -40,7 +40,9 @@ class Server:
     def stop(self, sig=signal.SIGTERM):
         if self.process.poll() is None:
             self.process.send_signal(sig)
-        return self.process.wait(timeout=20)
+        code = self.process.wait(timeout=20)
+        self.process.stdout.close()
+        return code
 
     def __enter__(self):
         return self
@@ -49,6 +51,7 @@ class Server:
         if self.process.poll() is None:
             self.process.kill()
             self.process.wait(timeout=20)
+        self.process.stdout.close()
 
 
 class Client:

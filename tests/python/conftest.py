@@ -5,11 +5,7 @@ import pathlib
 
 import pytest
 
-REPO = pathlib.Path(__file__).resolve().parents[2]
-
-
-def build_dir() -> pathlib.Path:
-    return pathlib.Path(os.environ.get("BARN_BUILD_DIR", REPO / "build"))
+from barn_paths import REPO, build_dir
 
 
 @pytest.fixture(scope="session")

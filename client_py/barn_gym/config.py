@@ -1,0 +1,62 @@
+"""Env kwargs into the face config the server reads (the C++ config of envs/*_face.cc),
+checked by name against the server's spec so that a typo fails before any env is made."""
+
+import numbers
+import pathlib
+
+import numpy as np
+
+from barn_gym.errors import BadConfig
+
+# Client-side kwargs that are not face config: the frozen policy each face can run.
+POLICY_KWARGS = {"tuning": {"compensation_policy": "compensation"},
+                 "compensation": {"tuning_policy": "tuning"}}
+
+
+def _plain(name, value):
+    """A msgpack-friendly copy of a kwarg value (numpy scalars and arrays, tuples, paths)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        return float(value)
+    if isinstance(value, (str, pathlib.Path)):
+        return str(value)
+    if isinstance(value, (list, tuple, np.ndarray)):
+        items = [_plain(name, v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)]
+        if any(isinstance(v, str) for v in items):
+            return items
+        # Float lists stay floats even when written as integers (param_low=[1, 2]).
+        return [float(v) for v in items]
+    raise BadConfig(f"{name}: cannot send a {type(value).__name__} ({value!r}) as config")
+
+
+def face_config(env_id, face, fields, kwargs):
+    """(config for the server, {role: policy file} for load_policy) from an env's kwargs."""
+    config, policies = {}, {}
+    policy_kwargs = POLICY_KWARGS[face]
+    for name, value in kwargs.items():
+        if name in policy_kwargs:
+            if value is not None:
+                policies[policy_kwargs[name]] = value
+            continue
+        if name not in fields:
+            known = sorted(list(fields) + list(policy_kwargs))
+            raise BadConfig(f"{env_id}: unknown keyword argument {name!r}; "
+                            f"the {face} face takes {', '.join(known)}")
+        if value is None:
+            continue  # the server's default
+        config[name] = _plain(name, value)
+    return config, policies
+
+
+def read_policy(role, source):
+    """A frozen policy file's bytes (proto/POLICY.md) from a path or the bytes themselves."""
+    if isinstance(source, (bytes, bytearray, memoryview)):
+        return bytes(source)
+    path = pathlib.Path(source)
+    try:
+        return path.read_bytes()
+    except OSError as error:
+        raise BadConfig(f"{role} policy: cannot read {path}: {error.strerror}") from error

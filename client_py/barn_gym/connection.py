@@ -1,0 +1,95 @@
+"""One client connection to a barn-server: a ZeroMQ DEALER socket, requests tagged with an
+id, replies waited for with a timeout. Errors come back as barn_gym.errors exceptions."""
+
+import itertools
+import time
+
+import zmq
+
+from barn_gym import errors, wire
+
+PROTOCOL_VERSION = 1
+DEFAULT_TIMEOUT = 60.0  # s for one request; a large tuning batch takes seconds per step
+_POLL_SLICE_MS = 100    # how often a wait checks that an auto-started server is alive
+
+
+class Connection:
+    """Talks to the server at `address`. `server` is the LocalServer behind it, if the
+    client started one: a wait then fails as soon as that process has exited, instead of
+    running into the timeout."""
+
+    def __init__(self, address, timeout=DEFAULT_TIMEOUT, server=None, context=None):
+        if not isinstance(address, str) or "://" not in address:
+            raise errors.BadRequest(
+                f"address must be a ZeroMQ endpoint such as 'tcp://127.0.0.1:5555', got {address!r}")
+        if not timeout or timeout <= 0:
+            raise errors.BadRequest(f"timeout must be a positive number of seconds, got {timeout!r}")
+        self.address = address
+        self.timeout = float(timeout)
+        self.server = server
+        self._context = context or zmq.Context.instance()
+        self._ids = itertools.count(1)
+        self._socket = None
+        self._open()
+        self.hello = self.call("hello", protocol=PROTOCOL_VERSION)
+
+    def _open(self):
+        self._socket = self._context.socket(zmq.DEALER)
+        self._socket.setsockopt(zmq.LINGER, 0)
+        try:
+            self._socket.connect(self.address)
+        except zmq.ZMQError as error:
+            self._socket.close()
+            raise errors.ServerUnavailable(f"cannot connect to {self.address}: {error}",
+                                           address=self.address) from error
+
+    def _reopen(self):
+        """A fresh socket: drops whatever a timed-out request may still deliver."""
+        if self._socket is not None:
+            self._socket.close()
+        self._open()
+
+    def send(self, op, **fields):
+        """Sends one request; returns its id for receive()."""
+        request_id = next(self._ids)
+        message = {"op": op, "id": request_id}
+        message.update(fields)
+        try:
+            self._socket.send(wire.encode(message), copy=False)
+        except zmq.ZMQError as error:
+            raise errors.ServerUnavailable(f"{op}: cannot send to {self.address}: {error}",
+                                           address=self.address, op=op) from error
+        return request_id
+
+    def receive(self, request_id, op):
+        """The reply to request `request_id` (fields only); raises its error."""
+        deadline = time.monotonic() + self.timeout
+        while True:
+            remaining_ms = (deadline - time.monotonic()) * 1000
+            if remaining_ms <= 0:
+                self._reopen()
+                raise errors.ServerTimeout(
+                    f"{op}: no reply from {self.address} within {self.timeout:g} s "
+                    "(is the server running? raise timeout= for large batches)",
+                    address=self.address, op=op)
+            if self._socket.poll(min(_POLL_SLICE_MS, max(1, int(remaining_ms))), zmq.POLLIN):
+                reply = wire.decode(self._socket.recv())
+                if not isinstance(reply, dict) or reply.get("id") != request_id:
+                    continue  # the late answer to a request that timed out
+                if not reply.get("ok"):
+                    raise errors.from_reply(reply.get("error", {}), address=self.address, op=op)
+                return reply
+            if self.server is not None and not self.server.alive():
+                self._reopen()
+                raise errors.ServerUnavailable(
+                    f"{op}: the local barn-server (pid {self.server.pid}) "
+                    f"{self.server.exit_description()} while serving this request",
+                    address=self.address, op=op)
+
+    def call(self, op, **fields):
+        return self.receive(self.send(op, **fields), op)
+
+    def close(self):
+        if self._socket is not None:
+            self._socket.close()
+            self._socket = None

@@ -1,0 +1,111 @@
+"""barn_gym/Tuning-v0 and barn_gym/Compensation-v0 as single gymnasium envs: a group of one
+env on the server. Spaces come from the server's spec."""
+
+import gymnasium as gym
+import numpy as np
+
+from barn_gym.actions import checked_actions
+from barn_gym.connection import DEFAULT_TIMEOUT
+from barn_gym.errors import BadRequest
+from barn_gym.group import EnvGroup
+from barn_gym.spaces import action_space, observation_space
+
+RESET_OPTIONS = ("world_index",)
+
+
+def check_reset_options(options):
+    if options is None:
+        return None
+    if not isinstance(options, dict):
+        raise BadRequest(f"reset options must be a dict, got {type(options).__name__}")
+    unknown = sorted(set(options) - set(RESET_OPTIONS) - {"reset_mask"})
+    if unknown:
+        raise BadRequest(f"unknown reset option {unknown[0]!r} (known: {', '.join(RESET_OPTIONS)})")
+    return options
+
+
+def info_row(info, j):
+    """The info of env j as plain Python values (arrays stay arrays)."""
+    row = {}
+    for key, values in info.items():
+        v = values[j]
+        if key == "episode_lost" and not v:
+            continue
+        row[key] = v.item() if isinstance(v, np.generic) else (v.copy() if isinstance(v, np.ndarray) else v)
+    return row
+
+
+class BarnEnv(gym.Env):
+    """One server-side env. kwargs: the face's config (see `barn-server`'s `spec` op or the
+    README), `compensation_policy=`/`tuning_policy=` (frozen policy files), and the client's
+    own: `address` (endpoint or list; none = an auto-started local server), `timeout` (s),
+    `server_workers`, `server_executable`."""
+
+    # gymnasium.make reads the render modes off the class; render_fps comes from the spec.
+    metadata = {"render_modes": ["rgb_array"]}
+    face = None
+    env_id = None
+
+    def __init__(self, render_mode=None, address=None, timeout=DEFAULT_TIMEOUT,
+                 server_workers=None, server_executable=None, **kwargs):
+        if render_mode not in (None, "rgb_array"):
+            raise BadRequest(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self._group = EnvGroup(self.env_id, self.face, 1, kwargs, address=address, timeout=timeout,
+                               server_workers=server_workers, server_executable=server_executable)
+        self.server_spec = self._group.spec
+        self.observation_space = observation_space(self.server_spec)
+        self.action_space = action_space(self.server_spec)
+        self.metadata = {"render_modes": ["rgb_array"],
+                         "render_fps": 1.0 / self.server_spec["step_seconds"]}
+        self._seeded = False
+
+    @property
+    def config(self):
+        """The face config sent to the server."""
+        return dict(self._group.config)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        options = check_reset_options(options)
+        if seed is None and not self._seeded:
+            seed = int(self.np_random.integers(2**63))  # gymnasium's entropy-seeded generator
+        self._seeded = True
+        obs, info = self._group.reset(seeds=[seed], options=[options] if options else None)
+        return {k: v[0].copy() for k, v in obs.items()}, info_row(info, 0)
+
+    def step(self, action):
+        a = checked_actions(action, self.action_space.shape)[None]
+        obs, reward, terminated, truncated, info, _ = self._group.step(a)
+        return ({k: v[0].copy() for k, v in obs.items()}, float(reward[0]), bool(terminated[0]),
+                bool(truncated[0]), info_row(info, 0))
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            gym.logger.warn("render() needs render_mode='rgb_array' at make time")
+            return None
+        return self._group.render([0])[0]
+
+    def load_policy(self, role, policy):
+        """Loads a frozen policy file (path or bytes; proto/POLICY.md) into the env."""
+        self._group.load_policy(role, policy)
+
+    def close(self):
+        group = getattr(self, "_group", None)
+        if group is not None:
+            group.close()
+        super().close()
+
+
+class TuningEnv(BarnEnv):
+    """1 Hz TEB parameter tuning (see envs/tuning_face.h)."""
+
+    face = "tuning"
+    env_id = "barn_gym/Tuning-v0"
+
+
+class CompensationEnv(BarnEnv):
+    """50 Hz feedback compensation, 5-step tracking episodes (see envs/compensation_face.h)."""
+
+    face = "compensation"
+    env_id = "barn_gym/Compensation-v0"

@@ -1,0 +1,155 @@
+"""A barn-server started by the client on a private endpoint, stopped at exit.
+
+Where the executable comes from, first match wins:
+  1. the `server_executable` argument (the envs' `server_executable=` kwarg),
+  2. the BARN_SERVER environment variable,
+  3. `barn_gym/bin/barn-server` inside the installed package (a wheel may carry it),
+  4. the source checkout the package sits in: `$BARN_BUILD_DIR/bin`, then `<repo>/build/bin`,
+  5. `barn-server` on PATH.
+
+The endpoint is an ipc socket inside a fresh 0700 temporary directory, so no other user
+and no other process of this machine finds it by scanning ports. The server is stopped
+when the interpreter exits (atexit), and on Linux it is also told by the kernel to stop
+when this process dies without running atexit (SIGKILL, a crash): PR_SET_PDEATHSIG.
+"""
+
+import atexit
+import ctypes
+import os
+import pathlib
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+
+from barn_gym.errors import ServerNotFound, ServerStartFailed
+
+_PACKAGE_DIR = pathlib.Path(__file__).resolve().parent
+_PR_SET_PDEATHSIG = 1
+
+
+def find_server_executable(explicit=None):
+    """The barn-server to start; ServerNotFound lists every place looked at."""
+    looked = []
+
+    def usable(path):
+        path = pathlib.Path(path)
+        looked.append(str(path))
+        return path.is_file() and os.access(path, os.X_OK)
+
+    if explicit:
+        if usable(explicit):
+            return pathlib.Path(explicit)
+        raise ServerNotFound(f"server_executable={explicit!r} is not an executable file")
+    from_env = os.environ.get("BARN_SERVER")
+    if from_env:
+        if usable(from_env):
+            return pathlib.Path(from_env)
+        raise ServerNotFound(f"BARN_SERVER={from_env!r} is not an executable file")
+    candidates = [_PACKAGE_DIR / "bin" / "barn-server"]
+    if os.environ.get("BARN_BUILD_DIR"):
+        candidates.append(pathlib.Path(os.environ["BARN_BUILD_DIR"]) / "bin" / "barn-server")
+    candidates.append(_PACKAGE_DIR.parents[1] / "build" / "bin" / "barn-server")
+    for candidate in candidates:
+        if usable(candidate):
+            return candidate
+    on_path = shutil.which("barn-server")
+    if on_path:
+        return pathlib.Path(on_path)
+    looked.append("barn-server on PATH")
+    raise ServerNotFound(
+        "cannot find barn-server; build it (`make build`), put it on PATH, set BARN_SERVER, "
+        "or pass an address of a running server. Looked at: " + ", ".join(looked))
+
+
+def _die_with_parent():
+    """Runs in the child before exec: the kernel sends SIGTERM when the parent dies."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass  # not Linux: atexit still stops the server on a normal exit
+
+
+class LocalServer:
+    """One barn-server process with `workers` worker processes."""
+
+    def __init__(self, workers=None, executable=None, log_level="warn", start_timeout=30.0):
+        self.executable = find_server_executable(executable)
+        self.workers = int(workers or os.cpu_count() or 1)
+        self._dir = tempfile.mkdtemp(prefix="barn-gym-")
+        self.endpoint = f"ipc://{self._dir}/server.sock"
+        command = [str(self.executable), "--bind", self.endpoint, "--workers", str(self.workers),
+                   "--log-level", log_level]
+        try:
+            self.process = subprocess.Popen(
+                command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, text=True,
+                preexec_fn=_die_with_parent if sys.platform.startswith("linux") else None)
+        except OSError as error:
+            raise ServerStartFailed(f"cannot run {self.executable}: {error}") from error
+        line = self._read_first_line(start_timeout)
+        if not line.startswith("listening on "):
+            self.stop()
+            raise ServerStartFailed(
+                f"{self.executable} did not start (exit status {self.process.poll()}); "
+                f"it printed {line!r}")
+        atexit.register(self.stop)
+
+    def _read_first_line(self, timeout):
+        result = []
+        reader = threading.Thread(target=lambda: result.append(self.process.stdout.readline()),
+                                  daemon=True)
+        reader.start()
+        reader.join(timeout)
+        return result[0] if result else ""
+
+    @property
+    def pid(self):
+        return self.process.pid
+
+    def alive(self):
+        return self.process.poll() is None
+
+    def exit_description(self):
+        code = self.process.poll()
+        if code is None:
+            return "running"
+        if code < 0:
+            return f"killed by signal {-code}"
+        return f"exited with status {code}"
+
+    def stop(self, timeout=10.0):
+        """SIGTERM, then SIGKILL after `timeout` s; idempotent."""
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGTERM)
+            try:
+                self.process.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        if self.process.stdout:
+            self.process.stdout.close()
+        shutil.rmtree(self._dir, ignore_errors=True)
+        atexit.unregister(self.stop)
+
+
+_shared = None
+_shared_lock = threading.Lock()
+
+
+def shared_local_server(workers=None, executable=None):
+    """The process's auto-started server, (re)started on first use or after it died.
+
+    Envs made without an address share it, so a trainer with several envs runs one
+    supervisor with one set of workers.
+    """
+    global _shared
+    with _shared_lock:
+        if _shared is not None and not _shared.alive():
+            _shared.stop()
+            _shared = None
+        if _shared is None:
+            _shared = LocalServer(workers=workers, executable=executable)
+        return _shared

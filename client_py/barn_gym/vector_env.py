@@ -1,0 +1,162 @@
+"""The server-backed gymnasium VectorEnv: all N envs are one batch on the server, stepped
+by one request per server. Autoreset is SAME_STEP: an env that ends is reset within the
+same step() call; its last observation and info are in info["final_obs"] and
+info["final_info"] (masks "_final_obs", "_final_info"), as gymnasium specifies.
+
+The top-level info holds the numeric entries of the face's info (success, collision, time,
+...); final_info also holds the strings of the ended episodes: "world" and
+"episode_lost" (why the episode was lost to a server or worker crash, "" if it was not).
+The world each env is on now is `world_ids`."""
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
+
+from barn_gym.actions import checked_actions
+from barn_gym.connection import DEFAULT_TIMEOUT
+from barn_gym.env import check_reset_options
+from barn_gym.errors import BadRequest
+from barn_gym.group import EnvGroup
+from barn_gym.spaces import action_space, observation_space
+
+
+def _numeric(info):
+    """The info entries that are numbers: the ones batched into the step's top-level info.
+    Strings (the world id, why an episode was lost) describe an episode's end and go into
+    final_info only; tensor-minded consumers (torchrl) cannot stack them step by step."""
+    return {k: v for k, v in info.items() if v.dtype != object}
+
+
+def _masked(info, mask):
+    """A vector info dict: every key with its "_key" mask."""
+    out = {}
+    for key, values in info.items():
+        out[key] = values.copy()
+        out["_" + key] = mask.copy()
+    return out
+
+
+class BarnVectorEnv(gym.vector.VectorEnv):
+    """N envs of one face. kwargs as for the single env (face config, policies, address,
+    timeout, server_workers, server_executable); `max_episode_steps` adds a client-side
+    time limit on top of the face's own."""
+
+    # gymnasium.make reads the render modes off the class; render_fps comes from the spec.
+    metadata = {"render_modes": ["rgb_array"]}
+    face = None
+    env_id = None
+
+    def __init__(self, num_envs=1, render_mode=None, address=None, timeout=DEFAULT_TIMEOUT,
+                 server_workers=None, server_executable=None, max_episode_steps=None, **kwargs):
+        if render_mode not in (None, "rgb_array"):
+            raise BadRequest(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        if max_episode_steps is not None and (int(max_episode_steps) != max_episode_steps
+                                              or max_episode_steps < 1):
+            raise BadRequest(f"max_episode_steps must be a positive integer, got {max_episode_steps!r}")
+        self._group = EnvGroup(self.env_id, self.face, num_envs, kwargs, address=address,
+                               timeout=timeout, server_workers=server_workers,
+                               server_executable=server_executable)
+        self.num_envs = self._group.count
+        self.render_mode = render_mode
+        self.server_spec = self._group.spec
+        self.single_observation_space = observation_space(self.server_spec)
+        self.single_action_space = action_space(self.server_spec)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.metadata = {"render_modes": ["rgb_array"],
+                         "render_fps": 1.0 / self.server_spec["step_seconds"],
+                         "autoreset_mode": AutoresetMode.SAME_STEP}
+        self.max_episode_steps = max_episode_steps
+        self._elapsed = np.zeros(self.num_envs, np.int64)
+        self._seeded = False
+
+    @property
+    def autoreset_mode(self):
+        """As gymnasium's own vector envs expose it (torchrl reads it)."""
+        return self.metadata["autoreset_mode"]
+
+    @property
+    def world_ids(self):
+        """The world of each env's current episode ("gen:0:7", "barn:17", ...)."""
+        return tuple(self._group.last_info["world"])
+
+    @property
+    def config(self):
+        return dict(self._group.config)
+
+    def _seeds(self, seed):
+        if seed is None:
+            if self._seeded:
+                return None
+            seed = int(self.np_random.integers(2**62))
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            return [int(seed) + j for j in range(self.num_envs)]  # as SyncVectorEnv seeds
+        seeds = list(seed)
+        if len(seeds) != self.num_envs:
+            raise BadRequest(f"reset: seed needs {self.num_envs} entries, got {len(seeds)}")
+        return seeds
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed if isinstance(seed, (int, np.integer)) else None)
+        options = check_reset_options(options) or {}
+        seeds = self._seeds(seed)
+        self._seeded = True
+        mask = None
+        if "reset_mask" in options:
+            mask = np.asarray(options["reset_mask"])
+            if mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
+                raise BadRequest(f"reset_mask must be a bool array of shape ({self.num_envs},)")
+        per_env = None
+        if "world_index" in options:
+            index = np.broadcast_to(np.asarray(options["world_index"]), (self.num_envs,))
+            per_env = [{"world_index": int(i)} for i in index]
+        obs, info = self._group.reset(seeds=seeds, mask=mask, options=per_env)
+        done = np.ones(self.num_envs, bool) if mask is None else mask
+        self._elapsed[done] = 0
+        return {k: v.copy() for k, v in obs.items()}, _masked(_numeric(info), np.ones(self.num_envs, bool))
+
+    def step(self, actions):
+        actions = checked_actions(actions, self.action_space.shape)
+        obs, reward, terminated, truncated, info, lost = self._group.step(actions)
+        self._elapsed += 1
+        if self.max_episode_steps is not None:
+            truncated = truncated | (self._elapsed >= self.max_episode_steps)
+        done = terminated | truncated
+        infos = _masked(_numeric(info), np.ones(self.num_envs, bool))
+        if done.any():
+            final_obs = np.full(self.num_envs, None, dtype=object)
+            for j in np.flatnonzero(done):
+                final_obs[j] = {k: v[j].copy() for k, v in obs.items()}
+            final_info = _masked(info, done)
+            obs, reset_info = self._group.reset(mask=done)
+            self._elapsed[done] = 0
+            infos.update(_masked(_numeric(reset_info), np.ones(self.num_envs, bool)))
+            infos["final_obs"], infos["_final_obs"] = final_obs, done.copy()
+            infos["final_info"], infos["_final_info"] = final_info, done.copy()
+        return ({k: v.copy() for k, v in obs.items()}, reward, terminated, truncated, infos)
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            gym.logger.warn("render() needs render_mode='rgb_array' at make_vec time")
+            return None
+        return tuple(self._group.render())
+
+    def load_policy(self, role, policy):
+        """Loads a frozen policy file (path or bytes; proto/POLICY.md) into every env."""
+        self._group.load_policy(role, policy)
+
+    def close_extras(self, **kwargs):
+        group = getattr(self, "_group", None)
+        if group is not None:
+            group.close()
+
+
+class TuningVectorEnv(BarnVectorEnv):
+    face = "tuning"
+    env_id = "barn_gym/Tuning-v0"
+
+
+class CompensationVectorEnv(BarnVectorEnv):
+    face = "compensation"
+    env_id = "barn_gym/Compensation-v0"
