@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# The main job on the embedded default worlds (no dataset needed): a headless evaluation of
-# the default TEB navigation stack (fc10 controller) over the 50 default worlds, with a
-# summary table, the JSON report and one picture per world in out/demo/.
+# The main job on the embedded default worlds (no dataset needed):
+#  1. a headless evaluation of the default TEB navigation stack (fc10 controller) over the
+#     50 default worlds: summary table, JSON report and one picture per world;
+#  2. a short train-and-evaluate run through the Python client: TD3 (stable-baselines3)
+#     tunes the TEB parameters at 1 Hz on barn_gym/Tuning-v0 (auto-started barn-server),
+#     then the trained policy and the default parameters are evaluated on 10 default worlds.
+# Everything lands in out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -15,4 +19,8 @@ echo "== headless evaluation: default TEB, fc10, 50 default worlds =="
 "$build/bin/barn-eval" --worlds default --controller fc10 --out "$out/eval_default.json" \
   --render "$out/render" --quiet
 echo
-echo "demo: report $out/eval_default.json, pictures in $out/render/"
+echo "== train and evaluate: TD3 tuning the planner on barn_gym/Tuning-v0 =="
+BARN_SERVER="$build/bin/barn-server" .venv/bin/python -m barn_gym.train --face tuning \
+  --steps "${DEMO_TRAIN_STEPS:-1500}" --world-set default --eval-worlds 0:10 --out "$out/train"
+echo
+echo "demo: report $out/eval_default.json, pictures in $out/render/, training in $out/train/"

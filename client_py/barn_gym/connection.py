@@ -11,6 +11,7 @@ from barn_gym import errors, wire
 PROTOCOL_VERSION = 1
 DEFAULT_TIMEOUT = 60.0  # s for one request; a large tuning batch takes seconds per step
 _POLL_SLICE_MS = 100    # how often a wait checks that an auto-started server is alive
+_ZERO_COPY_BYTES = 1 << 16
 
 
 class Connection:
@@ -55,7 +56,9 @@ class Connection:
         message = {"op": op, "id": request_id}
         message.update(fields)
         try:
-            self._socket.send(wire.encode(message), copy=False)
+            payload = wire.encode(message)
+            # Zero-copy pays off only for large messages; small ones are cheaper copied.
+            self._socket.send(payload, copy=len(payload) < _ZERO_COPY_BYTES)
         except zmq.ZMQError as error:
             raise errors.ServerUnavailable(f"{op}: cannot send to {self.address}: {error}",
                                            address=self.address, op=op) from error

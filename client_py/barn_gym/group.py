@@ -110,6 +110,9 @@ class EnvGroup:
         part.broken = None
         if self.spec is None:
             self.spec = reply["spec"]
+            self._short_keys = {a["key"]: short_key(a["key"])
+                                for a in self.spec["observation"] + self.spec["info"]}
+            self._no_loss = np.full(self.count, "", dtype=object)
 
     def _calls(self, requests):
         """Sends {part: (op, fields)} to every part first, then collects the replies.
@@ -142,12 +145,11 @@ class EnvGroup:
 
     # -- decoding ------------------------------------------------------------------------
     def _decode(self, reply, obs, info, rows):
+        short = self._short_keys
         for key, array in reply["obs"].items():
-            obs[short_key(key)][rows] = wire.unpack_array(array)
+            obs[short[key]][rows] = wire.unpack_array(array)
         for key, value in reply["info"].items():
-            k = short_key(key)
-            info[k][rows] = np.asarray(value, dtype=object) if isinstance(value, list) \
-                else wire.unpack_array(value)
+            info[short[key]][rows] = value if isinstance(value, list) else wire.unpack_array(value)
 
     def _empty(self):
         obs = {short_key(a["key"]): np.zeros((self.count, *a["shape"]), np.float32)
@@ -226,9 +228,13 @@ class EnvGroup:
             reward[part.rows] = wire.unpack_array(reply["reward"])
             terminated[part.rows] = wire.unpack_array(reply["terminated"])
             truncated[part.rows] = wire.unpack_array(reply["truncated"])
-        lost = np.array([bool(r) for r in lost_reason])
-        truncated |= lost  # a lost episode keeps its last observation and ends truncated
-        info["episode_lost"] = np.asarray(lost_reason, dtype=object)
+        if any(lost_reason):
+            lost = np.array([bool(r) for r in lost_reason])
+            truncated |= lost  # a lost episode keeps its last observation and ends truncated
+            info["episode_lost"] = np.asarray(lost_reason, dtype=object)
+        else:
+            lost = np.zeros(self.count, bool)
+            info["episode_lost"] = self._no_loss
         return obs, reward, terminated, truncated, info, lost
 
     def render(self, envs=None):

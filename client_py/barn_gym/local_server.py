@@ -11,6 +11,8 @@ The endpoint is an ipc socket inside a fresh 0700 temporary directory, so no oth
 and no other process of this machine finds it by scanning ports. The server is stopped
 when the interpreter exits (atexit), and on Linux it is also told by the kernel to stop
 when this process dies without running atexit (SIGKILL, a crash): PR_SET_PDEATHSIG.
+Linux delivers that signal when the *thread* that started the server exits, so make the
+first env of a process in a thread that lives as long as the envs (normally the main one).
 """
 
 import atexit

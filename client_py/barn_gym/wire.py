@@ -16,9 +16,9 @@ def pack_array(a):
 
 
 def unpack_array(a):
-    """A writable numpy array (replies are small; a copy keeps callers free to modify it)."""
+    """A read-only numpy view of the reply's bytes (callers copy it where they keep it)."""
     dtype = np.dtype(_DTYPES[a["dtype"]])
-    return np.frombuffer(a["data"], dtype).reshape(a["shape"]).copy()
+    return np.frombuffer(a["data"], dtype).reshape(a["shape"])
 
 
 def encode(message):
