@@ -45,7 +45,8 @@ Image EpisodeRenderer::Render(const NavigationEpisode& episode) {
   const Point2 sensor = RobotToWorld(pose, laser.mount_x, laser.mount_y);
   for (size_t i = 0; i < scan.size(); ++i) {
     if (!(scan[i] < laser.range_max)) continue;
-    const double angle = pose.yaw + laser.angle_min + static_cast<double>(i) * laser.angle_increment();
+    const double angle =
+        pose.yaw + laser.angle_min + static_cast<double>(i) * laser.angle_increment();
     const double x = sensor.x + scan[i] * std::cos(angle), y = sensor.y + scan[i] * std::sin(angle);
     image.FillRect(view_.PixelX(x) - 1, view_.PixelY(y) - 1, view_.PixelX(x) + 1,
                    view_.PixelY(y) + 1, kLaserHitColor);
