@@ -48,14 +48,14 @@ def raw_loop(client, face, batch):
     steps = steps_for(face, batch)
 
     def run():
-        t = time.perf_counter()
+        t, cpu = time.perf_counter(), time.process_time()
         for _ in range(steps):
             reply = client.ok(op="step", group=group, action=action)
             done = (np.frombuffer(reply["truncated"]["data"], bool)
                     | np.frombuffer(reply["terminated"]["data"], bool))
             if done.any():
                 client.ok(op="reset", group=group, mask=array(done))
-        return batch * steps / (time.perf_counter() - t)
+        return batch * steps / (time.perf_counter() - t), (time.process_time() - cpu) / steps
 
     return run, lambda: client.ok(op="close", group=group)
 
@@ -69,25 +69,28 @@ def vector_loop(endpoint, face, batch):
     steps = steps_for(face, batch)
 
     def run():
-        t = time.perf_counter()
+        t, cpu = time.perf_counter(), time.process_time()
         for _ in range(steps):
             venv.step(actions)
-        return batch * steps / (time.perf_counter() - t)
+        return batch * steps / (time.perf_counter() - t), (time.process_time() - cpu) / steps
 
     return run, venv.close
 
 
 def paired_rates(client, endpoint, face, batch, repeats=5):
-    """Medians of raw and make_vec runs taken in turn, so that both see the same noise."""
+    """Medians of raw and make_vec runs taken in turn, so that both see the same noise:
+    (raw env-steps/s, make_vec env-steps/s, raw client CPU s/step, make_vec client CPU s/step)."""
     raw, close_raw = raw_loop(client, face, batch)
     vec, close_vec = vector_loop(endpoint, face, batch)
-    raw_rates, vec_rates = [], []
+    raw_runs, vec_runs = [], []
     for _ in range(repeats):
-        raw_rates.append(raw())
-        vec_rates.append(vec())
+        raw_runs.append(raw())
+        vec_runs.append(vec())
     close_raw()
     close_vec()
-    return statistics.median(raw_rates), statistics.median(vec_rates)
+    median = statistics.median
+    return (median(r for r, _ in raw_runs), median(r for r, _ in vec_runs),
+            median(c for _, c in raw_runs), median(c for _, c in vec_runs))
 
 
 def render_rate(endpoint, batch, frames=60):
@@ -147,16 +150,19 @@ def main():
     args = parser.parse_args()
     lines = ["env-steps/s, medians of 5 timed runs each, raw and make_vec taken in turn; zero actions,",
              "ended envs reset (raw: masked reset; make_vec: SAME_STEP autoreset);",
-             "client overhead = raw rate / make_vec rate - 1", ""]
-    lines.append(f"{'face':<13} {'batch':>5} {'workers':>7} {'raw':>8} {'make_vec':>9} {'overhead':>9}")
+             "client overhead = raw rate / make_vec rate - 1 (wall, noisy: the client shares the 2 cores",
+             "with the server); client CPU = this process's CPU time per step (ms), raw / make_vec:",
+             "the client's own work, which the machine's noise hardly moves", ""]
+    lines.append(f"{'face':<13} {'batch':>5} {'workers':>7} {'raw':>8} {'make_vec':>9} {'overhead':>9}"
+                 f" {'client CPU ms/step':>19}")
     for workers in (1, 2):
         with Server(workers=workers) as server:
             client = Client(server.endpoint)
             for face in FACES:
                 for batch in BATCHES:
-                    raw, vec = paired_rates(client, server.endpoint, face, batch)
+                    raw, vec, raw_cpu, vec_cpu = paired_rates(client, server.endpoint, face, batch)
                     lines.append(f"{face:<13} {batch:>5} {workers:>7} {raw:>8.0f} {vec:>9.0f} "
-                                 f"{100 * (raw / vec - 1):>8.1f}%")
+                                 f"{100 * (raw / vec - 1):>8.1f}% {1e3 * raw_cpu:>9.2f} / {1e3 * vec_cpu:.2f}")
                     print(lines[-1], flush=True)
             if workers == 2:
                 lines.append("")
