@@ -2,6 +2,7 @@
 id, replies waited for with a timeout. Errors come back as barn_gym.errors exceptions."""
 
 import itertools
+import numbers
 import time
 
 import zmq
@@ -23,7 +24,7 @@ class Connection:
         if not isinstance(address, str) or "://" not in address:
             raise errors.BadRequest(
                 f"address must be a ZeroMQ endpoint such as 'tcp://127.0.0.1:5555', got {address!r}")
-        if not timeout or timeout <= 0:
+        if isinstance(timeout, bool) or not isinstance(timeout, numbers.Real) or not timeout > 0:
             raise errors.BadRequest(f"timeout must be a positive number of seconds, got {timeout!r}")
         self.address = address
         self.timeout = float(timeout)
@@ -32,7 +33,11 @@ class Connection:
         self._ids = itertools.count(1)
         self._socket = None
         self._open()
-        self.hello = self.call("hello", protocol=PROTOCOL_VERSION)
+        try:
+            self.hello = self.call("hello", protocol=PROTOCOL_VERSION)
+        except BaseException:
+            self.close()
+            raise
 
     def _open(self):
         self._socket = self._context.socket(zmq.DEALER)
@@ -64,15 +69,17 @@ class Connection:
                                            address=self.address, op=op) from error
         return request_id
 
-    def receive(self, request_id, op):
-        """The reply to request `request_id` (fields only); raises its error."""
-        deadline = time.monotonic() + self.timeout
+    def receive(self, request_id, op, timeout=None):
+        """The reply to request `request_id`; raises its error. `timeout` (s) overrides the
+        connection's."""
+        timeout = self.timeout if timeout is None else timeout
+        deadline = time.monotonic() + timeout
         while True:
             remaining_ms = (deadline - time.monotonic()) * 1000
             if remaining_ms <= 0:
                 self._reopen()
                 raise errors.ServerTimeout(
-                    f"{op}: no reply from {self.address} within {self.timeout:g} s "
+                    f"{op}: no reply from {self.address} within {timeout:g} s "
                     "(is the server running? raise timeout= for large batches)",
                     address=self.address, op=op)
             if self._socket.poll(min(_POLL_SLICE_MS, max(1, int(remaining_ms))), zmq.POLLIN):
@@ -89,8 +96,8 @@ class Connection:
                     f"{self.server.exit_description()} while serving this request",
                     address=self.address, op=op)
 
-    def call(self, op, **fields):
-        return self.receive(self.send(op, **fields), op)
+    def call(self, op, timeout=None, **fields):
+        return self.receive(self.send(op, **fields), op, timeout)
 
     def close(self):
         if self._socket is not None:

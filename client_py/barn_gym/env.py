@@ -1,6 +1,8 @@
 """barn_gym/Tuning-v0 and barn_gym/Compensation-v0 as single gymnasium envs: a group of one
 env on the server. Spaces come from the server's spec."""
 
+import operator
+
 import gymnasium as gym
 import numpy as np
 
@@ -13,14 +15,25 @@ from barn_gym.spaces import action_space, observation_space
 RESET_OPTIONS = ("world_index",)
 
 
-def check_reset_options(options):
+def world_index_int(index):
+    """A world index as a plain int (numpy integers included); BadRequest otherwise."""
+    try:
+        return operator.index(index)
+    except TypeError:
+        raise BadRequest(f"world_index must be an integer, got {index!r}") from None
+
+
+def check_reset_options(options, vector=False):
+    """The reset options dict; BadRequest names an unknown key. Vector envs also take
+    reset_mask."""
     if options is None:
         return None
     if not isinstance(options, dict):
         raise BadRequest(f"reset options must be a dict, got {type(options).__name__}")
-    unknown = sorted(set(options) - set(RESET_OPTIONS) - {"reset_mask"})
+    known = RESET_OPTIONS + (("reset_mask",) if vector else ())
+    unknown = sorted(set(options) - set(known))
     if unknown:
-        raise BadRequest(f"unknown reset option {unknown[0]!r} (known: {', '.join(RESET_OPTIONS)})")
+        raise BadRequest(f"unknown reset option {unknown[0]!r} (known: {', '.join(known)})")
     return options
 
 
@@ -68,10 +81,13 @@ class BarnEnv(gym.Env):
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         options = check_reset_options(options)
+        per_env = None
+        if options and "world_index" in options:
+            per_env = [{"world_index": world_index_int(options["world_index"])}]
         if seed is None and not self._seeded:
             seed = int(self.np_random.integers(2**63))  # gymnasium's entropy-seeded generator
+        obs, info, _ = self._group.reset(seeds=[seed], options=per_env)
         self._seeded = True
-        obs, info = self._group.reset(seeds=[seed], options=[options] if options else None)
         return {k: v[0].copy() for k, v in obs.items()}, info_row(info, 0)
 
     def step(self, action):

@@ -2,13 +2,21 @@
 
 This is where the client keeps the protocol's promises to gymnasium: batched reset and
 step (one request per server, all sent before any reply is awaited), per-env seeds, and
-recovery. An env group lost on the server (a worker died, or the server restarted and no
-longer knows the group) is made again on the spot; the envs that were in it end their
-episode as truncated, with the reason in info["episode_lost"]. A server that has gone
-(exited, or silent past the timeout) raises ServerUnavailable / ServerTimeout for the
-request in flight; the next request makes the group again, restarting the auto-started
-local server if that is the one that died.
+recovery.
+
+Each server holds one part of the batch as one env group. A part is *broken* when it must
+be made again: its server went away (exited, or silent past the timeout: the request in
+flight raises ServerUnavailable / ServerTimeout), a worker hosting it died, or the server
+restarted and no longer knows it. The next request makes it again (restarting the
+auto-started local server if that is the one that died). A part is *lost* while its envs'
+episodes cannot be continued: it was made again, or its last step's results never reached
+the caller because another part of the same request failed. A step reports a lost part's
+envs as truncated, with their last observation and the reason in info["episode_lost"],
+without stepping them; the next reset resets all of a lost part's envs, and tells the
+caller which of them it restarted without being asked.
 """
+
+import numbers
 
 import numpy as np
 
@@ -20,6 +28,7 @@ from barn_gym.spaces import config_fields, short_key
 
 _LOST_ERRORS = (errors.WorkerLost, errors.UnknownGroup)
 _GONE_ERRORS = (errors.ServerUnavailable, errors.ServerTimeout)
+_CLOSE_TIMEOUT = 2.0  # s: closing never waits long for a server that may have gone
 
 
 def _addresses(address):
@@ -27,10 +36,19 @@ def _addresses(address):
         return [None]
     if isinstance(address, str):
         return [address]
-    addresses = list(address)
+    try:
+        addresses = list(address)
+    except TypeError:
+        addresses = []
     if not addresses or not all(isinstance(a, str) for a in addresses):
         raise errors.BadRequest(f"address must be an endpoint string or a list of them, got {address!r}")
     return addresses
+
+
+def _reason(error):
+    """An episode_lost reason from the error that lost the episode."""
+    text = str(error).replace("; make the group again", "").replace(", make the group again", "")
+    return f"{text} (barn_gym made the env group again)"
 
 
 class _Part:
@@ -41,21 +59,27 @@ class _Part:
         self.start, self.count = start, count
         self.connection = None
         self.group = None
-        self.broken = None  # why the last request failed with the server gone
+        self.broken = None  # why the part must be made again
+        self.lost = None    # why its envs' episodes cannot be continued
 
     @property
     def rows(self):
         return slice(self.start, self.start + self.count)
+
+    def where(self):
+        return self.address or "the local barn-server"
 
 
 class EnvGroup:
     def __init__(self, env_id, face, count, kwargs, address=None, timeout=DEFAULT_TIMEOUT,
                  server_workers=None, server_executable=None):
         """`kwargs` are the env's face kwargs, checked against the server's spec here."""
-        if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 1:
+        if not isinstance(count, numbers.Integral) or isinstance(count, bool) or count < 1:
             raise errors.BadRequest(f"the number of envs must be a positive integer, got {count!r}")
+        if isinstance(timeout, bool) or not isinstance(timeout, numbers.Real) or not timeout > 0:
+            raise errors.BadRequest(f"timeout must be a positive number of seconds, got {timeout!r}")
         self.face, self.count = face, int(count)
-        self.timeout = timeout
+        self.timeout = float(timeout)
         self._server_workers, self._server_executable = server_workers, server_executable
         addresses = _addresses(address)
         # Envs split as evenly as the servers allow, earlier servers taking the remainder.
@@ -66,9 +90,15 @@ class EnvGroup:
             if n:
                 self.parts.append(_Part(a, start, n))
                 start += n
+        # Seeds for `make`: env j of a group made with seed s starts from MixSeed(s, j) unless
+        # a reset seeds it. Drawn afresh for every make, so that envs made again after a
+        # crash do not all run the same episode.
+        self._make_seeds = np.random.default_rng()
         self.spec = None
         self.last_obs = None   # {short key: (count, ...)}, the newest observation of every env
         self.last_info = None
+        self.pending_lost = {}  # row -> reason, reported by the next step (see restarted rows)
+        self._reset_once = False
         self.closed = False
         try:
             first = self._connect(self.parts[0])
@@ -85,22 +115,27 @@ class EnvGroup:
     def _connect(self, part):
         if part.connection is not None:
             return part.connection
-        if part.address is None:
-            server = shared_local_server(self._server_workers, self._server_executable)
-            part.connection = Connection(server.endpoint, self.timeout, server=server)
-        else:
-            part.connection = Connection(part.address, self.timeout)
+        try:
+            if part.address is None:
+                server = shared_local_server(self._server_workers, self._server_executable)
+                part.connection = Connection(server.endpoint, self.timeout, server=server)
+            else:
+                part.connection = Connection(part.address, self.timeout)
+        except _GONE_ERRORS as error:
+            part.broken = str(error)
+            raise
         return part.connection
 
     def _make(self, part):
-        """(Re)makes the part's group, with its policies; resets the connection if needed."""
+        """(Re)makes the part's group, with its policies; reconnects if its local server died."""
         if part.connection is not None and part.connection.server is not None \
                 and not part.connection.server.alive():
             part.connection.close()
-            part.connection = None  # the local server died: the next connect restarts it
+            part.connection = None  # the next connect restarts the local server
         connection = self._connect(part)
         try:
-            reply = connection.call("make", face=self.face, count=part.count, config=self.config)
+            reply = connection.call("make", face=self.face, count=part.count, config=self.config,
+                                    seed=int(self._make_seeds.integers(2**63)))
             part.group = reply["group"]
             for role, policy in self.policies.items():
                 connection.call("load_policy", group=part.group, role=role, policy=policy)
@@ -113,6 +148,14 @@ class EnvGroup:
             self._short_keys = {a["key"]: short_key(a["key"])
                                 for a in self.spec["observation"] + self.spec["info"]}
             self._no_loss = np.full(self.count, "", dtype=object)
+
+    def _repair(self):
+        """Makes again every broken part; their envs' episodes are lost."""
+        for part in self.parts:
+            if part.broken is not None:
+                why = part.broken
+                self._make(part)
+                part.lost = part.lost or _reason(why)
 
     def _calls(self, requests):
         """Sends {part: (op, fields)} to every part first, then collects the replies.
@@ -130,18 +173,25 @@ class EnvGroup:
                 results[part] = error
         return results
 
-    def _raise_gone(self, results):
-        """Marks parts whose server went away and raises the first such error."""
-        first = None
-        for part, result in results.items():
+    def _settle(self, results, obs, info, orphan):
+        """Decodes the replies that arrived; if any part failed otherwise than by losing its
+        group, marks the gone ones broken, with `orphan` marks the parts that succeeded as
+        lost (the caller never sees their step's results), and raises the first failure."""
+        failures = [(p, r) for p, r in results.items()
+                    if isinstance(r, errors.BarnGymError) and not isinstance(r, _LOST_ERRORS)]
+        for part, reply in results.items():
+            if not isinstance(reply, errors.BarnGymError):
+                self._decode(reply, obs, info, part.rows)
+        if not failures:
+            return
+        failed_part, first = failures[0]
+        for part, result in failures:
             if isinstance(result, _GONE_ERRORS):
                 part.broken = str(result)
-                first = first or result
-        if first is not None:
-            raise first
-        for result in results.values():
-            if isinstance(result, errors.BarnGymError) and not isinstance(result, _LOST_ERRORS):
-                raise result
+        for part, reply in results.items():
+            if orphan and not isinstance(reply, errors.BarnGymError):
+                part.lost = f"its results were lost when {failed_part.where()} failed: {first}"
+        raise first
 
     # -- decoding ------------------------------------------------------------------------
     def _decode(self, reply, obs, info, rows):
@@ -151,83 +201,105 @@ class EnvGroup:
         for key, value in reply["info"].items():
             info[short[key]][rows] = value if isinstance(value, list) else wire.unpack_array(value)
 
-    def _empty(self):
-        obs = {short_key(a["key"]): np.zeros((self.count, *a["shape"]), np.float32)
-               for a in self.spec["observation"]}
-        info = {}
-        for a in self.spec["info"]:
-            dtype = {"bool": np.bool_, "float64": np.float64, "str": object}[a["dtype"]]
-            info[short_key(a["key"])] = np.zeros((self.count, *a["shape"]), dtype) \
-                if dtype is not object else np.full(self.count, "", dtype=object)
-        return obs, info
+    def _cache(self):
+        if self.last_obs is None:
+            self.last_obs = {short_key(a["key"]): np.zeros((self.count, *a["shape"]), np.float32)
+                             for a in self.spec["observation"]}
+            self.last_info = {}
+            for a in self.spec["info"]:
+                key = short_key(a["key"])
+                if a["dtype"] == "str":
+                    self.last_info[key] = np.full(self.count, "", dtype=object)
+                else:
+                    dtype = np.bool_ if a["dtype"] == "bool" else np.float64
+                    self.last_info[key] = np.zeros((self.count, *a["shape"]), dtype)
+        return self.last_obs, self.last_info
 
     # -- the batch operations -------------------------------------------------------------
-    def _repair(self):
-        """Makes again every part whose server went away; returns {part: why}."""
-        repaired = {}
-        for part in self.parts:
-            if part.broken is not None:
-                why = part.broken
-                self._make(part)
-                repaired[part] = f"server restarted after: {why}"
-        return repaired
-
     def reset(self, seeds=None, mask=None, options=None):
-        """Resets the envs under `mask` (all by default); returns (obs, info) of all envs.
-        `seeds` and `options` hold one entry (or None) per env of the batch."""
+        """Resets the envs under `mask` (all by default). `seeds` and `options` hold one entry
+        (or None) per env of the batch. Returns (obs, info, restarted): obs and info of all
+        envs, and for each env the reason it was restarted although not asked ("" if not:
+        its part was lost)."""
         self._check_open()
         self._repair()
         mask = np.ones(self.count, bool) if mask is None else np.asarray(mask, bool)
-        requests = {}
-        for part in self.parts:
+        restarted = [""] * self.count
+        obs, info = self._cache()
+
+        def request(part, part_mask):
             rows = range(part.start, part.start + part.count)
-            if self.last_obs is not None and not mask[part.rows].any():
-                continue  # nothing to reset there: its rows are the cached ones
-            fields = {"mask": wire.pack_array(mask[part.rows])}
+            fields = {"mask": wire.pack_array(part_mask)}
             if seeds is not None:
                 fields["seeds"] = [None if seeds[j] is None else int(seeds[j]) for j in rows]
             if options is not None:
                 fields["options"] = [options[j] for j in rows]
-            requests[part] = ("reset", fields)
+            return "reset", fields
+
+        def restart(part, why):
+            for j in range(part.start, part.start + part.count):
+                if not mask[j]:
+                    restarted[j] = why
+
+        requests = {}
+        for part in self.parts:
+            part_mask = mask[part.rows]
+            if part.lost is not None:  # a lost part's envs all start afresh
+                restart(part, part.lost)
+                part_mask = np.ones(part.count, bool)
+            if part_mask.any() or not self._reset_once:
+                requests[part] = request(part, part_mask)
         results = self._calls(requests)
         for part, result in list(results.items()):
             if isinstance(result, _LOST_ERRORS):
-                # Made again, its envs have never been reset: reset all of them.
-                self._make(part)
-                fields = dict(requests[part][1], mask=wire.pack_array(np.ones(part.count, bool)))
-                results.update(self._calls({part: ("reset", fields)}))
-        self._raise_gone(results)
-        obs, info = (self.last_obs, self.last_info) if self.last_obs is not None else self._empty()
-        for part, reply in results.items():
-            self._decode(reply, obs, info, part.rows)
-        self.last_obs, self.last_info = obs, info
-        return obs, info
+                try:
+                    self._make(part)
+                except _GONE_ERRORS as error:
+                    results[part] = error
+                    continue
+                restart(part, _reason(result))
+                results.update(self._calls({part: request(part, np.ones(part.count, bool))}))
+        self._settle(results, obs, info, orphan=False)
+        for part, result in results.items():
+            if isinstance(result, _LOST_ERRORS):  # lost again while being reset
+                part.broken, part.lost = str(result), _reason(result)
+            else:
+                part.lost = None
+        for j in np.flatnonzero(mask):
+            self.pending_lost.pop(int(j), None)
+        self._reset_once = True
+        info["episode_lost"] = self._no_loss
+        return obs, info, restarted
 
     def step(self, actions):
         """Steps every env; returns (obs, reward, terminated, truncated, info, lost) with
         `lost` the envs whose episode was lost (truncated, info["episode_lost"] says why)."""
         self._check_open()
+        self._repair()
         lost_reason = [""] * self.count
-        for part, why in self._repair().items():
-            lost_reason[part.rows] = [why] * part.count
+        for part in self.parts:
+            if part.lost is not None:
+                lost_reason[part.rows] = [part.lost] * part.count
         requests = {part: ("step", {"action": wire.pack_array(actions[part.rows])})
-                    for part in self.parts if not lost_reason[part.start]}
+                    for part in self.parts if part.lost is None}
         results = self._calls(requests)
-        self._raise_gone(results)
+        obs, info = self._cache()
         for part, result in list(results.items()):
             if isinstance(result, _LOST_ERRORS):
-                lost_reason[part.rows] = [str(result)] * part.count
+                part.broken, part.lost = str(result), _reason(result)
+                lost_reason[part.rows] = [part.lost] * part.count
                 del results[part]
-                self._make(part)
-        obs, info = self.last_obs, self.last_info
+        self._settle(results, obs, info, orphan=True)
         reward = np.zeros(self.count, np.float64)
         terminated = np.zeros(self.count, bool)
         truncated = np.zeros(self.count, bool)
         for part, reply in results.items():
-            self._decode(reply, obs, info, part.rows)
             reward[part.rows] = wire.unpack_array(reply["reward"])
             terminated[part.rows] = wire.unpack_array(reply["terminated"])
             truncated[part.rows] = wire.unpack_array(reply["truncated"])
+        for j, why in self.pending_lost.items():
+            lost_reason[j] = lost_reason[j] or why
+        self.pending_lost = {}
         if any(lost_reason):
             lost = np.array([bool(r) for r in lost_reason])
             truncated |= lost  # a lost episode keeps its last observation and ends truncated
@@ -244,12 +316,12 @@ class EnvGroup:
         for j in envs:
             if not 0 <= j < self.count:
                 raise errors.BadRequest(f"render: env {j} is outside the batch of {self.count}")
+        self._repair()
         frames = {}
         for part in self.parts:
             mine = [j for j in envs if part.start <= j < part.start + part.count]
             if mine:
-                reply = part.connection.call("render", group=part.group,
-                                             envs=[j - part.start for j in mine])
+                reply = self._call(part, "render", envs=[j - part.start for j in mine])
                 frames.update(zip(mine, wire.unpack_array(reply["frames"])))
         return np.stack([frames[j] for j in envs])
 
@@ -257,9 +329,18 @@ class EnvGroup:
         """Loads a frozen policy file (path or bytes) into every env; kept for re-makes."""
         self._check_open()
         data = read_policy(role, policy)
+        self._repair()
         for part in self.parts:
-            part.connection.call("load_policy", group=part.group, role=role, policy=data)
+            self._call(part, "load_policy", role=role, policy=data)
         self.policies[role] = data
+
+    def _call(self, part, op, **fields):
+        """One request to one part; a gone server marks the part broken."""
+        try:
+            return part.connection.call(op, group=part.group, **fields)
+        except _GONE_ERRORS as error:
+            part.broken = str(error)
+            raise
 
     def close(self):
         if self.closed:
@@ -270,7 +351,7 @@ class EnvGroup:
                 continue
             try:
                 if part.group is not None and part.broken is None:
-                    part.connection.call("close", group=part.group)
+                    part.connection.call("close", timeout=_CLOSE_TIMEOUT, group=part.group)
             except errors.BarnGymError:
                 pass  # the group is gone with its server, or will be reclaimed when idle
             part.connection.close()

@@ -13,10 +13,16 @@ when the interpreter exits (atexit), and on Linux it is also told by the kernel 
 when this process dies without running atexit (SIGKILL, a crash): PR_SET_PDEATHSIG.
 Linux delivers that signal when the *thread* that started the server exits, so make the
 first env of a process in a thread that lives as long as the envs (normally the main one).
+A folder left behind by a process that could not clean up (SIGKILL) is removed by the next
+client that starts a server, once the process that owned it is gone.
+
+A forked child (multiprocessing, gymnasium's AsyncVectorEnv) shares its parent's server
+while that lives: only the process that started a server stops it.
 """
 
 import atexit
 import ctypes
+import glob
 import os
 import pathlib
 import shutil
@@ -25,11 +31,44 @@ import subprocess
 import sys
 import tempfile
 import threading
+import warnings
 
 from barn_gym.errors import ServerNotFound, ServerStartFailed
 
 _PACKAGE_DIR = pathlib.Path(__file__).resolve().parent
 _PR_SET_PDEATHSIG = 1
+_DIR_PREFIX = "barn-gym-"
+_OWNER_FILE = "owner.pid"  # the client process that started the server of the folder
+
+
+def _process_running(pid):
+    """True while `pid` exists and is not a zombie (works for processes that are not ours)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return not f.read().rsplit(")", 1)[-1].split()[0] == "Z"
+    except (FileNotFoundError, IndexError):
+        return False
+    except OSError:
+        try:
+            os.kill(pid, 0)
+            return True
+        except ProcessLookupError:
+            return False
+        except PermissionError:
+            return True
+
+
+def _sweep_stale_folders():
+    """Removes the private folders of servers whose owning client died without cleaning up."""
+    for folder in glob.glob(os.path.join(tempfile.gettempdir(), _DIR_PREFIX + "*")):
+        try:
+            if os.stat(folder).st_uid != os.getuid():
+                continue
+            owner = int(pathlib.Path(folder, _OWNER_FILE).read_text())
+        except (OSError, ValueError):
+            continue  # not ours, or still being set up
+        if not _process_running(owner):
+            shutil.rmtree(folder, ignore_errors=True)
 
 
 def find_server_executable(explicit=None):
@@ -81,7 +120,10 @@ class LocalServer:
     def __init__(self, workers=None, executable=None, log_level="warn", start_timeout=30.0):
         self.executable = find_server_executable(executable)
         self.workers = int(workers or os.cpu_count() or 1)
-        self._dir = tempfile.mkdtemp(prefix="barn-gym-")
+        self.owner_pid = os.getpid()
+        _sweep_stale_folders()
+        self._dir = tempfile.mkdtemp(prefix=_DIR_PREFIX)
+        pathlib.Path(self._dir, _OWNER_FILE).write_text(str(self.owner_pid))
         self.endpoint = f"ipc://{self._dir}/server.sock"
         command = [str(self.executable), "--bind", self.endpoint, "--workers", str(self.workers),
                    "--log-level", log_level]
@@ -90,6 +132,7 @@ class LocalServer:
                 command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, text=True,
                 preexec_fn=_die_with_parent if sys.platform.startswith("linux") else None)
         except OSError as error:
+            shutil.rmtree(self._dir, ignore_errors=True)
             raise ServerStartFailed(f"cannot run {self.executable}: {error}") from error
         line = self._read_first_line(start_timeout)
         if not line.startswith("listening on "):
@@ -111,10 +154,19 @@ class LocalServer:
     def pid(self):
         return self.process.pid
 
+    @property
+    def owned(self):
+        """Whether this process started the server (a forked child only borrows it)."""
+        return os.getpid() == self.owner_pid
+
     def alive(self):
+        if not self.owned:  # not our child: poll() would misread ECHILD as an exit
+            return _process_running(self.process.pid)
         return self.process.poll() is None
 
     def exit_description(self):
+        if not self.owned:
+            return "running" if self.alive() else "exited"
         code = self.process.poll()
         if code is None:
             return "running"
@@ -123,7 +175,9 @@ class LocalServer:
         return f"exited with status {code}"
 
     def stop(self, timeout=10.0):
-        """SIGTERM, then SIGKILL after `timeout` s; idempotent."""
+        """SIGTERM, then SIGKILL after `timeout` s; idempotent. A no-op in a forked child."""
+        if not self.owned:
+            return
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGTERM)
             try:
@@ -150,8 +204,13 @@ def shared_local_server(workers=None, executable=None):
     global _shared
     with _shared_lock:
         if _shared is not None and not _shared.alive():
-            _shared.stop()
+            _shared.stop()  # cleans up after it (only in the process that started it)
             _shared = None
         if _shared is None:
             _shared = LocalServer(workers=workers, executable=executable)
+        elif (workers and int(workers) != _shared.workers) or (
+                executable and pathlib.Path(executable).resolve() != _shared.executable.resolve()):
+            warnings.warn(f"barn_gym: the local barn-server already runs ({_shared.executable}, "
+                          f"{_shared.workers} workers); server_workers/server_executable apply "
+                          "only to the first env of a process", stacklevel=4)
         return _shared

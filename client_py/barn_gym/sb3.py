@@ -15,6 +15,7 @@ import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from barn_gym.env import info_row
+from barn_gym.errors import BadRequest
 from barn_gym.vector_env import BarnVectorEnv
 
 
@@ -28,13 +29,17 @@ class BarnSB3VecEnv(VecEnv):
 
     def reset(self):
         seeds = None if all(s is None for s in self._seeds) else list(self._seeds)
-        # Only world_index is a per-env reset option; envs without one take a random world.
+        # world_index is the one reset option (set_options); envs without one take a
+        # random world.
         options = None
-        if any(o for o in self._options):
-            worlds = [o.get("world_index") for o in self._options]
-            if all(w is not None for w in worlds):
-                options = {"world_index": worlds}
-        obs, _ = self.venv.reset(seed=seeds, options=options)
+        for o in self._options:
+            unknown = sorted(set(o) - {"world_index"})
+            if unknown:
+                raise BadRequest(f"unknown reset option {unknown[0]!r} (known: world_index)")
+        if any("world_index" in o for o in self._options):
+            options = {"world_index": [o.get("world_index") for o in self._options]}
+        obs, info = self.venv.reset(seed=seeds, options=options)
+        self.reset_infos = [info_row(_plain(info), j) for j in range(self.num_envs)]
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -45,6 +50,10 @@ class BarnSB3VecEnv(VecEnv):
     def step_wait(self):
         obs, reward, terminated, truncated, infos = self.venv.step(self._actions)
         done = terminated | truncated
+        if done.any():  # the infos of the resets that followed, as DummyVecEnv keeps them
+            top = _plain(infos)
+            for j in np.flatnonzero(done):
+                self.reset_infos[j] = info_row(top, j)
         step_info = infos.get("final_info", {})
         per_env = []
         for j in range(self.num_envs):
@@ -55,8 +64,7 @@ class BarnSB3VecEnv(VecEnv):
                 info["terminal_observation"] = infos["final_obs"][j]
                 info["TimeLimit.truncated"] = bool(truncated[j] and not terminated[j])
             else:
-                info = info_row({k: v for k, v in infos.items()
-                                 if not k.startswith("_") and k not in ("final_obs", "final_info")}, j)
+                info = info_row(_plain(infos), j)
             per_env.append(info)
         return obs, reward.astype(np.float32), done, per_env
 
@@ -81,11 +89,18 @@ class BarnSB3VecEnv(VecEnv):
         setattr(self.venv, attr_name, value)
 
     def env_method(self, method_name, *method_args, indices=None, **method_kwargs):
-        method = getattr(self.venv, method_name)
-        return [method(*method_args, **method_kwargs) for _ in self._indices(indices)]
+        # One call on the batch (e.g. load_policy loads into every env), its result for each.
+        result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
+        return [result for _ in self._indices(indices)]
 
     def env_is_wrapped(self, wrapper_class, indices=None):
         return [False for _ in self._indices(indices)]
+
+
+def _plain(infos):
+    """A vector info without its masks and final entries."""
+    return {k: v for k, v in infos.items()
+            if not k.startswith("_") and k not in ("final_obs", "final_info")}
 
 
 def make_sb3_vec_env(env_id, n_envs=1, **kwargs):

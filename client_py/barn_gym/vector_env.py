@@ -8,6 +8,8 @@ The top-level info holds the numeric entries of the face's info (success, collis
 "episode_lost" (why the episode was lost to a server or worker crash, "" if it was not).
 The world each env is on now is `world_ids`."""
 
+import numbers
+
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
@@ -15,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 
 from barn_gym.actions import checked_actions
 from barn_gym.connection import DEFAULT_TIMEOUT
-from barn_gym.env import check_reset_options
+from barn_gym.env import check_reset_options, world_index_int
 from barn_gym.errors import BadRequest
 from barn_gym.group import EnvGroup
 from barn_gym.spaces import action_space, observation_space
@@ -51,7 +53,8 @@ class BarnVectorEnv(gym.vector.VectorEnv):
                  server_workers=None, server_executable=None, max_episode_steps=None, **kwargs):
         if render_mode not in (None, "rgb_array"):
             raise BadRequest(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        if max_episode_steps is not None and (int(max_episode_steps) != max_episode_steps
+        if max_episode_steps is not None and (not isinstance(max_episode_steps, numbers.Integral)
+                                              or isinstance(max_episode_steps, bool)
                                               or max_episode_steps < 1):
             raise BadRequest(f"max_episode_steps must be a positive integer, got {max_episode_steps!r}")
         self._group = EnvGroup(self.env_id, self.face, num_envs, kwargs, address=address,
@@ -97,24 +100,39 @@ class BarnVectorEnv(gym.vector.VectorEnv):
             raise BadRequest(f"reset: seed needs {self.num_envs} entries, got {len(seeds)}")
         return seeds
 
+    def _world_options(self, world_index):
+        """Per-env reset options from one world index or one (or None) per env."""
+        if np.ndim(world_index) == 0:
+            world_index = [world_index] * self.num_envs
+        world_index = list(world_index)
+        if len(world_index) != self.num_envs:
+            raise BadRequest(f"reset: world_index needs one entry (or None) per env: "
+                             f"{self.num_envs}, got {len(world_index)}")
+        return [None if i is None else {"world_index": world_index_int(i)} for i in world_index]
+
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed if isinstance(seed, (int, np.integer)) else None)
-        options = check_reset_options(options) or {}
+        options = check_reset_options(options, vector=True) or {}
         seeds = self._seeds(seed)
-        self._seeded = True
         mask = None
         if "reset_mask" in options:
             mask = np.asarray(options["reset_mask"])
             if mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
-                raise BadRequest(f"reset_mask must be a bool array of shape ({self.num_envs},)")
-        per_env = None
-        if "world_index" in options:
-            index = np.broadcast_to(np.asarray(options["world_index"]), (self.num_envs,))
-            per_env = [{"world_index": int(i)} for i in index]
-        obs, info = self._group.reset(seeds=seeds, mask=mask, options=per_env)
-        done = np.ones(self.num_envs, bool) if mask is None else mask
-        self._elapsed[done] = 0
-        return {k: v.copy() for k, v in obs.items()}, _masked(_numeric(info), np.ones(self.num_envs, bool))
+                raise BadRequest(f"reset_mask must be a bool array of shape ({self.num_envs},), "
+                                 f"got {mask.dtype} {mask.shape}")
+            if not mask.any():
+                raise BadRequest("reset_mask resets no env")
+        per_env = self._world_options(options["world_index"]) if "world_index" in options else None
+        obs, info, restarted = self._group.reset(seeds=seeds, mask=mask, options=per_env)
+        self._seeded = True
+        reset = np.ones(self.num_envs, bool) if mask is None else mask.copy()
+        # Envs restarted without being asked (their part of the batch was lost): the next
+        # step reports their episode as lost.
+        for j, why in enumerate(restarted):
+            if why:
+                self._group.pending_lost[j] = why
+        self._elapsed[reset | np.array([bool(r) for r in restarted])] = 0
+        return {k: v.copy() for k, v in obs.items()}, _masked(_numeric(info), reset)
 
     def step(self, actions):
         actions = checked_actions(actions, self.action_space.shape)
@@ -125,15 +143,23 @@ class BarnVectorEnv(gym.vector.VectorEnv):
         done = terminated | truncated
         infos = _masked(_numeric(info), np.ones(self.num_envs, bool))
         if done.any():
+            # The ended episodes' last observations and infos, copied before the reset
+            # overwrites the cache.
+            step_obs = {k: v.copy() for k, v in obs.items()}
+            step_info = {k: v.copy() for k, v in info.items()}
+            obs, reset_info, restarted = self._group.reset(mask=done)
+            # An env restarted by that reset without having ended (its part of the batch was
+            # lost meanwhile) ends here too, truncated, with the reason.
+            for j in np.flatnonzero([bool(r) for r in restarted]):
+                truncated[j], done[j] = True, True
+                step_info["episode_lost"][j] = restarted[j]
             final_obs = np.full(self.num_envs, None, dtype=object)
             for j in np.flatnonzero(done):
-                final_obs[j] = {k: v[j].copy() for k, v in obs.items()}
-            final_info = _masked(info, done)
-            obs, reset_info = self._group.reset(mask=done)
+                final_obs[j] = {k: v[j] for k, v in step_obs.items()}
             self._elapsed[done] = 0
             infos.update(_masked(_numeric(reset_info), np.ones(self.num_envs, bool)))
             infos["final_obs"], infos["_final_obs"] = final_obs, done.copy()
-            infos["final_info"], infos["_final_info"] = final_info, done.copy()
+            infos["final_info"], infos["_final_info"] = _masked(step_info, done), done.copy()
         return ({k: v.copy() for k, v in obs.items()}, reward, terminated, truncated, infos)
 
     def render(self):

@@ -98,3 +98,27 @@ def test_a_closed_env_says_so():
     env.close()
     with pytest.raises(barn_gym.BadRequest, match="closed"):
         env.unwrapped.step(np.zeros(2))
+
+
+def test_reset_options_are_converted_or_refused(tuning):
+    _, info = tuning.reset(seed=0, options={"world_index": np.int64(3)})
+    assert info["world"] == "gen:0:3"
+    with pytest.raises(barn_gym.BadRequest, match="world_index must be an integer"):
+        tuning.reset(options={"world_index": 2.5})
+    with pytest.raises(barn_gym.BadRequest, match="unknown reset option 'reset_mask'"):
+        tuning.reset(options={"reset_mask": np.array([True])})
+
+
+def test_vector_reset_options_are_checked():
+    venv = gym.make_vec("barn_gym/Compensation-v0", num_envs=2, world_set=SMALL_WORLDS)
+    venv.reset(seed=0, options={"world_index": [None, 2]})
+    assert venv.unwrapped.world_ids[1] == "gen:0:2"
+    with pytest.raises(barn_gym.BadRequest, match="one entry"):
+        venv.reset(options={"world_index": [1, 2, 3]})
+    with pytest.raises(barn_gym.BadRequest, match="resets no env"):
+        venv.reset(options={"reset_mask": np.array([False, False])})
+    with pytest.raises(barn_gym.BadRequest, match="max_episode_steps"):
+        gym.make_vec("barn_gym/Compensation-v0", num_envs=2, max_episode_steps="x")
+    with pytest.raises(barn_gym.BadRequest, match="timeout"):
+        gym.make_vec("barn_gym/Compensation-v0", num_envs=2, timeout="5")
+    venv.close()

@@ -63,7 +63,8 @@ def test_a_dead_remote_server_times_out_and_a_restarted_one_is_used_again():
         assert time.monotonic() - started < 10, "the timeout bounds the wait"
     with Server(workers=1, bind=endpoint) as second:
         obs, reward, terminated, truncated, info = env.step(np.zeros(2))
-        assert truncated and "server restarted" in info["episode_lost"]
+        assert truncated and "no reply from" in info["episode_lost"]
+        assert "made the env group again" in info["episode_lost"]
         env.reset(seed=0)
         env.step(np.zeros(2))
         # A restart between two requests shows as an unknown group: recovered the same way.
@@ -74,3 +75,94 @@ def test_a_dead_remote_server_times_out_and_a_restarted_one_is_used_again():
         env.reset(seed=0)
         env.close()
 
+
+
+def _kill_worker(venv):
+    connection = venv.unwrapped._group.parts[0].connection
+    os.kill(connection.call("stats")["worker_pids"][0], signal.SIGKILL)
+    time.sleep(0.3)
+
+
+def test_envs_made_again_do_not_all_run_the_same_episode():
+    with Server(workers=1) as server:
+        venv = gym.make_vec("barn_gym/Tuning-v0", num_envs=4, address=server.endpoint,
+                            world_set="gen:0:50")
+        venv.reset(seed=1)
+        _kill_worker(venv)
+        _, _, _, truncated, _ = venv.step(np.zeros((4, 4)))  # lost, then autoreset
+        assert truncated.all()
+        assert len(set(venv.unwrapped.world_ids)) > 1, venv.unwrapped.world_ids
+        venv.close()
+
+
+def test_a_group_lost_during_a_partial_reset_reports_the_envs_it_restarted():
+    with Server(workers=1) as server:
+        venv = gym.make_vec("barn_gym/Compensation-v0", num_envs=3, address=server.endpoint,
+                            world_set=SMALL_WORLDS)
+        venv.reset(seed=1)
+        venv.step(np.zeros((3, 2)))
+        _kill_worker(venv)
+        obs, info = venv.reset(options={"reset_mask": np.array([True, False, False])})
+        np.testing.assert_array_equal(info["_time"], [True, False, False])
+        np.testing.assert_array_equal(obs["step"][:, 0], 0)  # all three restarted ...
+        obs, _, terminated, truncated, info = venv.step(np.zeros((3, 2)))
+        np.testing.assert_array_equal(truncated, [False, True, True])  # ... two without asking
+        lost = info["final_info"]["episode_lost"]
+        assert lost[0] == "" and "worker" in lost[1] and "worker" in lost[2]
+        for _ in range(6):  # and the batch carries on
+            venv.step(np.zeros((3, 2)))
+        venv.close()
+
+
+def test_a_partial_reset_after_a_server_restart_resets_the_whole_remade_group():
+    with Server(workers=1) as first:
+        endpoint = first.endpoint
+        venv = gym.make_vec("barn_gym/Compensation-v0", num_envs=2, address=endpoint, timeout=2,
+                            world_set=SMALL_WORLDS)
+        venv.reset(seed=1)
+        first.stop(signal.SIGKILL)
+        with pytest.raises(barn_gym.ServerTimeout):
+            venv.step(np.zeros((2, 2)))
+    with Server(workers=1, bind=endpoint):
+        venv.reset(options={"reset_mask": np.array([True, False])})
+        _, _, _, truncated, info = venv.step(np.zeros((2, 2)))
+        np.testing.assert_array_equal(truncated, [False, True])
+        assert "no reply from" in info["final_info"]["episode_lost"][1]
+        for _ in range(6):
+            venv.step(np.zeros((2, 2)))
+        venv.close()
+
+
+def test_one_dead_server_of_two_loses_the_others_step_too_but_nothing_sticks():
+    with Server(workers=1) as a, Server(workers=1) as b:
+        endpoint_a = a.endpoint
+        venv = gym.make_vec("barn_gym/Compensation-v0", num_envs=2, address=[endpoint_a, b.endpoint],
+                            timeout=2, world_set=SMALL_WORLDS)
+        venv.reset(seed=1)
+        for _ in range(4):
+            venv.step(np.zeros((2, 2)))
+        a.stop(signal.SIGKILL)
+        with pytest.raises(barn_gym.ServerTimeout):
+            venv.step(np.zeros((2, 2)))  # server b ended its 5-step episode in this step
+        with Server(workers=1, bind=endpoint_a):
+            _, _, _, truncated, info = venv.step(np.zeros((2, 2)))
+            assert truncated.all()
+            assert "no reply from" in info["final_info"]["episode_lost"][0]
+            assert "results were lost" in info["final_info"]["episode_lost"][1]
+            for _ in range(6):
+                _, _, _, truncated, _ = venv.step(np.zeros((2, 2)))
+            venv.close()
+
+
+def test_the_reset_after_a_lost_episode_has_no_stale_reason():
+    with Server(workers=1) as server:
+        env = gym.make("barn_gym/Tuning-v0", address=server.endpoint, world_set=SMALL_WORLDS)
+        env.reset(seed=0)
+        _kill_worker(env)
+        _, _, _, truncated, info = env.step(np.zeros(4))
+        assert truncated and "worker" in info["episode_lost"]
+        _, info = env.reset(seed=0)
+        assert "episode_lost" not in info
+        _, _, _, truncated, info = env.step(np.zeros(4))
+        assert not truncated and "episode_lost" not in info
+        env.close()

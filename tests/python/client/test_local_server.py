@@ -2,6 +2,7 @@
 outlives the process that started it) and what a dead one looks like to an env."""
 
 import os
+import pathlib
 import signal
 import subprocess
 import sys
@@ -88,3 +89,52 @@ def test_killing_the_auto_started_server_raises_then_the_env_recovers():
     assert env.observation_space.contains(obs)
     env.step(np.zeros(4))
     env.close()
+
+
+def _child_steps(queue):
+    env = gym.make("barn_gym/Compensation-v0", world_set=SMALL_WORLDS)
+    env.reset(seed=1)
+    env.step(np.zeros(2))
+    queue.put(env.unwrapped._group.parts[0].connection.server.pid)
+    env.close()
+
+
+def test_a_forked_child_borrows_the_parents_server_and_leaves_it_running():
+    import multiprocessing
+    env = gym.make("barn_gym/Tuning-v0", world_set=SMALL_WORLDS)
+    env.reset(seed=0)
+    server = env.unwrapped._group.parts[0].connection.server
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    child = context.Process(target=_child_steps, args=(queue,))
+    child.start()
+    child_server = queue.get(timeout=60)
+    child.join(timeout=60)
+    assert child.exitcode == 0
+    assert child_server == server.pid, "the child used the parent's server"
+    assert server.alive() and os.path.isdir(server._dir)
+    env.step(np.zeros(4))
+    other = gym.make("barn_gym/Compensation-v0", world_set=SMALL_WORLDS)
+    other.reset(seed=0)
+    other.close()
+    env.close()
+
+
+def test_folders_of_dead_clients_are_swept(tmp_path, monkeypatch):
+    monkeypatch.setattr(local_server.tempfile, "tempdir", str(tmp_path))
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    stale = tmp_path / "barn-gym-stale"
+    stale.mkdir()
+    (stale / "owner.pid").write_text(str(dead.pid))
+    (stale / "server.sock").write_text("")
+    alive = tmp_path / "barn-gym-alive"
+    alive.mkdir()
+    (alive / "owner.pid").write_text(str(os.getpid()))
+    server = local_server.LocalServer(workers=1)
+    try:
+        assert not stale.exists() and alive.exists()
+        assert pathlib.Path(server._dir).parent == tmp_path
+    finally:
+        server.stop()
+    assert not pathlib.Path(server._dir).exists()

@@ -53,3 +53,15 @@ def test_td3_multi_input_policy_trains_a_few_hundred_steps(env_id):
     action, _ = model.predict(venv.reset(), deterministic=True)
     assert action.shape == (2, n) and np.all(np.abs(action) <= 1)
     venv.close()
+
+
+def test_reset_options_and_reset_infos():
+    venv = make_sb3_vec_env("barn_gym/Tuning-v0", n_envs=2, world_set=SMALL_WORLDS)
+    venv.set_options([{"world_index": 4}, {}])
+    venv.reset()
+    assert venv.venv.world_ids[0] == "gen:0:4"
+    assert set(venv.reset_infos[1]) >= {"success", "time"}
+    venv.set_options({"world": 1})
+    with pytest.raises(barn_gym.BadRequest, match="unknown reset option 'world'"):
+        venv.reset()
+    venv.close()
