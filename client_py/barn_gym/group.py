@@ -247,7 +247,9 @@ class EnvGroup:
             if part.lost is not None:  # a lost part's envs all start afresh
                 restart(part, part.lost)
                 part_mask = np.ones(part.count, bool)
-            if part_mask.any() or not self._reset_once:
+            elif not self._reset_once:  # the first reset starts every env
+                part_mask = np.ones(part.count, bool)
+            if part_mask.any():
                 requests[part] = request(part, part_mask)
         results = self._calls(requests)
         for part, result in list(results.items()):
