@@ -50,11 +50,7 @@ def raw_loop(client, face, batch):
     def run():
         t, cpu = time.perf_counter(), time.process_time()
         for _ in range(steps):
-            reply = client.ok(op="step", group=group, action=action)
-            done = (np.frombuffer(reply["truncated"]["data"], bool)
-                    | np.frombuffer(reply["terminated"]["data"], bool))
-            if done.any():
-                client.ok(op="reset", group=group, mask=array(done))
+            client.step_resetting_ended(group, action)
         return batch * steps / (time.perf_counter() - t), (time.process_time() - cpu) / steps
 
     return run, lambda: client.ok(op="close", group=group)

@@ -38,20 +38,15 @@ void BM_FaceStepInProcess_compensation(benchmark::State& state) {
 }  // namespace
 }  // namespace barn::bench
 
-// Named BM_FaceStepInProcess/<face>/<batch> for the server benchmark's parser.
+// Named BM_FaceStepInProcess/<face>/<batch> for the server benchmark's parser, which expects
+// these batch sizes.
+static void FaceBatches(benchmark::internal::Benchmark* b) {
+  for (int batch : {1, 16, 64, 256}) b->Arg(batch);
+  b->Unit(benchmark::kMillisecond)->MinTime(2.0);
+}
 BENCHMARK(barn::bench::BM_FaceStepInProcess_tuning)
     ->Name("BM_FaceStepInProcess/tuning")
-    ->Arg(1)
-    ->Arg(16)
-    ->Arg(64)
-    ->Arg(256)
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+    ->Apply(FaceBatches);
 BENCHMARK(barn::bench::BM_FaceStepInProcess_compensation)
     ->Name("BM_FaceStepInProcess/compensation")
-    ->Arg(1)
-    ->Arg(16)
-    ->Arg(64)
-    ->Arg(256)
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+    ->Apply(FaceBatches);

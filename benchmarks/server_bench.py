@@ -19,6 +19,7 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "python"))
+from barn_paths import build_dir  # noqa: E402
 from barn_raw_client import Client, Server, array  # noqa: E402
 
 FACES = {"tuning": 4, "compensation": 2}
@@ -63,11 +64,7 @@ def server_rates(workers):
                 for _ in range(3):
                     t = time.perf_counter()
                     for k in range(steps):
-                        reply = c.ok(op="step", group=group, action=action)
-                        done = (np.frombuffer(reply["truncated"]["data"], bool) |
-                                np.frombuffer(reply["terminated"]["data"], bool))
-                        if done.any():
-                            c.ok(op="reset", group=group, mask=array(done))
+                        c.step_resetting_ended(group, action)
                     rates.append(batch * steps / (time.perf_counter() - t))
                 rows[(face, batch)] = statistics.median(rates)
                 c.ok(op="close", group=group)
@@ -77,7 +74,7 @@ def server_rates(workers):
 
 
 def in_process_rates():
-    exe = ROOT / "build" / "bin" / "barn-bench"
+    exe = build_dir() / "bin" / "barn-bench"
     out = subprocess.run([str(exe), "--benchmark_filter=BM_FaceStepInProcess", "--benchmark_format=json"],
                          capture_output=True, text=True, check=True).stdout
     rates = {}

@@ -75,6 +75,10 @@ std::string EnvHost::HandleParsed(const MsgpackValue& request) {
   if (op == "step") return Step(request);
   if (op == "load_policy") return LoadPolicy(request);
   if (op == "render") return Render(request);
+  if (op == "shutdown") {
+    shutdown_requested_ = true;
+    return OkOnly();
+  }
   if (op == "close") {
     groups_.erase(request.Get("group").Integer());
     return OkOnly();

@@ -20,6 +20,8 @@ class EnvHost {
   // Never throws: failures become error replies.
   std::string Handle(const std::string& request);
   int env_count() const;
+  // Whether the last request was the supervisor's "shutdown".
+  bool shutdown_requested() const { return shutdown_requested_; }
 
  private:
   struct Env {
@@ -46,6 +48,7 @@ class EnvHost {
   std::string Reply(const Group& group, const std::vector<StepOutcome>* outcomes) const;
 
   std::map<int64_t, Group> groups_;
+  bool shutdown_requested_ = false;
 };
 
 }  // namespace barn

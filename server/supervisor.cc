@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstring>
 #include <filesystem>
+#include <set>
 
 #include "envs/compensation_face.h"
 #include "envs/tuning_face.h"
@@ -23,6 +24,9 @@ using wire::RequestError;
 namespace {
 
 std::atomic<bool> g_stop{false};
+
+const std::set<std::string> kOps = {"hello", "ping",        "spec",   "make",  "reset",
+                                    "step",  "load_policy", "render", "close", "stats"};
 
 std::string OkReply(const msgpack::object* id, const std::function<void(Packer&)>& body,
                     int fields) {
@@ -52,6 +56,66 @@ std::string WorkerRequest(const char* op, int64_t group, uint32_t extra,
   if (fields) fields(p);
   return std::string(buffer.data(), buffer.size());
 }
+
+// How a worker process ended, from waitpid's status.
+std::string ExitDescription(int status) {
+  return WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                             : "exited with status " + std::to_string(WEXITSTATUS(status));
+}
+
+// The workers' replies to one request, unpacked once. Rows are gathered from them in the
+// order the client sees, each named by (worker slot, row in that worker's reply).
+class WorkerReplies {
+ public:
+  using SlotRows = std::vector<std::pair<int, int64_t>>;
+
+  explicit WorkerReplies(const std::map<int, std::string>& replies) {
+    for (const auto& [slot, reply] : replies) {
+      index_of_slot_[slot] = static_cast<int>(handles_.size());
+      handles_.push_back(msgpack::unpack(reply.data(), reply.size()));
+    }
+  }
+
+  // The array at reply[section][key] (reply[key] when section is empty) of every worker,
+  // rows in `rows` order.
+  wire::Array Gather(const std::string& section, const std::string& key,
+                     const SlotRows& rows) const {
+    std::vector<wire::Array> arrays;
+    for (size_t k = 0; k < handles_.size(); ++k)
+      arrays.push_back(wire::ReadArray(Field(k, section, key)));
+    std::vector<const wire::Array*> parts;
+    for (const wire::Array& a : arrays) parts.push_back(&a);
+    return wire::Gather(parts, Order(rows));
+  }
+
+  // The same for a list of strings.
+  std::vector<std::string> GatherStrings(const std::string& section, const std::string& key,
+                                         const SlotRows& rows) const {
+    std::vector<std::vector<std::string>> lists;
+    for (size_t k = 0; k < handles_.size(); ++k)
+      lists.push_back(Field(k, section, key).StringList());
+    std::vector<std::string> out;
+    for (const auto& [k, row] : Order(rows))
+      out.push_back(lists[static_cast<size_t>(k)][static_cast<size_t>(row)]);
+    return out;
+  }
+
+ private:
+  MsgpackValue Field(size_t k, const std::string& section, const std::string& key) const {
+    MsgpackValue v(handles_[k].get(), "");
+    if (!section.empty()) v = v.Get(section);
+    return v.Get(key);
+  }
+  // (slot, row) -> (index of the slot's reply, row).
+  SlotRows Order(const SlotRows& rows) const {
+    SlotRows order;
+    for (const auto& [slot, row] : rows) order.emplace_back(index_of_slot_.at(slot), row);
+    return order;
+  }
+
+  std::vector<msgpack::object_handle> handles_;
+  std::map<int, int> index_of_slot_;
+};
 
 FaceSpec SpecFor(const std::string& face, const ConfigMap& config) {
   try {
@@ -130,9 +194,7 @@ void Supervisor::CheckWorkers() {
     int status = 0;
     if (workers_[slot].pid > 0 &&
         waitpid(workers_[slot].pid, &status, WNOHANG) == workers_[slot].pid) {
-      WorkerDied(static_cast<int>(slot),
-                 WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
-                                     : "exited with status " + std::to_string(WEXITSTATUS(status)));
+      WorkerDied(static_cast<int>(slot), ExitDescription(status));
     }
   }
 }
@@ -164,9 +226,7 @@ std::map<int, std::string> Supervisor::CallWorkers(const std::map<int, std::stri
       int status = 0;
       const pid_t pid = workers_[static_cast<size_t>(slot)].pid;
       if (!replies.count(slot) && waitpid(pid, &status, WNOHANG) == pid) {
-        WorkerDied(slot, WIFSIGNALED(status)
-                             ? "was killed by signal " + std::to_string(WTERMSIG(status))
-                             : "exited with status " + std::to_string(WEXITSTATUS(status)));
+        WorkerDied(slot, ExitDescription(status));
         throw RequestError("worker_lost",
                            "a worker died while serving this request; make the group again");
       }
@@ -302,27 +362,8 @@ std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object*
 
 std::string Supervisor::MergeReplies(const Group& group, const std::map<int, std::string>& replies,
                                      bool step, const msgpack::object* id) {
-  std::vector<msgpack::object_handle> handles;
-  std::vector<int> slot_index(workers_.size(), -1);
-  for (const auto& [slot, reply] : replies) {
-    slot_index[static_cast<size_t>(slot)] = static_cast<int>(handles.size());
-    handles.push_back(msgpack::unpack(reply.data(), reply.size()));
-  }
-  std::vector<std::pair<int, int64_t>> order;
-  for (const auto& [slot, local] : group.placement)
-    order.emplace_back(slot_index[static_cast<size_t>(slot)], local);
-  auto part = [&](size_t k) { return MsgpackValue(handles[k].get(), ""); };
-  auto gather = [&](const std::string& section, const std::string& key) {
-    std::vector<wire::Array> arrays;
-    for (size_t k = 0; k < handles.size(); ++k) {
-      MsgpackValue v = part(k);
-      if (!section.empty()) v = v.Get(section);
-      arrays.push_back(wire::ReadArray(v.Get(key)));
-    }
-    std::vector<const wire::Array*> pointers;
-    for (const wire::Array& a : arrays) pointers.push_back(&a);
-    return wire::Gather(pointers, order);
-  };
+  const WorkerReplies parts(replies);
+  WorkerReplies::SlotRows rows(group.placement.begin(), group.placement.end());
   return OkReply(
       id,
       [&](Packer& p) {
@@ -330,27 +371,21 @@ std::string Supervisor::MergeReplies(const Group& group, const std::map<int, std
         p.pack_map(static_cast<uint32_t>(group.spec.observation.size()));
         for (const ArraySpec& spec : group.spec.observation) {
           p.pack(spec.key);
-          wire::PackArray(p, gather("obs", spec.key));
+          wire::PackArray(p, parts.Gather("obs", spec.key, rows));
         }
         p.pack("info");
         p.pack_map(static_cast<uint32_t>(group.spec.info.size()));
         for (const ArraySpec& spec : group.spec.info) {
           p.pack(spec.key);
-          if (spec.dtype == DType::kString) {
-            std::vector<std::vector<std::string>> lists;
-            for (size_t k = 0; k < handles.size(); ++k)
-              lists.push_back(part(k).Get("info").Get(spec.key).StringList());
-            p.pack_array(static_cast<uint32_t>(order.size()));
-            for (const auto& [k, row] : order)
-              p.pack(lists[static_cast<size_t>(k)][static_cast<size_t>(row)]);
-          } else {
-            wire::PackArray(p, gather("info", spec.key));
-          }
+          if (spec.dtype == DType::kString)
+            p.pack(parts.GatherStrings("info", spec.key, rows));
+          else
+            wire::PackArray(p, parts.Gather("info", spec.key, rows));
         }
         if (step) {
           for (const char* key : {"reward", "terminated", "truncated"}) {
             p.pack(key);
-            wire::PackArray(p, gather("", key));
+            wire::PackArray(p, parts.Gather("", key, rows));
           }
         }
       },
@@ -514,10 +549,10 @@ std::string Supervisor::Render(const MsgpackValue& request, const msgpack::objec
   }
   // Each worker renders its own envs among those wanted; the frames come back in that order.
   std::map<int, std::vector<int>> locals_of;
-  std::vector<std::pair<int, int64_t>> slot_row;  // wanted k -> (slot, row in its reply)
+  WorkerReplies::SlotRows slot_rows;  // wanted k -> (slot, row in its reply)
   for (int64_t j : wanted) {
     const auto [slot, local] = group.placement[static_cast<size_t>(j)];
-    slot_row.emplace_back(slot, static_cast<int64_t>(locals_of[slot].size()));
+    slot_rows.emplace_back(slot, static_cast<int64_t>(locals_of[slot].size()));
     locals_of[slot].push_back(local);
   }
   std::map<int, std::string> requests;
@@ -527,20 +562,7 @@ std::string Supervisor::Render(const MsgpackValue& request, const msgpack::objec
       p.pack(locals);
     });
   }
-  const std::map<int, std::string> replies = CallWorkers(requests);
-  std::vector<msgpack::object_handle> handles;
-  std::vector<wire::Array> parts;
-  std::map<int, int> part_of_slot;
-  for (const auto& [slot, reply] : replies) {
-    handles.push_back(msgpack::unpack(reply.data(), reply.size()));
-    part_of_slot[slot] = static_cast<int>(parts.size());
-    parts.push_back(wire::ReadArray(MsgpackValue(handles.back().get(), "").Get("frames")));
-  }
-  std::vector<const wire::Array*> pointers;
-  for (const wire::Array& a : parts) pointers.push_back(&a);
-  std::vector<std::pair<int, int64_t>> order;
-  for (const auto& [slot, row] : slot_row) order.emplace_back(part_of_slot[slot], row);
-  const wire::Array frames = wire::Gather(pointers, order);
+  const wire::Array frames = WorkerReplies(CallWorkers(requests)).Gather("", "frames", slot_rows);
   return OkReply(
       id,
       [&](Packer& p) {
@@ -691,11 +713,14 @@ std::string Supervisor::HandleRequest(const std::string& payload) {
   }
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-  Latency& l = latency_[op.size() <= 16 ? op : "?"];
+  // Only the ops there are get their own row: unknown names would grow the table.
+  Latency& l = latency_[kOps.count(op) ? op : "?"];
   ++l.count;
   l.total += us;
-  if (l.samples.size() >= 10000) l.samples.erase(l.samples.begin());
-  l.samples.push_back(us);
+  if (l.samples.size() < Latency::kKept)
+    l.samples.push_back(us);
+  else
+    l.samples[static_cast<size_t>((l.count - 1) % Latency::kKept)] = us;  // the oldest one
   return reply;
 }
 
@@ -773,16 +798,9 @@ int Supervisor::Run() {
 
 void Supervisor::Shutdown() {
   if (backend_) {
+    const std::string stop = WorkerRequest("shutdown", 0, 0, nullptr);
     for (const Worker& w : workers_) {
       if (w.pid <= 0) continue;
-      const std::string stop = [] {
-        msgpack::sbuffer buffer;
-        Packer p(buffer);
-        p.pack_map(1);
-        p.pack("op");
-        p.pack("shutdown");
-        return std::string(buffer.data(), buffer.size());
-      }();
       std::array<zmq::const_buffer, 2> frames{zmq::buffer(w.id), zmq::buffer(stop)};
       (void)zmq::send_multipart(*backend_, frames, zmq::send_flags::dontwait);
     }
@@ -832,9 +850,8 @@ int RunWorker(const std::string& endpoint, const std::string& id) {
     if (!(item.revents & ZMQ_POLLIN)) continue;
     zmq::message_t message;
     if (!socket.recv(message, zmq::recv_flags::dontwait)) continue;
-    const std::string request = message.to_string();
-    if (request.find("shutdown") != std::string::npos && request.size() < 32) return 0;
-    const std::string reply = host.Handle(request);
+    const std::string reply = host.Handle(message.to_string());
+    if (host.shutdown_requested()) return 0;
     socket.send(zmq::buffer(reply), zmq::send_flags::none);
   }
 }

@@ -55,7 +55,8 @@ class Supervisor {
     std::chrono::steady_clock::time_point last_used;
   };
   struct Latency {
-    std::vector<double> samples;  // us, the last 10,000
+    static constexpr size_t kKept = 10000;
+    std::vector<double> samples;  // us, the last kKept requests (a ring once full)
     long count = 0;
     double total = 0;
   };

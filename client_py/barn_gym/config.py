@@ -6,11 +6,25 @@ import pathlib
 
 import numpy as np
 
-from barn_gym.errors import BadConfig
+from barn_gym.errors import BadConfig, BadRequest
 
 # Client-side kwargs that are not face config: the frozen policy each face can run.
 POLICY_KWARGS = {"tuning": {"compensation_policy": "compensation"},
                  "compensation": {"tuning_policy": "tuning"}}
+
+
+def positive_int(what, value):
+    """`value` as an int if it is a positive integer (not a bool); BadRequest otherwise."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
+        raise BadRequest(f"{what} must be a positive integer, got {value!r}")
+    return int(value)
+
+
+def positive_seconds(what, value):
+    """`value` as a float if it is a positive number of seconds; BadRequest otherwise."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not value > 0:
+        raise BadRequest(f"{what} must be a positive number of seconds, got {value!r}")
+    return float(value)
 
 
 def _plain(name, value):

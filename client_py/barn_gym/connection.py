@@ -2,12 +2,12 @@
 id, replies waited for with a timeout. Errors come back as barn_gym.errors exceptions."""
 
 import itertools
-import numbers
 import time
 
 import zmq
 
 from barn_gym import errors, wire
+from barn_gym.config import positive_seconds
 
 PROTOCOL_VERSION = 1
 DEFAULT_TIMEOUT = 60.0  # s for one request; a large tuning batch takes seconds per step
@@ -24,10 +24,8 @@ class Connection:
         if not isinstance(address, str) or "://" not in address:
             raise errors.BadRequest(
                 f"address must be a ZeroMQ endpoint such as 'tcp://127.0.0.1:5555', got {address!r}")
-        if isinstance(timeout, bool) or not isinstance(timeout, numbers.Real) or not timeout > 0:
-            raise errors.BadRequest(f"timeout must be a positive number of seconds, got {timeout!r}")
         self.address = address
-        self.timeout = float(timeout)
+        self.timeout = positive_seconds("timeout", timeout)
         self.server = server
         self._context = context or zmq.Context.instance()
         self._ids = itertools.count(1)

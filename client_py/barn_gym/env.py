@@ -37,6 +37,17 @@ def check_reset_options(options, vector=False):
     return options
 
 
+def check_render_mode(render_mode):
+    if render_mode not in (None, "rgb_array"):
+        raise BadRequest(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+    return render_mode
+
+
+def spec_metadata(spec):
+    """The env metadata: render modes, and frames per second from the face's step length."""
+    return {"render_modes": ["rgb_array"], "render_fps": 1.0 / spec["step_seconds"]}
+
+
 def info_row(info, j):
     """The info of env j as plain Python values (arrays stay arrays)."""
     row = {}
@@ -61,16 +72,13 @@ class BarnEnv(gym.Env):
 
     def __init__(self, render_mode=None, address=None, timeout=DEFAULT_TIMEOUT,
                  server_workers=None, server_executable=None, **kwargs):
-        if render_mode not in (None, "rgb_array"):
-            raise BadRequest(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode)
         self._group = EnvGroup(self.env_id, self.face, 1, kwargs, address=address, timeout=timeout,
                                server_workers=server_workers, server_executable=server_executable)
         self.server_spec = self._group.spec
         self.observation_space = observation_space(self.server_spec)
         self.action_space = action_space(self.server_spec)
-        self.metadata = {"render_modes": ["rgb_array"],
-                         "render_fps": 1.0 / self.server_spec["step_seconds"]}
+        self.metadata = spec_metadata(self.server_spec)
         self._seeded = False
 
     @property

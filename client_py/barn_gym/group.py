@@ -16,12 +16,10 @@ without stepping them; the next reset resets all of a lost part's envs, and tell
 caller which of them it restarted without being asked.
 """
 
-import numbers
-
 import numpy as np
 
 from barn_gym import errors, wire
-from barn_gym.config import face_config, read_policy
+from barn_gym.config import face_config, positive_int, positive_seconds, read_policy
 from barn_gym.connection import DEFAULT_TIMEOUT, Connection
 from barn_gym.local_server import shared_local_server
 from barn_gym.spaces import config_fields, short_key
@@ -74,12 +72,8 @@ class EnvGroup:
     def __init__(self, env_id, face, count, kwargs, address=None, timeout=DEFAULT_TIMEOUT,
                  server_workers=None, server_executable=None):
         """`kwargs` are the env's face kwargs, checked against the server's spec here."""
-        if not isinstance(count, numbers.Integral) or isinstance(count, bool) or count < 1:
-            raise errors.BadRequest(f"the number of envs must be a positive integer, got {count!r}")
-        if isinstance(timeout, bool) or not isinstance(timeout, numbers.Real) or not timeout > 0:
-            raise errors.BadRequest(f"timeout must be a positive number of seconds, got {timeout!r}")
-        self.face, self.count = face, int(count)
-        self.timeout = float(timeout)
+        self.face, self.count = face, positive_int("the number of envs", count)
+        self.timeout = positive_seconds("timeout", timeout)
         self._server_workers, self._server_executable = server_workers, server_executable
         addresses = _addresses(address)
         # Envs split as evenly as the servers allow, earlier servers taking the remainder.

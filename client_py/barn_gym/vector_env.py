@@ -8,8 +8,6 @@ The top-level info holds the numeric entries of the face's info (success, collis
 "episode_lost" (why the episode was lost to a server or worker crash, "" if it was not).
 The world each env is on now is `world_ids`."""
 
-import numbers
-
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
@@ -17,7 +15,8 @@ from gymnasium.vector.utils import batch_space
 
 from barn_gym.actions import checked_actions
 from barn_gym.connection import DEFAULT_TIMEOUT
-from barn_gym.env import check_reset_options, world_index_int
+from barn_gym.config import positive_int
+from barn_gym.env import check_render_mode, check_reset_options, spec_metadata, world_index_int
 from barn_gym.errors import BadRequest
 from barn_gym.group import EnvGroup
 from barn_gym.spaces import action_space, observation_space
@@ -51,12 +50,9 @@ class BarnVectorEnv(gym.vector.VectorEnv):
 
     def __init__(self, num_envs=1, render_mode=None, address=None, timeout=DEFAULT_TIMEOUT,
                  server_workers=None, server_executable=None, max_episode_steps=None, **kwargs):
-        if render_mode not in (None, "rgb_array"):
-            raise BadRequest(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        if max_episode_steps is not None and (not isinstance(max_episode_steps, numbers.Integral)
-                                              or isinstance(max_episode_steps, bool)
-                                              or max_episode_steps < 1):
-            raise BadRequest(f"max_episode_steps must be a positive integer, got {max_episode_steps!r}")
+        render_mode = check_render_mode(render_mode)
+        if max_episode_steps is not None:
+            max_episode_steps = positive_int("max_episode_steps", max_episode_steps)
         self._group = EnvGroup(self.env_id, self.face, num_envs, kwargs, address=address,
                                timeout=timeout, server_workers=server_workers,
                                server_executable=server_executable)
@@ -67,9 +63,7 @@ class BarnVectorEnv(gym.vector.VectorEnv):
         self.single_action_space = action_space(self.server_spec)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self.metadata = {"render_modes": ["rgb_array"],
-                         "render_fps": 1.0 / self.server_spec["step_seconds"],
-                         "autoreset_mode": AutoresetMode.SAME_STEP}
+        self.metadata = {**spec_metadata(self.server_spec), "autoreset_mode": AutoresetMode.SAME_STEP}
         self.max_episode_steps = max_episode_steps
         self._elapsed = np.zeros(self.num_envs, np.int64)
         self._seeded = False
@@ -141,13 +135,13 @@ class BarnVectorEnv(gym.vector.VectorEnv):
         if self.max_episode_steps is not None:
             truncated = truncated | (self._elapsed >= self.max_episode_steps)
         done = terminated | truncated
-        infos = _masked(_numeric(info), np.ones(self.num_envs, bool))
+        infos = {}
         if done.any():
             # The ended episodes' last observations and infos, copied before the reset
             # overwrites the cache.
             step_obs = {k: v.copy() for k, v in obs.items()}
             step_info = {k: v.copy() for k, v in info.items()}
-            obs, reset_info, restarted = self._group.reset(mask=done)
+            obs, info, restarted = self._group.reset(mask=done)  # info: the reset envs' rows
             # An env restarted by that reset without having ended (its part of the batch was
             # lost meanwhile) ends here too, truncated, with the reason.
             for j in np.flatnonzero([bool(r) for r in restarted]):
@@ -157,9 +151,9 @@ class BarnVectorEnv(gym.vector.VectorEnv):
             for j in np.flatnonzero(done):
                 final_obs[j] = {k: v[j] for k, v in step_obs.items()}
             self._elapsed[done] = 0
-            infos.update(_masked(_numeric(reset_info), np.ones(self.num_envs, bool)))
             infos["final_obs"], infos["_final_obs"] = final_obs, done.copy()
             infos["final_info"], infos["_final_info"] = _masked(step_info, done), done.copy()
+        infos.update(_masked(_numeric(info), np.ones(self.num_envs, bool)))
         return ({k: v.copy() for k, v in obs.items()}, reward, terminated, truncated, infos)
 
     def render(self):

@@ -21,6 +21,18 @@ def unarray(a):
     return np.frombuffer(a["data"], np.dtype(a["dtype"])).reshape(a["shape"])
 
 
+def policy_bytes(dw=0.5):
+    """A frozen policy (proto/POLICY.md) with one linear layer from obs:feedforward: the
+    constant output (0, dw). It fits the role "compensation" under the tuning face."""
+    def f32(values):
+        return array(np.asarray(values, "<f4"))
+    return msgpack.packb({
+        "format": "barn-gym-policy", "version": 1, "face": "compensation", "face_config": {},
+        "inputs": [{"key": "obs:feedforward", "size": 2}],
+        "layers": [{"weight": f32(np.zeros((2, 2))), "bias": f32([0.0, dw]), "activation": "linear"}],
+    }, use_bin_type=True)
+
+
 class Server:
     """barn-server on an ephemeral loopback port, stopped by stop() or the context exit."""
 
@@ -73,6 +85,14 @@ class Client:
         reply = self.call(**request)
         assert reply["ok"], reply
         return reply
+
+    def step_resetting_ended(self, group, action):
+        """One step of the group, then a masked reset of the envs that ended (the client's
+        autoreset); returns the step reply and the reset reply (None if nothing ended)."""
+        reply = self.ok(op="step", group=group, action=action)
+        done = unarray(reply["terminated"]) | unarray(reply["truncated"])
+        reset = self.ok(op="reset", group=group, mask=array(done)) if done.any() else None
+        return reply, reset
 
     def close(self):
         self.socket.close()

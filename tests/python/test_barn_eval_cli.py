@@ -6,7 +6,7 @@ import subprocess
 
 import pytest
 
-from conftest import build_dir
+from barn_paths import build_dir
 
 
 @pytest.fixture(scope="session")

@@ -9,7 +9,8 @@ import msgpack
 import numpy as np
 import pytest
 
-from barn_raw_client import Client, Server, array, unarray
+from barn_paths import build_dir
+from barn_raw_client import Client, Server, array, policy_bytes, unarray
 
 
 @pytest.fixture(scope="module")
@@ -107,12 +108,10 @@ def trajectory(endpoint, face, width, steps=6):
         rng = np.random.default_rng(0)
         for _ in range(steps):
             action = rng.uniform(-1, 1, (4, width)).astype(np.float32)
-            reply = c.ok(op="step", group=group, action=array(action))
+            reply, reset = c.step_resetting_ended(group, array(action))
             frames += [reply["obs"]["obs:scan"]["data"], reply["reward"]["data"]]
-            done = unarray(reply["terminated"]) | unarray(reply["truncated"])
-            if done.any():
-                reply = c.ok(op="reset", group=group, mask=array(done))
-                frames.append(reply["obs"]["obs:scan"]["data"])
+            if reset is not None:
+                frames.append(reset["obs"]["obs:scan"]["data"])
         return frames
     finally:
         c.close()
@@ -178,25 +177,13 @@ def test_bad_actions_are_rejected(client, tuning_group, action, needle):
     assert client.ok(op="step", group=tuning_group, action=array(np.zeros((2, 4), np.float32)))
 
 
-def compensation_policy(dw=0.5):
-    """One linear layer from obs:feedforward: a constant feedback (0, dw)."""
-    def f32(a):
-        a = np.ascontiguousarray(a, "<f4")
-        return {"dtype": "float32", "shape": list(a.shape), "data": a.tobytes()}
-    return msgpack.packb({
-        "format": "barn-gym-policy", "version": 1, "face": "compensation", "face_config": {},
-        "inputs": [{"key": "obs:feedforward", "size": 2}],
-        "layers": [{"weight": f32(np.zeros((2, 2))), "bias": f32([0.0, dw]), "activation": "linear"}],
-    }, use_bin_type=True)
-
-
 def test_load_policy_enables_rc50(client):
     group = client.ok(op="make", face="tuning", count=2, config={"world_set": "gen:0:4", "controller": "rc50"})["group"]
     assert client.call(op="reset", group=group)["error"]["code"] == "bad_request"  # no policy yet
     bad = client.call(op="load_policy", group=group, role="compensation", policy=b"junk")
     assert bad["error"]["code"] == "bad_policy"
-    assert client.call(op="load_policy", group=group, role="tuning", policy=compensation_policy())["error"]["code"] == "bad_policy"
-    client.ok(op="load_policy", group=group, role="compensation", policy=compensation_policy())
+    assert client.call(op="load_policy", group=group, role="tuning", policy=policy_bytes())["error"]["code"] == "bad_policy"
+    client.ok(op="load_policy", group=group, role="compensation", policy=policy_bytes())
     client.ok(op="reset", group=group, seed=1)
     client.ok(op="step", group=group, action=array(np.zeros((2, 4), np.float32)))
     client.ok(op="close", group=group)
@@ -242,7 +229,6 @@ def test_idle_groups_are_reclaimed():
 
 def test_bad_command_lines_are_refused():
     import subprocess
-    from conftest import build_dir
     exe = str(build_dir() / "bin" / "barn-server")
     for args, needle in ((["--workers", "0"], "--workers"), (["--frobnicate"], "unknown argument"),
                          (["--log-level", "loud"], "--log-level")):

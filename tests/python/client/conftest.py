@@ -8,7 +8,7 @@ import os
 import pytest
 
 from barn_paths import build_dir
-from client_helpers import policy_bytes
+from barn_raw_client import policy_bytes
 
 # The server under test is the one just built (make test-python sets BARN_BUILD_DIR).
 os.environ.setdefault("BARN_SERVER", str(build_dir() / "bin" / "barn-server"))

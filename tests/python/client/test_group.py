@@ -33,15 +33,19 @@ def test_a_batch_spread_over_two_servers_equals_one_on_one_server():
         whole.close()
 
 
+def _kill_worker(venv):
+    connection = venv.unwrapped._group.parts[0].connection
+    os.kill(connection.call("stats")["worker_pids"][0], signal.SIGKILL)
+    time.sleep(0.3)
+
+
 def test_a_killed_worker_ends_the_episode_truncated_with_the_reason():
     with Server(workers=1) as server:
         venv = gym.make_vec("barn_gym/Tuning-v0", num_envs=2, address=server.endpoint,
                             world_set=SMALL_WORLDS)
         venv.reset(seed=1)
         venv.step(np.zeros((2, 4)))
-        connection = venv.unwrapped._group.parts[0].connection
-        os.kill(connection.call("stats")["worker_pids"][0], signal.SIGKILL)
-        time.sleep(0.3)
+        _kill_worker(venv)
         obs, reward, terminated, truncated, info = venv.step(np.zeros((2, 4)))
         assert truncated.all() and not terminated.any()
         assert all("worker" in reason for reason in info["final_info"]["episode_lost"])
@@ -75,12 +79,6 @@ def test_a_dead_remote_server_times_out_and_a_restarted_one_is_used_again():
         env.reset(seed=0)
         env.close()
 
-
-
-def _kill_worker(venv):
-    connection = venv.unwrapped._group.parts[0].connection
-    os.kill(connection.call("stats")["worker_pids"][0], signal.SIGKILL)
-    time.sleep(0.3)
 
 
 def test_envs_made_again_do_not_all_run_the_same_episode():
@@ -149,8 +147,15 @@ def test_one_dead_server_of_two_loses_the_others_step_too_but_nothing_sticks():
             assert truncated.all()
             assert "no reply from" in info["final_info"]["episode_lost"][0]
             assert "results were lost" in info["final_info"]["episode_lost"][1]
+            # From here on both envs run 5-step episodes in step again: only the 5th step
+            # truncates, and no episode is lost.
+            ends = []
             for _ in range(6):
-                _, _, _, truncated, _ = venv.step(np.zeros((2, 2)))
+                _, _, _, truncated, info = venv.step(np.zeros((2, 2)))
+                ends.append(truncated.tolist())
+                if "final_info" in info:
+                    assert list(info["final_info"]["episode_lost"]) == ["", ""]
+            assert ends == [[False, False]] * 4 + [[True, True], [False, False]]
             venv.close()
 
 
