@@ -14,13 +14,6 @@ BandedMatrix::BandedMatrix(int n, int bandwidth)
 
 void BandedMatrix::SetZero() { std::fill(data_.begin(), data_.end(), 0.0); }
 
-void BandedMatrix::AddSymmetric(int row, int col, double value) {
-  if (row < col) std::swap(row, col);
-  if (row - col > w_)
-    throw std::logic_error("banded matrix: entry outside the band");  // an invariant
-  At(row, col) += value;
-}
-
 bool BandedMatrix::Factorize() {
   const int w = w_;
   for (int j = 0; j < n_; ++j) {

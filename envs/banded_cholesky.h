@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace barn {
@@ -14,13 +16,18 @@ class BandedMatrix {
   BandedMatrix(int n, int bandwidth);
   void SetZero();
   int size() const { return n_; }
-  int bandwidth() const { return w_; }
   // Lower triangle access: row >= col, row - col <= bandwidth.
   double& At(int row, int col) { return data_[Offset(row, col)]; }
   double At(int row, int col) const { return data_[Offset(row, col)]; }
   // Adds `value` to (row, col) and its mirror; a pair outside the band is a programming
   // error (std::logic_error).
-  void AddSymmetric(int row, int col, double value);
+  // Inline: the normal equations call it for every Jacobian product of every TEB cycle.
+  void AddSymmetric(int row, int col, double value) {
+    if (row < col) std::swap(row, col);
+    if (row - col > w_)
+      throw std::logic_error("banded matrix: entry outside the band");  // an invariant
+    At(row, col) += value;
+  }
 
   // In-place Cholesky factorisation A = L L^T. Returns false if A is not positive definite.
   bool Factorize();

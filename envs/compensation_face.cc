@@ -98,7 +98,6 @@ CompensationFace::CompensationFace(const ConfigMap& config) : spec_(MakeSpec(con
   const std::vector<double> values = read.FloatList("param_values");
   for (size_t i = 0; i < names.size(); ++i) {
     SetNavigationParameter(nav_, names[i], values[i]);  // validates name and range
-    fixed_params_.emplace_back(names[i], values[i]);
   }
   nav_.Validate();
   if (std::abs(nav_.planner_rate * spec_.step_seconds * kCompensationSteps - 1.0) > 1e-9 ||

@@ -46,7 +46,6 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
 
   FaceSpec spec_;
   NavigationConfig nav_;
-  std::vector<std::pair<std::string, double>> fixed_params_;
   double laser_clip_, max_dv_, max_dw_, w_tracking_, r_collision_;
   std::unique_ptr<WorldPicker> worlds_;
   Random random_{0};

@@ -262,9 +262,12 @@ std::vector<Point2> Costmap::LethalCellsIn(Point2 min, Point2 max) const {
   return cells;
 }
 
-void Costmap::SetInflationRadius(double radius) {
+void Costmap::SetInflation(double radius, double cost_scaling_factor) {
+  if (radius == params_.inflation_radius && cost_scaling_factor == params_.cost_scaling_factor)
+    return;
   CostmapParams changed = params_;
   changed.inflation_radius = radius;
+  changed.cost_scaling_factor = cost_scaling_factor;
   changed.Validate();
   params_ = changed;
   BuildKernel();

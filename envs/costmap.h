@@ -64,8 +64,9 @@ class Costmap {
   // Centres of the lethal cells within the axis-aligned box [min, max], in marking order.
   std::vector<Point2> LethalCellsIn(Point2 min, Point2 max) const;
   int lethal_count() const { return static_cast<int>(lethal_cells_.size()); }
-  // Changes the inflation radius and recomputes every inflated cost.
-  void SetInflationRadius(double radius);
+  // Changes the inflation (radius in m, cost scaling factor in 1/m) and, if either differs,
+  // recomputes every inflated cost. Throws std::invalid_argument for invalid values.
+  void SetInflation(double radius, double cost_scaling_factor);
 
  private:
   int Index(int cx, int cy) const { return cy * size_x_ + cx; }

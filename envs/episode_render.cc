@@ -42,7 +42,7 @@ Image EpisodeRenderer::Render(const NavigationEpisode& episode) {
   const Pose2 pose = episode.robot_pose();
   const LaserParams& laser = episode.config().laser;
   const std::vector<float>& scan = episode.scan();
-  const Point2 sensor = RobotToWorld(pose, laser.mount_x, laser.mount_y);
+  const Pose2 sensor = laser.SensorPose(pose);
   for (size_t i = 0; i < scan.size(); ++i) {
     if (!(scan[i] < laser.range_max)) continue;
     const double angle =

@@ -33,6 +33,9 @@ std::map<std::string, std::vector<float>> CompensationObservation(const Navigati
 struct TuningAction {
   std::vector<std::string> params;
   std::vector<double> low, high;
+  // Parameter i's value (param units) for an action component a in [-1, 1]: linear from
+  // low (-1) to high (+1).
+  double Value(size_t i, double a) const { return low[i] + (a + 1.0) / 2.0 * (high[i] - low[i]); }
 };
 // "obs:scan" plus the optional keys in `observe` ("goal", "velocity", "params").
 std::map<std::string, std::vector<float>> TuningObservation(const NavigationEpisode& episode,

@@ -92,8 +92,7 @@ void FrozenTuner::operator()(NavigationEpisode& episode) const {
       policy_->Act(TuningObservation(episode, observe_, action_, laser_clip_));
   for (size_t i = 0; i < action_.params.size(); ++i) {
     const double a = std::clamp(static_cast<double>(action[i]), -1.0, 1.0);
-    episode.SetParameter(action_.params[i],
-                         action_.low[i] + (a + 1.0) / 2.0 * (action_.high[i] - action_.low[i]));
+    episode.SetParameter(action_.params[i], action_.Value(i, a));
   }
 }
 

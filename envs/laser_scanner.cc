@@ -69,12 +69,10 @@ LaserScanner::LaserScanner(const World& world, const LaserParams& params)
 }
 
 void LaserScanner::Scan(const Pose2& robot_pose, std::vector<float>& ranges) const {
-  const double c = std::cos(robot_pose.yaw), s = std::sin(robot_pose.yaw);
-  const double sensor_x = robot_pose.x + c * params_.mount_x - s * params_.mount_y;
-  const double sensor_y = robot_pose.y + s * params_.mount_x + c * params_.mount_y;
+  const Pose2 sensor = params_.SensorPose(robot_pose);
   scratch_.assign(params_.beams, params_.range_max);
-  IntersectCylinders(sensor_x, sensor_y, robot_pose.yaw, scratch_.data());
-  if (!walls_.empty()) IntersectWalls(sensor_x, sensor_y, robot_pose.yaw, scratch_.data());
+  IntersectCylinders(sensor.x, sensor.y, robot_pose.yaw, scratch_.data());
+  if (!walls_.empty()) IntersectWalls(sensor.x, sensor.y, robot_pose.yaw, scratch_.data());
   ranges.resize(params_.beams);
   for (int i = 0; i < params_.beams; ++i) {
     ranges[i] = static_cast<float>(std::clamp(scratch_[i], params_.range_min, params_.range_max));

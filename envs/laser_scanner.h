@@ -3,6 +3,7 @@
 // intersections with the world's obstacles.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "worlds/geometry.h"
@@ -22,6 +23,11 @@ struct LaserParams {
   double noise_stddev = 0.001;  // m, Gaussian noise of ScanWithNoise
 
   double angle_increment() const { return (angle_max - angle_min) / (beams - 1); }  // rad
+  // Where the sensor is, in the world, for a robot pose (yaw unchanged).
+  Pose2 SensorPose(const Pose2& robot) const {
+    const double c = std::cos(robot.yaw), s = std::sin(robot.yaw);
+    return {robot.x + c * mount_x - s * mount_y, robot.y + s * mount_x + c * mount_y, robot.yaw};
+  }
   // Throws std::invalid_argument naming the first bad field.
   void Validate() const;
 };

@@ -56,7 +56,6 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   costmap.height = std::max(costmap.height, span_y);
   costmap_ = std::make_unique<Costmap>(
       costmap, Point2{(world_.start.x + world_.goal.x) / 2, (world_.start.y + world_.goal.y) / 2});
-  applied_inflation_radius_ = costmap.inflation_radius;
   teb_ = std::make_unique<TebPlanner>(config_.teb);
   const double step = config_.robot.physics_step;
   laser_every_ = Divisor(step, config_.laser_rate);
@@ -65,9 +64,14 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   tuner_every_ = Divisor(step, config_.tuner_rate);
   // Replanning happens on planner ticks: the period is rounded to whole planner periods.
   latency_steps_ = std::lround(config_.planner_latency / step);
-  replan_every_ =
-      std::max(1L, std::lround(config_.global_planner.replan_period / (step * planner_every_))) *
-      planner_every_;
+  replan_every_ = ReplanEvery();
+}
+
+long NavigationEpisode::ReplanEvery() const {
+  const long planner_every = planner_every_;
+  return std::max(1L, std::lround(config_.global_planner.replan_period /
+                                  (config_.robot.physics_step * planner_every))) *
+         planner_every;
 }
 
 NavigationEpisode::~NavigationEpisode() = default;
@@ -160,18 +164,15 @@ void NavigationEpisode::RunPlanner() {
   const BodyTwist twist = physics_->robot_twist();
   trajectory_.push_back({robot.x, robot.y});
   if (params_dirty_) {
+    // Every tunable parameter of the registry takes effect here (navigation_config.cc).
     teb_->SetParams(config_.teb);
-    if (config_.costmap.inflation_radius != applied_inflation_radius_) {
-      costmap_->SetInflationRadius(config_.costmap.inflation_radius);
-      applied_inflation_radius_ = config_.costmap.inflation_radius;
-    }
+    costmap_->SetInflation(config_.costmap.inflation_radius, config_.costmap.cost_scaling_factor);
+    replan_every_ = ReplanEvery();
     params_dirty_ = false;
   }
   // Costmaps from the latest scan.
-  const double c = std::cos(robot.yaw), s = std::sin(robot.yaw);
-  const Pose2 sensor{robot.x + c * config_.laser.mount_x - s * config_.laser.mount_y,
-                     robot.y + s * config_.laser.mount_x + c * config_.laser.mount_y, robot.yaw};
-  if (!scan_.empty()) costmap_->UpdateFromScan(sensor, config_.laser, scan_);
+  if (!scan_.empty())
+    costmap_->UpdateFromScan(config_.laser.SensorPose(robot), config_.laser, scan_);
 
   // Global plan: once per replan period, and whenever the path ahead is blocked.
   const long k = counters_.physics_steps;
@@ -276,14 +277,9 @@ void NavigationEpisode::CheckTermination() {
     clock_start_ = t;
   }
   const double elapsed = clock_start_ ? t - *clock_start_ : t;
-  EpisodeStatus status = EpisodeStatus::kRunning;
-  // The challenge's order: a collision counts first, then the time limit, then the goal.
-  if (physics_->collided())
-    status = EpisodeStatus::kCollision;
-  else if (elapsed >= config_.timeout - 1e-9)
-    status = EpisodeStatus::kTimeout;
-  else if (std::hypot(pose.x - world_.goal.x, pose.y - world_.goal.y) <= world_.goal_radius)
-    status = EpisodeStatus::kSuccess;
+  const EpisodeStatus status =
+      JudgeEpisode(physics_->collided(), elapsed, config_.timeout,
+                   std::hypot(pose.x - world_.goal.x, pose.y - world_.goal.y), world_.goal_radius);
   if (status == EpisodeStatus::kRunning) return;
   result_.status = status;
   result_.success = status == EpisodeStatus::kSuccess;
@@ -291,8 +287,7 @@ void NavigationEpisode::CheckTermination() {
   result_.timeout = status == EpisodeStatus::kTimeout;
   result_.time = elapsed;
   result_.score = BarnScore(result_.success, elapsed, world_.path.optimal_time);
-  result_.tracking_error =
-      result_.tracking_samples > 0 ? tracking_sum_ / result_.tracking_samples : 0.0;
+  result_.tracking_error = mean_tracking_error();
   result_.sim_seconds = t;
   trajectory_.push_back({pose.x, pose.y});
 }

@@ -74,8 +74,6 @@ class NavigationEpisode {
   void FinishStep();
   // Whether the next step starts with a planning cycle.
   bool IsPlannerTick() const;
-  double planner_period() const { return planner_every_ * config_.robot.physics_step; }        // s
-  double controller_period() const { return controller_every_ * config_.robot.physics_step; }  // s
   // The challenge clock: seconds since the first 0.1 m of motion (0 before).
   double clock_time() const { return clock_start_ ? time() - *clock_start_ : 0.0; }
   double mean_tracking_error() const {  // m, over the samples so far
@@ -117,6 +115,8 @@ class NavigationEpisode {
   void RunController(bool new_plan);
   void CheckTermination();
   bool PathBlocked() const;
+  // Physics steps between global plans: the replan period rounded to whole planner periods.
+  long ReplanEvery() const;
 
   World world_;
   NavigationConfig config_;
@@ -147,7 +147,6 @@ class NavigationEpisode {
   Pose2 plan_pose_;
   double plan_linear_ = 0, plan_angular_ = 0;
   bool params_dirty_ = false;
-  double applied_inflation_radius_ = 0;
 
   std::optional<Pose2> pending_tracking_target_;
   double tracking_sum_ = 0;

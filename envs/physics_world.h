@@ -47,7 +47,6 @@ class PhysicsWorld {
   long steps() const { return steps_; }
   Pose2 robot_pose() const;
   BodyTwist robot_twist() const;
-  const DriveModel& drive() const { return drive_; }
   const JackalParams& params() const { return params_; }
   const std::vector<CollisionEvent>& collisions() const { return collisions_; }
   bool collided() const { return !collisions_.empty(); }

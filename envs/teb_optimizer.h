@@ -1,8 +1,8 @@
 // The TEB optimisation problem and its Levenberg-Marquardt solver: every cost term of the
 // reference planner (velocity, acceleration with start and goal edges, non-holonomic
 // kinematics, forward drive, time optimal, shortest path, obstacles with the left/right
-// association and inflation, via points), numeric Jacobians as g2o uses for most edges,
-// and a banded Cholesky solve of the damped normal equations.
+// association and inflation, via points), analytic Jacobians (checked against finite
+// differences in the tests), and a banded Cholesky solve of the damped normal equations.
 #pragma once
 
 #include <vector>

@@ -29,7 +29,6 @@ class TebPlanner {
   // New parameters take effect at the next cycle; throws std::invalid_argument if invalid.
   void SetParams(const TebParams& params);
   // Forgets the band: the next cycle initialises from the plan.
-  void Reset() { has_band_ = false; }
 
   // `global_plan` in the world frame (start to goal), `obstacles` the local costmap's lethal
   // cells, `linear`/`angular` the robot's measured velocity.

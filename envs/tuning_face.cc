@@ -143,7 +143,7 @@ std::vector<double> TuningFace::ParametersFor(const std::vector<float>& action) 
   const std::vector<float> a = CheckedAction(action, action_.params.size());
   std::vector<double> values(action_.params.size());
   for (size_t i = 0; i < values.size(); ++i) {
-    values[i] = action_.low[i] + (a[i] + 1.0) / 2.0 * (action_.high[i] - action_.low[i]);
+    values[i] = action_.Value(i, a[i]);
   }
   return values;
 }

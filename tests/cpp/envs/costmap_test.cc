@@ -115,10 +115,19 @@ TEST(CostmapTest, InflationRadiusCanChange) {
   Costmap costmap(SmallMap(), {0, 0});
   costmap.UpdateFromScan({0, 0, 0}, laser, OneHit(laser, 1.0));
   EXPECT_GT(costmap.CostAt(1.4, 0.0), 0);
-  costmap.SetInflationRadius(0.3);
+  const double scaling = costmap.params().cost_scaling_factor;
+  costmap.SetInflation(0.3, scaling);
   EXPECT_EQ(costmap.CostAt(1.4, 0.0), kCostFree);
   EXPECT_EQ(costmap.CostAt(1.2, 0.0), kCostInscribed);
-  EXPECT_THROW(costmap.SetInflationRadius(-1), std::invalid_argument);
+  EXPECT_THROW(costmap.SetInflation(-1, scaling), std::invalid_argument);
+  // A steeper decay lowers the cost outside the inscribed radius.
+  costmap.SetInflation(0.6, scaling);
+  const unsigned char before = costmap.CostAt(1.45, 0.0);
+  EXPECT_GT(before, kCostFree);
+  EXPECT_LT(before, kCostInscribed);
+  costmap.SetInflation(0.6, scaling * 4);
+  EXPECT_LT(costmap.CostAt(1.45, 0.0), before);
+  EXPECT_THROW(costmap.SetInflation(0.3, -1), std::invalid_argument);
 }
 
 TEST(CostmapTest, LethalWithinAndWindows) {
