@@ -35,70 +35,64 @@ find_package(msgpack REQUIRED)  # msgpack-cxx 4.x: target msgpackc-cxx
 find_package(cppzmq REQUIRED)
 find_package(spdlog REQUIRED)
 
-# World model, BARN dataset loader, generator, difficulty metrics.
-add_library(barn_worlds STATIC
-  worlds/random.cc
-  worlds/npy.cc
-  worlds/occupancy_grid.cc
-  worlds/world.cc
-  worlds/sdf_world_file.cc
-  worlds/reference_path.cc
-  worlds/barn_dataset.cc
-  worlds/astar_path.cc
-  worlds/world_generator.cc
-  worlds/difficulty_metrics.cc
-  worlds/world_set.cc
-  worlds/image.cc
-  worlds/world_render.cc
-  worlds/command_line.cc
-)
-target_include_directories(barn_worlds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(barn_worlds PUBLIC tinyxml2::tinyxml2 ZLIB::ZLIB)
+# One static library per folder, each linked only to the layers below it:
+#   barn_common -> barn_worlds -> barn_robot -> barn_planning -> barn_episode -> barn_faces
+#   -> barn_server
+# A library's headers are reachable ("envs/robot/x.h") only through an include root of its
+# own that holds just its folder, so including a higher layer's header fails to compile
+# (tests/cpp/layering_probe.cc checks that it does).
+function(barn_add_library name folder)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  set(root ${PROJECT_BINARY_DIR}/include/${name})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  list(TRANSFORM ARG_SOURCES PREPEND ${folder}/)
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${root})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPENDS})
+endfunction()
 
-# Robot, physics and sensors.
-add_library(barn_envs STATIC
-  envs/robot_params.cc
-  envs/drive_model.cc
-  envs/physics_world.cc
-  envs/laser_scanner.cc
-  envs/costmap.cc
-  envs/global_planner.cc
-  envs/teb_params.cc
-  envs/banded_cholesky.cc
-  envs/timed_elastic_band.cc
-  envs/teb_optimizer.cc
-  envs/teb_planner.cc
-  envs/navigation_config.cc
-  envs/controller.cc
-  envs/navigation_episode.cc
-  envs/evaluation.cc
-  envs/env_spec.cc
-  envs/env_face.cc
-  envs/episode_render.cc
-  envs/tuning_face.cc
-  envs/compensation_face.cc
-  envs/msgpack_value.cc
-  envs/policy.cc
-  envs/face_observations.cc
-  envs/frozen_policies.cc
-)
-target_link_libraries(barn_envs PUBLIC barn_worlds Eigen3::Eigen box2d::box2d msgpackc-cxx)
+# Small utilities every layer uses: geometry, the seeded generator, .npy, images, msgpack
+# reading, command lines.
+barn_add_library(barn_common common
+  SOURCES random.cc npy.cc image.cc msgpack_value.cc command_line.cc
+  DEPENDS ZLIB::ZLIB msgpackc-cxx)
+# World model, BARN dataset loader, generator, difficulty metrics, world sets.
+barn_add_library(barn_worlds worlds
+  SOURCES occupancy_grid.cc world.cc sdf_world_file.cc reference_path.cc barn_dataset.cc
+          astar_path.cc world_generator.cc difficulty_metrics.cc world_set.cc world_render.cc
+  DEPENDS barn_common tinyxml2::tinyxml2 ZLIB::ZLIB)
+# The robot: parameters, drive model, Box2D physics, laser.
+barn_add_library(barn_robot envs/robot
+  SOURCES robot_params.cc drive_model.cc physics_world.cc laser_params.cc laser_scanner.cc
+  DEPENDS barn_worlds Eigen3::Eigen box2d::box2d)
+# Planning: costmap, global planner, TEB and its solver, controllers.
+barn_add_library(barn_planning envs/planning
+  SOURCES costmap.cc global_planner.cc teb_params.cc banded_cholesky.cc timed_elastic_band.cc
+          teb_optimizer.cc teb_planner.cc controller.cc
+  DEPENDS barn_robot Eigen3::Eigen)
+# One navigation episode: its configuration and parameters, the three-rate pipeline,
+# rendering, the BARN evaluation.
+barn_add_library(barn_episode envs/episode
+  SOURCES navigation_config.cc navigation_episode.cc episode_render.cc evaluation.cc
+  DEPENDS barn_planning)
+# The env faces: specs, faces, observations, frozen policies, the face registry.
+barn_add_library(barn_faces envs/faces
+  SOURCES env_spec.cc env_face.cc face_observations.cc policy.cc frozen_policies.cc
+          tuning_face.cc compensation_face.cc
+  DEPENDS barn_episode Eigen3::Eigen msgpackc-cxx)
+# The env server: wire format, a worker's env host, the supervising process.
+barn_add_library(barn_server server
+  SOURCES wire.cc env_host.cc supervisor.cc
+  DEPENDS barn_faces cppzmq spdlog::spdlog)
 
 add_executable(barn-worlds worlds/barn_worlds_main.cc)
 target_link_libraries(barn-worlds PRIVATE barn_worlds)
-# The env server: wire format, a worker's env host, the supervising process.
-add_library(barn_server STATIC
-  server/wire.cc
-  server/env_host.cc
-  server/supervisor.cc
-)
-target_link_libraries(barn_server PUBLIC barn_envs cppzmq spdlog::spdlog)
-
+add_executable(barn-eval envs/episode/barn_eval_main.cc)
+target_link_libraries(barn-eval PRIVATE barn_episode)
 add_executable(barn-server server/barn_server_main.cc)
 target_link_libraries(barn-server PRIVATE barn_server)
-
-add_executable(barn-eval envs/barn_eval_main.cc)
-target_link_libraries(barn-eval PRIVATE barn_envs)
 
 if(BARN_BUILD_TESTS)
   enable_testing()

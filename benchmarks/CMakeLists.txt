@@ -1,5 +1,9 @@
 find_package(benchmark REQUIRED)
 
+set(barn_benchmarks_root ${PROJECT_BINARY_DIR}/include/barn_benchmarks)
+file(MAKE_DIRECTORY ${barn_benchmarks_root})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/benchmarks ${barn_benchmarks_root}/benchmarks SYMBOLIC)
+
 add_executable(barn-bench
   barn_bench_main.cc
   bench_worlds.cc
@@ -9,5 +13,6 @@ add_executable(barn-bench
   pipeline_bench.cc
   face_bench.cc
 )
-target_link_libraries(barn-bench PRIVATE barn_envs benchmark::benchmark)
+target_link_libraries(barn-bench PRIVATE barn_faces benchmark::benchmark)
+target_include_directories(barn-bench PRIVATE ${barn_benchmarks_root})
 target_compile_definitions(barn-bench PRIVATE BARN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "worlds/random.h"
+#include "common/random.h"
 #include "worlds/world_set.h"
 
 namespace barn::bench {

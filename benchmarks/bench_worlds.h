@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "worlds/geometry.h"
+#include "common/geometry.h"
 #include "worlds/world.h"
 
 namespace barn::bench {

@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "envs/compensation_face.h"
-#include "envs/tuning_face.h"
+#include "envs/faces/compensation_face.h"
+#include "envs/faces/tuning_face.h"
 
 namespace barn::bench {
 namespace {

@@ -2,7 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include "benchmarks/bench_worlds.h"
-#include "envs/laser_scanner.h"
+#include "envs/robot/laser_scanner.h"
 
 namespace barn::bench {
 namespace {

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "benchmarks/bench_worlds.h"
-#include "envs/physics_world.h"
+#include "envs/robot/physics_world.h"
 
 namespace barn::bench {
 namespace {

@@ -6,7 +6,7 @@
 #include <chrono>
 
 #include "benchmarks/bench_worlds.h"
-#include "envs/navigation_episode.h"
+#include "envs/episode/navigation_episode.h"
 
 namespace barn::bench {
 namespace {

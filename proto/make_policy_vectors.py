@@ -3,7 +3,7 @@
 
     .venv/bin/python proto/make_policy_vectors.py   # rewrites proto/vectors/policy_*.msgpack
 
-The C++ engine must reproduce the outputs (tests/cpp/envs/policy_test.cc); the Python test
+The C++ engine must reproduce the outputs (tests/cpp/envs/faces/policy_test.cc); the Python test
 re-runs the NumPy forward pass on the committed files (tests/python/test_policy_vectors.py).
 """
 

@@ -7,8 +7,8 @@
 
 #include <cstdio>
 
+#include "common/command_line.h"
 #include "server/supervisor.h"
-#include "worlds/command_line.h"
 
 namespace barn {
 namespace {

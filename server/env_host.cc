@@ -2,9 +2,9 @@
 
 #include <cstring>
 
-#include "envs/compensation_face.h"
-#include "envs/policy.h"
-#include "envs/tuning_face.h"
+#include "envs/faces/compensation_face.h"
+#include "envs/faces/policy.h"
+#include "envs/faces/tuning_face.h"
 
 namespace barn {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "envs/env_face.h"
-#include "envs/episode_render.h"
+#include "envs/episode/episode_render.h"
+#include "envs/faces/env_face.h"
 #include "server/wire.h"
 
 namespace barn {

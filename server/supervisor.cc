@@ -11,10 +11,10 @@
 #include <filesystem>
 #include <set>
 
-#include "envs/compensation_face.h"
-#include "envs/tuning_face.h"
+#include "common/random.h"
+#include "envs/faces/compensation_face.h"
+#include "envs/faces/tuning_face.h"
 #include "server/env_host.h"
-#include "worlds/random.h"
 
 namespace barn {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "envs/env_face.h"
-#include "envs/env_spec.h"
-#include "envs/msgpack_value.h"
+#include "common/msgpack_value.h"
+#include "envs/faces/env_face.h"
+#include "envs/faces/env_spec.h"
 
 namespace barn::wire {
 

@@ -1,29 +1,50 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The tests' own headers (tests/cpp/test_data.h, ...) through an include root that holds
+# only tests/, so that a test sees the layers it links and nothing else.
+set(barn_tests_root ${PROJECT_BINARY_DIR}/include/barn_tests)
+file(MAKE_DIRECTORY ${barn_tests_root})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/tests ${barn_tests_root}/tests SYMBOLIC)
+
 # One executable per test file; the file mirrors a source file (worlds/x.cc <->
 # tests/cpp/worlds/x_test.cc) or names what it proves (*_align_test, *_deterministic_test).
 function(barn_add_test source library)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${barn_tests_root})
   target_compile_definitions(${name} PRIVATE BARN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(test IN ITEMS
-    npy_test occupancy_grid_test sdf_world_file_test reference_path_test barn_dataset_test
-    astar_path_test world_generator_test difficulty_metrics_align_test world_align_test
-    world_set_test image_test random_test)
-  barn_add_test(cpp/worlds/${test}.cc barn_worlds)
-endforeach()
-foreach(test IN ITEMS drive_model_test physics_world_test physics_deterministic_test laser_scanner_test
-    teb_planner_test navigation_episode_test costmap_test global_planner_test banded_cholesky_test
-    evaluation_deterministic_test env_spec_test tuning_face_test compensation_face_test policy_test
-    frozen_policies_test episode_render_test)
-  barn_add_test(cpp/envs/${test}.cc barn_envs)
-endforeach()
-foreach(test IN ITEMS wire_test env_host_test)
-  barn_add_test(cpp/server/${test}.cc barn_server)
-endforeach()
+# Each folder's tests link that folder's library only.
+function(barn_add_tests folder library)
+  foreach(test IN LISTS ARGN)
+    barn_add_test(cpp/${folder}/${test}.cc ${library})
+  endforeach()
+endfunction()
+
+barn_add_tests(common barn_common random_test npy_test image_test)
+barn_add_tests(worlds barn_worlds
+  occupancy_grid_test sdf_world_file_test reference_path_test barn_dataset_test astar_path_test
+  world_generator_test difficulty_metrics_align_test world_align_test world_set_test
+  world_render_test)
+barn_add_tests(envs/robot barn_robot
+  drive_model_test physics_world_test physics_deterministic_test laser_scanner_test)
+barn_add_tests(envs/planning barn_planning
+  costmap_test global_planner_test banded_cholesky_test teb_planner_test)
+barn_add_tests(envs/episode barn_episode
+  navigation_episode_test evaluation_deterministic_test episode_render_test)
+barn_add_tests(envs/faces barn_faces
+  env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test)
+barn_add_tests(server barn_server wire_test env_host_test)
+
+# The layering holds: a robot-layer file that includes a faces header does not compile.
+add_executable(layering_probe EXCLUDE_FROM_ALL cpp/layering_probe.cc)
+target_link_libraries(layering_probe PRIVATE barn_robot)
+add_test(NAME LayeringTest.UpwardIncludeFailsToCompile
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_probe)
+set_tests_properties(LayeringTest.UpwardIncludeFailsToCompile PROPERTIES
+  PASS_REGULAR_EXPRESSION "envs/faces/env_spec.h: No such file or directory")

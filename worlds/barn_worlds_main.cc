@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "common/command_line.h"
 #include "worlds/barn_dataset.h"
-#include "worlds/command_line.h"
 #include "worlds/difficulty_metrics.h"
 #include "worlds/sdf_world_file.h"
 #include "worlds/world_generator.h"

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "worlds/npy.h"
+#include "common/npy.h"
 
 namespace barn {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "worlds/npy.h"
+#include "common/npy.h"
 
 namespace barn {
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "worlds/npy.h"
+#include "common/npy.h"
 
 namespace barn {
 namespace {

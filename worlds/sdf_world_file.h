@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "worlds/geometry.h"
+#include "common/geometry.h"
 
 namespace barn {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "worlds/geometry.h"
+#include "common/geometry.h"
 #include "worlds/occupancy_grid.h"
 #include "worlds/reference_path.h"
 

@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
+#include "common/random.h"
 #include "worlds/occupancy_grid.h"
-#include "worlds/random.h"
 #include "worlds/reference_path.h"
 
 namespace barn {

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "worlds/image.h"
+#include "common/image.h"
 #include "worlds/world.h"
 
 namespace barn {

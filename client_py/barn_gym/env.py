@@ -122,14 +122,14 @@ class BarnEnv(gym.Env):
 
 
 class TuningEnv(BarnEnv):
-    """1 Hz TEB parameter tuning (see envs/tuning_face.h)."""
+    """1 Hz TEB parameter tuning (see envs/faces/tuning_face.h)."""
 
     face = "tuning"
     env_id = "barn_gym/Tuning-v0"
 
 
 class CompensationEnv(BarnEnv):
-    """50 Hz feedback compensation, 5-step tracking episodes (see envs/compensation_face.h)."""
+    """50 Hz feedback compensation, 5-step tracking episodes (see envs/faces/compensation_face.h)."""
 
     face = "compensation"
     env_id = "barn_gym/Compensation-v0"

@@ -1,6 +1,6 @@
 """The shared policy vectors: the committed expected outputs are the NumPy forward pass of
 the committed policy file (the C++ engine is checked against the same files in
-tests/cpp/envs/policy_test.cc)."""
+tests/cpp/envs/faces/policy_test.cc)."""
 
 import importlib.util
 import pathlib

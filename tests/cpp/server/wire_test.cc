@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "worlds/npy.h"
+#include "common/npy.h"
 
 namespace barn {
 namespace {

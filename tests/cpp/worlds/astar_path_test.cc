@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "worlds/random.h"
+#include "common/random.h"
 
 namespace barn {
 namespace {

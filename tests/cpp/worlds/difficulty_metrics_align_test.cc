@@ -1,9 +1,9 @@
 // The five difficulty metrics reproduce the published metrics_N.npy of all 300 worlds.
 #include <gtest/gtest.h>
 
+#include "common/npy.h"
 #include "tests/cpp/test_data.h"
 #include "worlds/difficulty_metrics.h"
-#include "worlds/npy.h"
 #include "worlds/occupancy_grid.h"
 #include "worlds/reference_path.h"
 

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/npy.h"
 #include "tests/cpp/test_data.h"
-#include "worlds/npy.h"
 
 namespace barn {
 namespace {

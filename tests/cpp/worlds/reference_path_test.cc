@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "common/npy.h"
 #include "tests/cpp/test_data.h"
 #include "worlds/barn_dataset.h"
-#include "worlds/npy.h"
 #include "worlds/world.h"
 
 namespace barn {

@@ -5,8 +5,8 @@
 
 #include <fstream>
 
+#include "common/npy.h"
 #include "tests/cpp/test_data.h"
-#include "worlds/npy.h"
 
 namespace barn {
 namespace {

@@ -1,0 +1,326 @@
+#include "envs/episode/evaluation.h"
+
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/random.h"
+#include "worlds/world_render.h"
+
+namespace barn {
+namespace {
+
+NavigationConfig ConfigWithParams(const EvaluationOptions& options) {
+  NavigationConfig config = options.config;
+  for (const auto& [name, value] : options.params) SetNavigationParameter(config, name, value);
+  config.Validate();
+  return config;
+}
+
+void RenderWorldRuns(const World& world, const std::vector<std::vector<Point2>>& trajectories,
+                     const std::vector<CollisionEvent>& collisions, const std::string& dir) {
+  WorldView view;
+  Image image = RenderWorld(world, view);
+  const Rgb colours[4] = {{20, 20, 20}, {120, 60, 160}, {30, 140, 140}, {160, 100, 30}};
+  for (size_t r = 0; r < trajectories.size(); ++r)
+    DrawPolyline(image, view, trajectories[r], 2, colours[r % 4]);
+  for (const CollisionEvent& c : collisions) {
+    image.FillCircle(view.PixelX(c.point.x), view.PixelY(c.point.y), 5, {230, 20, 20});
+  }
+  std::string name = world.id;
+  for (char& ch : name) {
+    if (ch == ':') ch = '_';
+  }
+  std::filesystem::create_directories(dir);
+  image.WritePng((std::filesystem::path(dir) / (name + ".png")).string());
+}
+
+// One line per world on the pipe from a worker: "position run s c t time score track sim ..."
+std::string EncodeRecord(int position, const WorldRecord& record) {
+  std::ostringstream out;
+  out.precision(17);
+  out << position << ' ' << record.runs.size();
+  for (const RunRecord& r : record.runs) {
+    out << ' ' << r.success << ' ' << r.collision << ' ' << r.timeout << ' ' << r.time << ' '
+        << r.score << ' ' << r.tracking_error << ' ' << r.sim_seconds;
+  }
+  out << '\n';
+  return out.str();
+}
+
+bool DecodeRecord(const std::string& line, int* position, WorldRecord* record) {
+  std::istringstream in(line);
+  size_t runs = 0;
+  if (!(in >> *position >> runs)) return false;
+  record->runs.resize(runs);
+  for (RunRecord& r : record->runs) {
+    if (!(in >> r.success >> r.collision >> r.timeout >> r.time >> r.score >> r.tracking_error >>
+          r.sim_seconds)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void WriteAll(int fd, const std::string& data) {
+  size_t written = 0;
+  while (written < data.size()) {
+    const ssize_t n = write(fd, data.data() + written, data.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      _exit(3);
+    }
+    written += static_cast<size_t>(n);
+  }
+}
+
+std::string Number(double value) {
+  if (!std::isfinite(value)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
+  return buffer;
+}
+
+std::string Quote(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+uint64_t EpisodeSeed(uint64_t seed, int position, int run) {
+  return MixSeed(MixSeed(seed, static_cast<uint64_t>(position)), static_cast<uint64_t>(run));
+}
+
+WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOptions& options) {
+  const World world = set.Load(position);
+  const NavigationConfig config = ConfigWithParams(options);
+  WorldRecord record;
+  record.world = world.id;
+  std::vector<std::vector<Point2>> trajectories;
+  std::vector<CollisionEvent> collisions;
+  for (int run = 0; run < options.runs; ++run) {
+    NavigationEpisode episode(world, config, EpisodeSeed(options.seed, position, run));
+    episode.RunToEnd();
+    const EpisodeResult& result = episode.result();
+    record.runs.push_back({result.success, result.collision, result.timeout, result.time,
+                           result.score, result.tracking_error, result.sim_seconds});
+    if (!options.render_dir.empty()) {
+      trajectories.push_back(episode.trajectory());
+      if (!episode.collisions().empty()) collisions.push_back(episode.collisions().front());
+    }
+  }
+  if (!options.render_dir.empty())
+    RenderWorldRuns(world, trajectories, collisions, options.render_dir);
+  return record;
+}
+
+EvaluationSummary Summarize(const std::vector<WorldRecord>& worlds) {
+  EvaluationSummary s;
+  int timed_worlds = 0;
+  for (const WorldRecord& w : worlds) {
+    if (w.runs.empty()) continue;
+    double success = 0, collision = 0, timeout = 0, score = 0, tracking = 0, success_time = 0;
+    int successes = 0;
+    for (const RunRecord& r : w.runs) {
+      success += r.success;
+      collision += r.collision;
+      timeout += r.timeout;
+      score += r.score;
+      tracking += r.tracking_error;
+      s.sim_seconds += r.sim_seconds;
+      if (r.success) success_time += r.time, ++successes;
+    }
+    const double n = static_cast<double>(w.runs.size());
+    s.success += success / n;
+    s.collision += collision / n;
+    s.timeout += timeout / n;
+    s.score += score / n;
+    s.tracking_error += tracking / n;
+    if (successes > 0) s.time += success_time / successes, ++timed_worlds;
+    s.episodes += static_cast<int>(w.runs.size());
+  }
+  const double count = static_cast<double>(worlds.size());
+  if (count > 0) {
+    s.success /= count;
+    s.collision /= count;
+    s.timeout /= count;
+    s.score /= count;
+    s.tracking_error /= count;
+  }
+  s.time = timed_worlds > 0 ? s.time / timed_worlds : NAN;
+  return s;
+}
+
+EvaluationReport RunEvaluation(const EvaluationOptions& options,
+                               const std::function<void(int, int, const WorldRecord&)>& progress) {
+  if (options.runs < 1 || options.runs > 1000)
+    throw std::invalid_argument("--runs must be in [1, 1000]");
+  if (options.jobs < 1 || options.jobs > 256)
+    throw std::invalid_argument("--jobs must be in [1, 256]");
+  ConfigWithParams(options);  // rejects bad parameters before any work starts
+  const WorldSet set = WorldSet::Parse(options.world_set, options.data_dir);
+  const int total = set.size();
+  const auto wall_start = std::chrono::steady_clock::now();
+  EvaluationReport report;
+  report.worlds.resize(total);
+  int done = 0;
+  const int jobs = std::min(options.jobs, total);
+  if (jobs <= 1) {
+    for (int position = 0; position < total; ++position) {
+      report.worlds[position] = EvaluateWorld(set, position, options);
+      if (progress) progress(++done, total, report.worlds[position]);
+    }
+  } else {
+    // Worker c evaluates positions c, c + J, ...; each finished world is one line on its pipe.
+    std::vector<int> fds;
+    std::vector<pid_t> pids;
+    std::fflush(nullptr);
+    for (int c = 0; c < jobs; ++c) {
+      int pipe_fds[2];
+      if (pipe(pipe_fds) != 0)
+        throw std::runtime_error(std::string("pipe failed: ") + std::strerror(errno));
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+      if (pid == 0) {
+        close(pipe_fds[0]);
+        for (int fd : fds) close(fd);
+        int status = 0;
+        try {
+          for (int position = c; position < total; position += jobs) {
+            WriteAll(pipe_fds[1], EncodeRecord(position, EvaluateWorld(set, position, options)));
+          }
+        } catch (const std::exception& error) {
+          WriteAll(pipe_fds[1], std::string("ERROR ") + error.what() + "\n");
+          status = 2;
+        }
+        close(pipe_fds[1]);
+        _exit(status);
+      }
+      close(pipe_fds[1]);
+      fds.push_back(pipe_fds[0]);
+      pids.push_back(pid);
+    }
+    std::vector<std::string> buffers(jobs);
+    std::vector<bool> open(jobs, true);
+    std::string failure;
+    int open_count = jobs;
+    while (open_count > 0) {
+      std::vector<pollfd> polls;
+      std::vector<int> which;
+      for (int c = 0; c < jobs; ++c) {
+        if (open[c]) polls.push_back({fds[c], POLLIN, 0}), which.push_back(c);
+      }
+      if (poll(polls.data(), polls.size(), -1) < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error(std::string("poll failed: ") + std::strerror(errno));
+      }
+      for (size_t p = 0; p < polls.size(); ++p) {
+        if (!(polls[p].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        const int c = which[p];
+        char chunk[65536];
+        const ssize_t n = read(fds[c], chunk, sizeof(chunk));
+        if (n <= 0) {
+          open[c] = false;
+          --open_count;
+          close(fds[c]);
+          continue;
+        }
+        buffers[c].append(chunk, static_cast<size_t>(n));
+        size_t newline;
+        while ((newline = buffers[c].find('\n')) != std::string::npos) {
+          const std::string line = buffers[c].substr(0, newline);
+          buffers[c].erase(0, newline + 1);
+          if (line.rfind("ERROR ", 0) == 0) {
+            failure = line.substr(6);
+            continue;
+          }
+          int position = -1;
+          WorldRecord record;
+          if (!DecodeRecord(line, &position, &record) || position < 0 || position >= total) {
+            failure = "worker " + std::to_string(c) + " sent a malformed result";
+            continue;
+          }
+          record.world = set.WorldId(position);
+          report.worlds[position] = record;
+          if (progress) progress(++done, total, report.worlds[position]);
+        }
+      }
+    }
+    for (size_t c = 0; c < pids.size(); ++c) {
+      int status = 0;
+      waitpid(pids[c], &status, 0);
+      if (failure.empty() && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+        failure =
+            "worker " + std::to_string(c) +
+            (WIFSIGNALED(status) ? " was killed by signal " + std::to_string(WTERMSIG(status))
+                                 : " exited with status " + std::to_string(WEXITSTATUS(status)));
+      }
+    }
+    if (!failure.empty()) throw std::runtime_error("evaluation failed: " + failure);
+    for (int position = 0; position < total; ++position) {
+      if (report.worlds[position].runs.empty()) {
+        throw std::runtime_error("evaluation failed: no result for world " + set.WorldId(position));
+      }
+    }
+  }
+  report.summary = Summarize(report.worlds);
+  report.summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return report;
+}
+
+std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions& options) {
+  std::ostringstream out;
+  out << "{\n  \"worlds\": [\n";
+  for (size_t w = 0; w < report.worlds.size(); ++w) {
+    const WorldRecord& world = report.worlds[w];
+    out << "    {\"world\": " << Quote(world.world) << ", \"runs\": [";
+    for (size_t r = 0; r < world.runs.size(); ++r) {
+      const RunRecord& run = world.runs[r];
+      out << (r ? ", " : "") << "{\"success\": " << (run.success ? "true" : "false")
+          << ", \"collision\": " << (run.collision ? "true" : "false")
+          << ", \"timeout\": " << (run.timeout ? "true" : "false")
+          << ", \"time\": " << Number(run.time) << ", \"score\": " << Number(run.score)
+          << ", \"tracking_error\": " << Number(run.tracking_error) << "}";
+    }
+    out << "]}" << (w + 1 < report.worlds.size() ? "," : "") << "\n";
+  }
+  const EvaluationSummary& s = report.summary;
+  out << "  ],\n  \"summary\": {\"success\": " << Number(s.success)
+      << ", \"collision\": " << Number(s.collision) << ", \"timeout\": " << Number(s.timeout)
+      << ", \"time\": " << Number(s.time) << ", \"score\": " << Number(s.score)
+      << ", \"tracking_error\": " << Number(s.tracking_error) << ", \"episodes\": " << s.episodes
+      << ", \"sim_seconds\": " << Number(s.sim_seconds)
+      << ", \"wall_seconds\": " << Number(s.wall_seconds) << "},\n";
+  out << "  \"config\": {\"worlds\": " << Quote(options.world_set)
+      << ", \"controller\": " << Quote(ControllerName(options.config.controller))
+      << ", \"runs\": " << options.runs << ", \"seed\": " << options.seed
+      << ", \"laser_noise\": " << (options.config.laser_noise ? "true" : "false")
+      << ", \"planner_latency\": " << Number(options.config.planner_latency) << ", \"drive\": "
+      << Quote(options.config.robot.drive == DriveKind::kSkidSteer ? "skid" : "ideal")
+      << ", \"params\": {";
+  const NavigationConfig config = ConfigWithParams(options);
+  const auto& parameters = NavigationParameters();
+  for (size_t i = 0; i < parameters.size(); ++i) {
+    out << (i ? ", " : "") << Quote(parameters[i].name) << ": "
+        << Number(GetNavigationParameter(config, parameters[i].name));
+  }
+  out << "}}\n}\n";
+  return out.str();
+}
+
+}  // namespace barn

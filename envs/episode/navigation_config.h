@@ -1,0 +1,75 @@
+// Everything that configures one navigation episode: robot, laser, costmaps, planners,
+// controller and the rates of the three-rate pipeline.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "envs/planning/costmap_params.h"
+#include "envs/planning/global_planner_params.h"
+#include "envs/planning/teb_params.h"
+#include "envs/robot/laser_params.h"
+#include "envs/robot/robot_params.h"
+
+namespace barn {
+
+enum class ControllerKind {
+  kFc10,  // the planner's command, refreshed at the planner's 10 Hz (the paper's baseline)
+  kFc50,  // the planned trajectory's velocity sampled at 50 Hz (feedforward)
+  kRc50,  // feedforward + a feedback correction from a policy at 50 Hz
+};
+
+const char* ControllerName(ControllerKind kind);
+// Parses "fc10", "fc50" or "rc50"; throws std::invalid_argument naming the value.
+ControllerKind ParseController(const std::string& name);
+
+struct NavigationConfig {
+  JackalParams robot;
+  LaserParams laser;
+  CostmapParams costmap;
+  GlobalPlannerParams global_planner;
+  TebParams teb;
+  ControllerKind controller = ControllerKind::kFc10;
+
+  // Rates; each must divide the physics rate (1 / robot.physics_step) exactly.
+  double laser_rate = 50;       // Hz
+  double controller_rate = 50;  // Hz
+  double planner_rate = 10;     // Hz
+  double tuner_rate = 1;        // Hz
+  bool laser_noise = true;      // Gaussian range noise (laser.noise_stddev) from the episode seed
+  // Time from the state a plan is computed from to the moment its command takes effect,
+  // as ROS's asynchronous planning and message passing add; 0 = the exact synchronous loop.
+  // Must be shorter than the planner period.
+  double planner_latency = 0;  // s
+
+  // The BARN challenge protocol.
+  double timeout = 100;             // s after the clock starts
+  double clock_start_motion = 0.1;  // m from the start before the clock starts
+  double tracking_horizon =
+      0.1;  // s: tracking error = executed vs planned pose this long after a plan
+  double local_costmap_size = 10;  // m, rolling window whose lethal cells become TEB obstacles
+
+  // Throws std::invalid_argument naming the first invalid field.
+  void Validate() const;
+};
+
+NavigationConfig DefaultNavigationConfig();
+
+// A named runtime parameter: the knobs `--param NAME=VALUE` and the tuning policy set.
+struct ParameterInfo {
+  std::string name;
+  std::string unit;
+  double min;
+  double max;
+  std::string help;
+};
+
+// Every settable parameter (TEB, costmap inflation, global planner), with its range.
+const std::vector<ParameterInfo>& NavigationParameters();
+const ParameterInfo* FindNavigationParameter(const std::string& name);
+double GetNavigationParameter(const NavigationConfig& config, const std::string& name);
+// Sets a parameter; throws std::invalid_argument for an unknown name or a value outside
+// its range (naming both).
+void SetNavigationParameter(NavigationConfig& config, const std::string& name, double value);
+
+}  // namespace barn

@@ -1,0 +1,295 @@
+#include "envs/episode/navigation_episode.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "envs/planning/global_planner.h"
+
+namespace barn {
+namespace {
+
+long Divisor(double physics_step, double rate) { return std::lround(1.0 / (physics_step * rate)); }
+
+}  // namespace
+
+const char* EpisodeStatusName(EpisodeStatus status) {
+  switch (status) {
+    case EpisodeStatus::kRunning:
+      return "running";
+    case EpisodeStatus::kSuccess:
+      return "success";
+    case EpisodeStatus::kCollision:
+      return "collision";
+    case EpisodeStatus::kTimeout:
+      return "timeout";
+  }
+  return "?";
+}
+
+EpisodeStatus JudgeEpisode(bool collided, double elapsed, double timeout, double goal_distance,
+                           double goal_radius) {
+  if (collided) return EpisodeStatus::kCollision;
+  // The clock is a whole number of physics steps; the tolerance absorbs its rounding.
+  if (elapsed >= timeout - 1e-9) return EpisodeStatus::kTimeout;
+  if (goal_distance <= goal_radius) return EpisodeStatus::kSuccess;
+  return EpisodeStatus::kRunning;
+}
+
+double BarnScore(bool success, double time, double optimal_time) {
+  if (!success) return 0.0;
+  return optimal_time / std::clamp(time, 2 * optimal_time, 8 * optimal_time);
+}
+
+NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig& config,
+                                     uint64_t seed)
+    : world_(world), config_(config), random_(seed) {
+  config_.Validate();
+  physics_ = std::make_unique<PhysicsWorld>(world_, config_.robot, world_.start);
+  laser_ = std::make_unique<LaserScanner>(world_, config_.laser);
+  // The global costmap covers start and goal with 5 m to spare on every side.
+  CostmapParams costmap = config_.costmap;
+  const double span_x = std::abs(world_.goal.x - world_.start.x) + 10,
+               span_y = std::abs(world_.goal.y - world_.start.y) + 10;
+  costmap.width = std::max(costmap.width, span_x);
+  costmap.height = std::max(costmap.height, span_y);
+  costmap_ = std::make_unique<Costmap>(
+      costmap, Point2{(world_.start.x + world_.goal.x) / 2, (world_.start.y + world_.goal.y) / 2});
+  teb_ = std::make_unique<TebPlanner>(config_.teb);
+  const double step = config_.robot.physics_step;
+  laser_every_ = Divisor(step, config_.laser_rate);
+  controller_every_ = Divisor(step, config_.controller_rate);
+  planner_every_ = Divisor(step, config_.planner_rate);
+  tuner_every_ = Divisor(step, config_.tuner_rate);
+  // Replanning happens on planner ticks: the period is rounded to whole planner periods.
+  latency_steps_ = std::lround(config_.planner_latency / step);
+  replan_every_ = ReplanEvery();
+}
+
+long NavigationEpisode::ReplanEvery() const {
+  const long planner_every = planner_every_;
+  return std::max(1L, std::lround(config_.global_planner.replan_period /
+                                  (config_.robot.physics_step * planner_every))) *
+         planner_every;
+}
+
+NavigationEpisode::~NavigationEpisode() = default;
+
+void NavigationEpisode::SetParameter(const std::string& name, double value) {
+  NavigationConfig changed = config_;
+  SetNavigationParameter(changed, name, value);
+  changed.Validate();  // cross-field rules (e.g. dt_hysteresis < dt_ref)
+  config_ = changed;
+  params_dirty_ = true;
+}
+
+double NavigationEpisode::GetParameter(const std::string& name) const {
+  return GetNavigationParameter(config_, name);
+}
+
+void NavigationEpisode::Step() {
+  BeginStep();
+  FinishStep();
+}
+
+void NavigationEpisode::BeginStep() {
+  if (done() || begun_) return;
+  begun_ = true;
+  const long k = counters_.physics_steps;
+  if (k % tuner_every_ == 0) {
+    ++counters_.tuner_calls;
+    if (tuner_) tuner_(*this);
+  }
+  if (k % laser_every_ == 0) {
+    ++counters_.laser_scans;
+    if (config_.laser_noise)
+      laser_->ScanWithNoise(physics_->robot_pose(), random_, scan_);
+    else
+      laser_->Scan(physics_->robot_pose(), scan_);
+  }
+  if (k % planner_every_ == 0) RunPlanner();
+  new_plan_ = ActivatePendingPlan();
+}
+
+void NavigationEpisode::FinishStep() {
+  if (done()) return;
+  if (!begun_) BeginStep();
+  begun_ = false;
+  const long k = counters_.physics_steps;
+  if (k % controller_every_ == 0 || new_plan_) RunController(new_plan_);
+  physics_->Step();
+  ++counters_.physics_steps;
+  CheckTermination();
+}
+
+bool NavigationEpisode::IsPlannerTick() const {
+  return counters_.physics_steps % planner_every_ == 0;
+}
+
+void NavigationEpisode::Advance(double seconds) {
+  const long steps = std::lround(seconds / config_.robot.physics_step);
+  for (long i = 0; i < steps && !done(); ++i) Step();
+}
+
+void NavigationEpisode::RunToEnd() {
+  while (!done()) Step();
+}
+
+bool NavigationEpisode::PathBlocked() const {
+  if (global_plan_.empty()) return true;
+  const Pose2 robot = physics_->robot_pose();
+  size_t closest = 0;
+  double best = 1e300;
+  for (size_t i = 0; i < global_plan_.size(); ++i) {
+    const double d = std::hypot(global_plan_[i].x - robot.x, global_plan_[i].y - robot.y);
+    if (d < best) best = d, closest = i;
+  }
+  // Points next to the robot are skipped: the robot itself may be closer than the
+  // inscribed radius to an obstacle, which does not make the path ahead blocked.
+  const double inscribed = config_.costmap.inscribed_radius;
+  const double window = config_.local_costmap_size / 2;
+  for (size_t i = closest; i < global_plan_.size(); ++i) {
+    const double d = std::hypot(global_plan_[i].x - robot.x, global_plan_[i].y - robot.y);
+    if (d > window) break;
+    if (d < 2 * inscribed) continue;
+    if (costmap_->LethalWithin(global_plan_[i], inscribed)) return true;
+  }
+  return false;
+}
+
+void NavigationEpisode::RunPlanner() {
+  ++counters_.planner_calls;
+  const Pose2 robot = physics_->robot_pose();
+  const BodyTwist twist = physics_->robot_twist();
+  trajectory_.push_back({robot.x, robot.y});
+  if (params_dirty_) {
+    // Every tunable parameter of the registry takes effect here (navigation_config.cc).
+    teb_->SetParams(config_.teb);
+    costmap_->SetInflation(config_.costmap.inflation_radius, config_.costmap.cost_scaling_factor);
+    replan_every_ = ReplanEvery();
+    params_dirty_ = false;
+  }
+  // Costmaps from the latest scan.
+  if (!scan_.empty())
+    costmap_->UpdateFromScan(config_.laser.SensorPose(robot), config_.laser, scan_);
+
+  // Global plan: once per replan period, and whenever the path ahead is blocked.
+  const long k = counters_.physics_steps;
+  if (last_global_plan_step_ < 0 || k - last_global_plan_step_ >= replan_every_ || PathBlocked()) {
+    ++counters_.global_plans;
+    last_global_plan_step_ = k;
+    std::optional<std::vector<Point2>> plan =
+        PlanGlobalPath(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
+    global_plan_ = plan ? std::move(*plan) : std::vector<Point2>{};
+  }
+
+  // TEB on the rolling local costmap's lethal cells near the band.
+  const double half = config_.local_costmap_size / 2;
+  const double reach = config_.teb.max_global_plan_lookahead_dist + 1.5;
+  std::vector<Point2> obstacles;
+  for (const Point2& p : costmap_->LethalCellsIn({robot.x - half, robot.y - half},
+                                                 {robot.x + half, robot.y + half})) {
+    if (std::hypot(p.x - robot.x, p.y - robot.y) <= reach) obstacles.push_back(p);
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+  TebPlanResult result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles);
+  if (record_planning_times_) {
+    planning_times_.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+  }
+  counters_.lm_iterations += result.stats.lm_iterations;
+  counters_.lm_rejected_steps += result.stats.rejected_steps;
+  // The result takes effect planner_latency after the state it was planned from.
+  pending_plan_ = PendingPlan{std::move(result), physics_->time(), robot,
+                              counters_.physics_steps + latency_steps_};
+}
+
+bool NavigationEpisode::ActivatePendingPlan() {
+  if (!pending_plan_ || counters_.physics_steps < pending_plan_->activation_step) return false;
+  TebPlanResult& result = pending_plan_->result;
+  if (result.feasible) {
+    band_ = std::move(result.band);
+    has_band_ = true;
+    plan_linear_ = result.linear;
+    plan_angular_ = result.angular;
+    plan_time_ = pending_plan_->planned_at;
+    plan_pose_ = pending_plan_->planned_from;
+    pending_tracking_target_ = band_.PoseAtTime(config_.tracking_horizon);
+  } else {
+    ++counters_.infeasible_plans;
+    has_band_ = false;
+    plan_linear_ = plan_angular_ = 0;
+    pending_tracking_target_.reset();
+  }
+  pending_plan_.reset();
+  return true;
+}
+
+void NavigationEpisode::RunController(bool new_plan) {
+  ++counters_.controller_calls;
+  switch (config_.controller) {
+    case ControllerKind::kFc10:
+      if (new_plan) physics_->SetCommand(plan_linear_, plan_angular_);
+      return;
+    case ControllerKind::kFc50:
+    case ControllerKind::kRc50: {
+      double v = 0, w = 0;
+      if (has_band_) SampleBandVelocity(band_, physics_->time() - plan_time_, &v, &w);
+      if (config_.controller == ControllerKind::kRc50) {
+        if (!feedback_)
+          throw std::logic_error("controller rc50 needs a feedback policy (SetFeedbackPolicy)");
+        ControlContext context;
+        context.time = physics_->time();
+        context.time_since_plan = physics_->time() - plan_time_;
+        context.band = has_band_ ? &band_ : nullptr;
+        context.plan_start_pose = plan_pose_;
+        context.robot_pose = physics_->robot_pose();
+        context.twist = physics_->robot_twist();
+        context.feedforward_linear = v;
+        context.feedforward_angular = w;
+        context.scan = &scan_;
+        double dv = 0, dw = 0;
+        feedback_->Feedback(context, &dv, &dw);
+        v = std::clamp(v + dv, -config_.robot.max_linear_velocity,
+                       config_.robot.max_linear_velocity);
+        w = std::clamp(w + dw, -config_.robot.max_angular_velocity,
+                       config_.robot.max_angular_velocity);
+      }
+      physics_->SetCommand(v, w);
+      return;
+    }
+  }
+}
+
+void NavigationEpisode::CheckTermination() {
+  const double t = physics_->time();
+  const Pose2 pose = physics_->robot_pose();
+  // Tracking error: the executed pose against the plan's pose tracking_horizon after it.
+  if (pending_tracking_target_ && t >= plan_time_ + config_.tracking_horizon - 1e-9) {
+    tracking_sum_ +=
+        std::hypot(pose.x - pending_tracking_target_->x, pose.y - pending_tracking_target_->y);
+    ++result_.tracking_samples;
+    pending_tracking_target_.reset();
+  }
+  if (!clock_start_ &&
+      std::hypot(pose.x - world_.start.x, pose.y - world_.start.y) >= config_.clock_start_motion) {
+    clock_start_ = t;
+  }
+  const double elapsed = clock_start_ ? t - *clock_start_ : t;
+  const EpisodeStatus status =
+      JudgeEpisode(physics_->collided(), elapsed, config_.timeout,
+                   std::hypot(pose.x - world_.goal.x, pose.y - world_.goal.y), world_.goal_radius);
+  if (status == EpisodeStatus::kRunning) return;
+  result_.status = status;
+  result_.success = status == EpisodeStatus::kSuccess;
+  result_.collision = status == EpisodeStatus::kCollision;
+  result_.timeout = status == EpisodeStatus::kTimeout;
+  result_.time = elapsed;
+  result_.score = BarnScore(result_.success, elapsed, world_.path.optimal_time);
+  result_.tracking_error = mean_tracking_error();
+  result_.sim_seconds = t;
+  trajectory_.push_back({pose.x, pose.y});
+}
+
+}  // namespace barn

@@ -1,0 +1,172 @@
+// One BARN episode of the three-rate pipeline, owned by one object that advances it by any
+// amount of simulated time:
+//    1 Hz  tuner        (fixed parameters, or a policy through the tuner hook)
+//   10 Hz  planner      costmap update from the latest scan, global replan (1 Hz or when
+//                       the path is blocked), TEB band -> trajectory + feedforward command
+//   50 Hz  laser, controller (fc10 / fc50 / rc50)
+//  200 Hz  physics
+// and the challenge protocol: clock from the first 0.1 m of motion, success within 1 m of
+// the goal, a collision ends the run, 100 s timeout, score = T_opt / clip(T, 2 T_opt, 8 T_opt).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/random.h"
+#include "envs/episode/navigation_config.h"
+#include "envs/planning/controller.h"
+#include "envs/planning/costmap.h"
+#include "envs/planning/teb_planner.h"
+#include "envs/robot/laser_scanner.h"
+#include "envs/robot/physics_world.h"
+#include "worlds/world.h"
+
+namespace barn {
+
+enum class EpisodeStatus { kRunning, kSuccess, kCollision, kTimeout };
+const char* EpisodeStatusName(EpisodeStatus status);
+
+struct EpisodeResult {
+  EpisodeStatus status = EpisodeStatus::kRunning;
+  bool success = false, collision = false, timeout = false;
+  double time = 0;            // s, from the clock start to the end (the challenge's T)
+  double score = 0;           // success * T_opt / clip(T, 2 T_opt, 8 T_opt)
+  double tracking_error = 0;  // m, mean executed-vs-planned distance 0.1 s after each plan
+  int tracking_samples = 0;
+  double sim_seconds = 0;  // s of simulated time, clock start or not
+};
+
+struct PipelineCounters {
+  long physics_steps = 0, laser_scans = 0, controller_calls = 0, planner_calls = 0, tuner_calls = 0;
+  long global_plans = 0, infeasible_plans = 0;
+  long lm_iterations = 0, lm_rejected_steps = 0;  // TEB optimiser totals
+};
+
+class NavigationEpisode;
+// Called at the tuner rate before the planner; may change parameters through
+// episode.SetParameter (the tuning face's policy plugs in here).
+using TunerHook = std::function<void(NavigationEpisode& episode)>;
+
+class NavigationEpisode {
+ public:
+  // Throws std::invalid_argument for an invalid configuration.
+  NavigationEpisode(const World& world, const NavigationConfig& config, uint64_t seed);
+  ~NavigationEpisode();
+
+  void SetTuner(TunerHook hook) { tuner_ = std::move(hook); }
+  // Required for rc50 (the episode does not own it).
+  void SetFeedbackPolicy(FeedbackPolicy* policy) { feedback_ = policy; }
+  // Changes a named parameter (see NavigationParameters()); it takes effect at the next
+  // planning cycle. Throws std::invalid_argument for unknown names or values out of range.
+  void SetParameter(const std::string& name, double value);
+  double GetParameter(const std::string& name) const;
+
+  // Advances by one physics step, running whatever components are due first.
+  void Step();
+  // Step() in two halves, for a caller that must see the new plan before it chooses the
+  // controller's feedback (the compensation face): BeginStep runs the tuner, laser and
+  // planner that are due; FinishStep runs the controller and the physics step. Calling
+  // BeginStep twice, or FinishStep alone, is the same as one Step.
+  void BeginStep();
+  void FinishStep();
+  // Whether the next step starts with a planning cycle.
+  bool IsPlannerTick() const;
+  // The challenge clock: seconds since the first 0.1 m of motion (0 before).
+  double clock_time() const { return clock_start_ ? time() - *clock_start_ : 0.0; }
+  double mean_tracking_error() const {  // m, over the samples so far
+    return result_.tracking_samples > 0 ? tracking_sum_ / result_.tracking_samples : 0.0;
+  }
+  double plan_time() const { return plan_time_; }  // s, when the current band was planned
+  Pose2 plan_pose() const { return plan_pose_; }   // robot pose the current band starts from
+  // Advances by `seconds` (whole physics steps) or until the episode ends.
+  void Advance(double seconds);
+  // Runs until the episode ends.
+  void RunToEnd();
+
+  bool done() const { return result_.status != EpisodeStatus::kRunning; }
+  const EpisodeResult& result() const { return result_; }
+  const PipelineCounters& counters() const { return counters_; }
+  double time() const { return physics_->time(); }
+  const World& world() const { return world_; }
+  const NavigationConfig& config() const { return config_; }
+  Pose2 robot_pose() const { return physics_->robot_pose(); }
+  BodyTwist robot_twist() const { return physics_->robot_twist(); }
+  const std::vector<float>& scan() const { return scan_; }
+  const std::vector<Point2>& global_plan() const { return global_plan_; }
+  const TimedElasticBand* band() const { return has_band_ ? &band_ : nullptr; }
+  double feedforward_linear() const { return plan_linear_; }
+  double feedforward_angular() const { return plan_angular_; }
+  const std::vector<Point2>& trajectory() const { return trajectory_; }  // robot positions at 10 Hz
+  const std::vector<CollisionEvent>& collisions() const { return physics_->collisions(); }
+  const std::vector<double>& planning_times() const {
+    return planning_times_;
+  }  // s of wall time per TEB cycle
+  void set_record_planning_times(bool on) { record_planning_times_ = on; }
+
+ private:
+  void RunPlanner();
+  // Makes the pending plan current once its latency has passed; true when it did.
+  bool ActivatePendingPlan();
+  // fc10 sends the planner's command when a new plan becomes current; fc50 and rc50
+  // sample the current band at every controller tick.
+  void RunController(bool new_plan);
+  void CheckTermination();
+  bool PathBlocked() const;
+  // Physics steps between global plans: the replan period rounded to whole planner periods.
+  long ReplanEvery() const;
+
+  World world_;
+  NavigationConfig config_;
+  Random random_;
+  std::unique_ptr<PhysicsWorld> physics_;
+  std::unique_ptr<LaserScanner> laser_;
+  std::unique_ptr<Costmap> costmap_;
+  std::unique_ptr<TebPlanner> teb_;
+  TunerHook tuner_;
+  FeedbackPolicy* feedback_ = nullptr;
+
+  long laser_every_ = 0, controller_every_ = 0, planner_every_ = 0, tuner_every_ = 0,
+       replan_every_ = 0;
+  std::vector<float> scan_;
+  std::vector<Point2> global_plan_;
+  long last_global_plan_step_ = -1;
+  struct PendingPlan {
+    TebPlanResult result;
+    double planned_at;  // s
+    Pose2 planned_from;
+    long activation_step;  // physics step at which it becomes current
+  };
+  std::optional<PendingPlan> pending_plan_;
+  long latency_steps_ = 0;
+  TimedElasticBand band_;
+  bool has_band_ = false;
+  double plan_time_ = 0;
+  Pose2 plan_pose_;
+  double plan_linear_ = 0, plan_angular_ = 0;
+  bool params_dirty_ = false;
+
+  std::optional<Pose2> pending_tracking_target_;
+  double tracking_sum_ = 0;
+  std::optional<double> clock_start_;
+  std::vector<Point2> trajectory_;
+  PipelineCounters counters_;
+  EpisodeResult result_;
+  bool record_planning_times_ = false;
+  bool begun_ = false;     // BeginStep ran, FinishStep not yet
+  bool new_plan_ = false;  // a plan became current in this step
+  std::vector<double> planning_times_;
+};
+
+// Score of one run as the challenge computes it.
+double BarnScore(bool success, double time, double optimal_time);
+
+// The challenge's end-of-run rule (run.py): a collision counts first, then the time limit,
+// then the goal (reached at a distance <= the goal radius).
+EpisodeStatus JudgeEpisode(bool collided, double elapsed, double timeout, double goal_distance,
+                           double goal_radius);
+
+}  // namespace barn

@@ -1,0 +1,196 @@
+#include "envs/faces/compensation_face.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "worlds/barn_dataset.h"
+
+namespace barn {
+namespace {
+
+std::vector<ConfigFieldSpec> CompensationConfigFields() {
+  return {
+      {"world_set", std::string("default"), "", "worlds sampled at each navigation reset"},
+      {"data_dir", std::string(""), "", "the BARN dataset on the server (default $BARN_DATA_DIR)"},
+      {"param_names", std::vector<std::string>{}, "",
+       "planner parameters fixed for the tuner above"},
+      {"param_values", std::vector<double>{}, "param units", "their values"},
+      {"max_feedback_linear", 0.5, "m/s", "dv at action +1"},
+      {"max_feedback_angular", 1.0, "rad/s", "dw at action +1"},
+      {"w_tracking", -10.0, "1/m", "weight of the tracking distance (negative)"},
+      {"r_collision", -10.0, "1", "reward on a collision"},
+      {"laser_clip", 2.0, "m", "scan ranges are clipped to this"},
+      {"laser_noise", true, "", "Gaussian laser noise (sigma 1 mm)"},
+      {"planner_latency", 0.0, "s", "delay from a plan's state to its command"},
+  };
+}
+
+}  // namespace
+
+FaceSpec CompensationFace::MakeSpec(const ConfigMap& config) {
+  const std::vector<ConfigFieldSpec> fields = CompensationConfigFields();
+  const ConfigReader read(fields, config);
+  const double clip = read.Float("laser_clip");
+  if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
+  if (!(read.Float("max_feedback_linear") > 0) || !(read.Float("max_feedback_angular") > 0)) {
+    throw std::invalid_argument("max_feedback_linear and max_feedback_angular must be > 0");
+  }
+  if (read.Float("w_tracking") > 0)
+    throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
+  if (read.StringList("param_names").size() != read.FloatList("param_values").size()) {
+    throw std::invalid_argument("param_names and param_values must have the same length");
+  }
+  FaceSpec spec;
+  spec.name = "compensation";
+  spec.step_seconds = 0.02;
+  spec.max_episode_steps = kCompensationSteps;
+  spec.config = fields;
+  spec.observation = {
+      {"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"},
+      {"obs:waypoints",
+       DType::kFloat32,
+       {kCompensationSteps, 3},
+       -100,
+       100,
+       "m, m, rad",
+       "planned poses at 0.02 .. 0.1 s after the plan, relative to the episode's start pose"},
+      {"obs:step",
+       DType::kFloat32,
+       {1},
+       0,
+       kCompensationSteps,
+       "1",
+       "steps taken in this tracking episode (5 only in the final observation)"},
+      {"obs:pose",
+       DType::kFloat32,
+       {3},
+       -100,
+       100,
+       "m, m, rad",
+       "pose relative to the episode's start pose"},
+      {"obs:velocity", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "measured v and w"},
+      {"obs:feedforward", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "the planner's command now"},
+  };
+  spec.action = {"action", DType::kFloat32, {2}, -1, 1, "1", "feedback (dv, dw) / max_feedback_*"};
+  spec.info = {
+      {"info:success", DType::kBool, {}, 0, 1, "", "the navigation episode reached the goal"},
+      {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
+      {"info:timeout", DType::kBool, {}, 0, 1, "", "the navigation episode hit its time limit"},
+      {"info:navigation_done", DType::kBool, {}, 0, 1, "", "the navigation episode ended"},
+      {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "distance to this step's waypoint"},
+      {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "navigation clock"},
+      {"info:world", DType::kString, {}, 0, 0, "", "world id"}};
+  return spec;
+}
+
+CompensationFace::CompensationFace(const ConfigMap& config) : spec_(MakeSpec(config)) {
+  const ConfigReader read(spec_.config, config);
+  laser_clip_ = read.Float("laser_clip");
+  max_dv_ = read.Float("max_feedback_linear");
+  max_dw_ = read.Float("max_feedback_angular");
+  w_tracking_ = read.Float("w_tracking");
+  r_collision_ = read.Float("r_collision");
+  nav_.controller = ControllerKind::kRc50;
+  nav_.laser_noise = read.Bool("laser_noise");
+  nav_.planner_latency = read.Float("planner_latency");
+  const std::vector<std::string> names = read.StringList("param_names");
+  const std::vector<double> values = read.FloatList("param_values");
+  for (size_t i = 0; i < names.size(); ++i) {
+    SetNavigationParameter(nav_, names[i], values[i]);  // validates name and range
+  }
+  nav_.Validate();
+  if (std::abs(nav_.planner_rate * spec_.step_seconds * kCompensationSteps - 1.0) > 1e-9 ||
+      std::abs(nav_.controller_rate * spec_.step_seconds - 1.0) > 1e-9) {
+    throw std::logic_error("the compensation face needs a 10 Hz planner and a 50 Hz controller");
+  }
+  worlds_ = std::make_unique<WorldPicker>(read.String("world_set"),
+                                          BarnDataDirFromEnvironment(read.String("data_dir")));
+}
+
+void CompensationFace::Feedback(const ControlContext&, double* linear, double* angular) {
+  *linear = feedback_linear_;
+  *angular = feedback_angular_;
+}
+
+void CompensationFace::LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy) {
+  if (role != "tuning") {
+    throw std::invalid_argument(
+        "the compensation face takes a 'tuning' policy (the tuner above it), not '" + role + "'");
+  }
+  tuner_ = std::make_shared<FrozenTuner>(std::move(policy));
+}
+
+// Runs the navigation episode up to its next planning cycle and plans, so that the new
+// band is known before the first action of the tracking episode is chosen.
+void CompensationFace::StartTrackingEpisode() {
+  feedback_linear_ = feedback_angular_ = 0;
+  while (!episode_->done() && !episode_->IsPlannerTick()) episode_->Step();
+  episode_->BeginStep();
+  window_ = StartTrackingWindow(*episode_, kCompensationSteps, spec_.step_seconds);
+}
+
+void CompensationFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options,
+                             Observation* obs, Info* info) {
+  if (seed) random_ = Random(*seed);
+  if (!episode_ || episode_->done() || seed || options.world_index) {
+    const World& world = worlds_->Pick(random_, options);
+    episode_ = std::make_unique<NavigationEpisode>(world, nav_, random_.NextU64());
+    episode_->SetFeedbackPolicy(this);
+    if (tuner_) {
+      std::shared_ptr<FrozenTuner> tuner = tuner_;
+      episode_->SetTuner([tuner](NavigationEpisode& e) { (*tuner)(e); });
+    }
+  }
+  StartTrackingEpisode();
+  Observe(obs);
+  Describe(info, 0.0);
+}
+
+StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation* obs, Info* info) {
+  if (!episode_) throw std::logic_error("step before reset");
+  if (window_.step >= kCompensationSteps || episode_->done()) {
+    throw std::invalid_argument("the tracking episode has ended: reset first");
+  }
+  const std::vector<float> a = CheckedAction(action, 2);
+  feedback_linear_ = a[0] * max_dv_;
+  feedback_angular_ = a[1] * max_dw_;
+  const long steps = std::lround(spec_.step_seconds / episode_->config().robot.physics_step);
+  episode_->FinishStep();  // the controller tick that applies this feedback
+  for (long i = 1; i < steps && !episode_->done(); ++i) episode_->Step();
+  const Pose2 pose = RelativeTo(window_.start_pose, episode_->robot_pose());
+  const Pose2& target = window_.waypoints[window_.step];
+  const double error = std::hypot(pose.x - target.x, pose.y - target.y);
+  ++window_.step;
+  const EpisodeResult& result = episode_->result();
+  StepOutcome out;
+  out.reward = w_tracking_ * error + (result.collision ? r_collision_ : 0.0);
+  out.terminated = result.collision;
+  out.truncated = !out.terminated && (window_.step == kCompensationSteps || episode_->done());
+  if (!episode_->done() && window_.step < kCompensationSteps)
+    episode_->BeginStep();  // this instant's scan
+  Observe(obs);
+  Describe(info, error);
+  return out;
+}
+
+void CompensationFace::Observe(Observation* obs) const {
+  std::map<std::string, std::vector<float>> values =
+      CompensationObservation(*episode_, window_, laser_clip_);
+  obs->clear();
+  for (const ArraySpec& a : spec_.observation) obs->push_back(std::move(values[a.key]));
+}
+
+void CompensationFace::Describe(Info* info, double error) const {
+  const EpisodeResult& r = episode_->result();
+  info->clear();
+  info->emplace_back("success", r.success);
+  info->emplace_back("collision", r.collision);
+  info->emplace_back("timeout", r.timeout);
+  info->emplace_back("navigation_done", episode_->done());
+  info->emplace_back("tracking_error", error);
+  info->emplace_back("time", episode_->done() ? r.time : episode_->clock_time());
+  info->emplace_back("world", episode_->world().id);
+}
+
+}  // namespace barn

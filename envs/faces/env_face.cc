@@ -1,0 +1,45 @@
+#include "envs/faces/env_face.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace barn {
+
+WorldPicker::WorldPicker(const std::string& world_set, const std::optional<std::string>& data_dir)
+    : set_(WorldSet::Parse(world_set, data_dir)) {}
+
+const World& WorldPicker::Pick(Random& random, const ResetOptions& options) {
+  int position;
+  if (options.world_index) {
+    position = *options.world_index;
+    if (position < 0 || position >= set_.size()) {
+      throw std::invalid_argument("world_index " + std::to_string(position) +
+                                  " is outside the set '" + set_.name() + "' of " +
+                                  std::to_string(set_.size()) + " worlds");
+    }
+  } else {
+    position = static_cast<int>(random.Below(static_cast<uint64_t>(set_.size())));
+  }
+  auto it = cache_.find(position);
+  if (it == cache_.end()) it = cache_.emplace(position, set_.Load(position)).first;
+  return it->second;
+}
+
+std::vector<float> CheckedAction(const std::vector<float>& action, size_t size) {
+  if (action.size() != size) {
+    throw std::invalid_argument("action must have " + std::to_string(size) + " values, got " +
+                                std::to_string(action.size()));
+  }
+  std::vector<float> clipped(size);
+  for (size_t i = 0; i < size; ++i) {
+    if (!std::isfinite(action[i])) {
+      throw std::invalid_argument("action[" + std::to_string(i) + "] is not finite (" +
+                                  std::to_string(action[i]) + ")");
+    }
+    clipped[i] = std::clamp(action[i], -1.0f, 1.0f);
+  }
+  return clipped;
+}
+
+}  // namespace barn

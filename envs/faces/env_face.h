@@ -1,0 +1,67 @@
+// What both env faces share: the interface a server worker drives (reset, step), the info
+// record, and the seeded choice of worlds from a world set.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "common/random.h"
+#include "envs/faces/env_spec.h"
+#include "worlds/world_set.h"
+
+namespace barn {
+
+class NavigationEpisode;
+
+using InfoValue = std::variant<bool, double, std::string, std::vector<double>>;
+// Info entries in the order of FaceSpec::info, keyed without the "info:" prefix.
+using Info = std::vector<std::pair<std::string, InfoValue>>;
+// One float32 array per FaceSpec::observation entry, in that order.
+using Observation = std::vector<std::vector<float>>;
+
+struct ResetOptions {
+  std::optional<int> world_index;  // a world of the face's set, instead of a random one
+};
+
+struct StepOutcome {
+  double reward = 0;
+  bool terminated = false;  // the MDP ended (goal, collision)
+  bool truncated = false;   // cut off (time limit, end of a 5-step tracking episode)
+};
+
+class EnvFace {
+ public:
+  virtual ~EnvFace() = default;
+  virtual const FaceSpec& spec() const = 0;
+  // `seed` re-seeds the env's generator (worlds and noise), as gymnasium's reset does.
+  virtual void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
+                     Info* info) = 0;
+  // `action` has the spec's size; non-finite values are rejected (std::invalid_argument),
+  // values outside [-1, 1] are clipped.
+  virtual StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) = 0;
+  // The navigation episode underneath (for rendering); null before the first reset.
+  virtual const NavigationEpisode* episode() const = 0;
+};
+
+// Worlds of a set, chosen by the env's generator and cached once loaded.
+class WorldPicker {
+ public:
+  WorldPicker(const std::string& world_set, const std::optional<std::string>& data_dir);
+  const World& Pick(Random& random, const ResetOptions& options);
+  int size() const { return set_.size(); }
+
+ private:
+  WorldSet set_;
+  std::map<int, World> cache_;
+};
+
+// Validates an action (size, finite) and clips it into [-1, 1].
+std::vector<float> CheckedAction(const std::vector<float>& action, size_t size);
+
+}  // namespace barn

@@ -1,0 +1,46 @@
+// The observations of the two faces as free functions of a navigation episode, so that a
+// face and a frozen policy standing in for it (rc50 under the tuning face, a frozen tuner
+// above the compensation face) see exactly the same inputs.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "envs/episode/navigation_episode.h"
+
+namespace barn {
+
+// `pose` in the frame of `origin`.
+Pose2 RelativeTo(const Pose2& origin, const Pose2& pose);
+
+// One 0.1 s tracking episode of the compensation face.
+struct TrackingWindow {
+  Pose2 start_pose;
+  std::vector<Pose2>
+      waypoints;  // band poses at (j + 1) * step_seconds after now, in the start frame
+  int step = 0;
+};
+TrackingWindow StartTrackingWindow(const NavigationEpisode& episode, int steps,
+                                   double step_seconds);
+
+// The compensation face's observation keys and values ("obs:scan", "obs:waypoints", ...).
+std::map<std::string, std::vector<float>> CompensationObservation(const NavigationEpisode& episode,
+                                                                  const TrackingWindow& window,
+                                                                  double laser_clip);
+
+// The tuning face's parameterisation: which parameters its action sets and their ranges.
+struct TuningAction {
+  std::vector<std::string> params;
+  std::vector<double> low, high;
+  // Parameter i's value (param units) for an action component a in [-1, 1]: linear from
+  // low (-1) to high (+1).
+  double Value(size_t i, double a) const { return low[i] + (a + 1.0) / 2.0 * (high[i] - low[i]); }
+};
+// "obs:scan" plus the optional keys in `observe` ("goal", "velocity", "params").
+std::map<std::string, std::vector<float>> TuningObservation(const NavigationEpisode& episode,
+                                                            const std::vector<std::string>& observe,
+                                                            const TuningAction& action,
+                                                            double laser_clip);
+
+}  // namespace barn

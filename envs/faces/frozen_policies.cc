@@ -1,0 +1,99 @@
+#include "envs/faces/frozen_policies.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "envs/faces/compensation_face.h"
+#include "envs/faces/tuning_face.h"
+
+namespace barn {
+namespace {
+
+// Reads the policy's face_config against the face's own config fields (so the defaults and
+// the type checks are the face's), rejecting inputs that the face does not observe.
+void CheckInputs(const Policy& policy, const FaceSpec& spec) {
+  std::set<std::string> keys;
+  for (const ArraySpec& a : spec.observation) keys.insert(a.key);
+  for (const PolicyInput& input : policy.inputs()) {
+    if (!keys.count(input.key)) {
+      throw std::invalid_argument("policy input '" + input.key + "' is not an observation of the " +
+                                  spec.name + " face");
+    }
+    for (const ArraySpec& a : spec.observation) {
+      if (a.key == input.key && a.size() != input.size) {
+        throw std::invalid_argument("policy input '" + input.key + "' has size " +
+                                    std::to_string(input.size) + ", the " + spec.name +
+                                    " face observes " + std::to_string(a.size()));
+      }
+    }
+  }
+}
+
+ConfigMap Only(const ConfigMap& config, const std::vector<std::string>& keys) {
+  ConfigMap out;
+  for (const std::string& key : keys) {
+    if (auto it = config.find(key); it != config.end()) out.insert(*it);
+  }
+  return out;
+}
+
+}  // namespace
+
+FrozenCompensator::FrozenCompensator(std::shared_ptr<const Policy> policy)
+    : policy_(std::move(policy)) {
+  const ConfigMap config =
+      Only(policy_->face_config(), {"max_feedback_linear", "max_feedback_angular", "laser_clip"});
+  const FaceSpec spec = CompensationFace::MakeSpec(config);
+  CheckInputs(*policy_, spec);
+  if (policy_->output_size() != 2)
+    throw std::invalid_argument("a compensation policy must output 2 values (dv, dw)");
+  const ConfigReader read(spec.config, config);
+  laser_clip_ = read.Float("laser_clip");
+  max_dv_ = read.Float("max_feedback_linear");
+  max_dw_ = read.Float("max_feedback_angular");
+}
+
+void FrozenCompensator::Feedback(const ControlContext& context, double* linear, double* angular) {
+  if (!episode_) throw std::logic_error("FrozenCompensator used before Attach");
+  // A new plan starts a new 5-step tracking window, as in the compensation face.
+  if (episode_->plan_time() != window_plan_time_) {
+    window_ = StartTrackingWindow(*episode_, kCompensationSteps, 0.02);
+    window_plan_time_ = episode_->plan_time();
+  }
+  window_.step = std::min(kCompensationSteps - 1,
+                          static_cast<int>(std::lround(context.time_since_plan / 0.02)));
+  const std::vector<float> action =
+      policy_->Act(CompensationObservation(*episode_, window_, laser_clip_));
+  *linear = std::clamp(action[0], -1.0f, 1.0f) * max_dv_;
+  *angular = std::clamp(action[1], -1.0f, 1.0f) * max_dw_;
+}
+
+FrozenTuner::FrozenTuner(std::shared_ptr<const Policy> policy) : policy_(std::move(policy)) {
+  const ConfigMap config = Only(
+      policy_->face_config(), {"tuned_params", "param_low", "param_high", "observe", "laser_clip"});
+  const FaceSpec spec = TuningFace::MakeSpec(config);
+  CheckInputs(*policy_, spec);
+  const ConfigReader read(spec.config, config);
+  action_ = {read.StringList("tuned_params"), read.FloatList("param_low"),
+             read.FloatList("param_high")};
+  observe_ = read.StringList("observe");
+  laser_clip_ = read.Float("laser_clip");
+  if (policy_->output_size() != static_cast<int>(action_.params.size())) {
+    throw std::invalid_argument("a tuning policy must output one value per tuned parameter (" +
+                                std::to_string(action_.params.size()) + ")");
+  }
+}
+
+void FrozenTuner::operator()(NavigationEpisode& episode) const {
+  if (episode.scan().empty()) return;  // before the first scan there is nothing to act on
+  const std::vector<float> action =
+      policy_->Act(TuningObservation(episode, observe_, action_, laser_clip_));
+  for (size_t i = 0; i < action_.params.size(); ++i) {
+    const double a = std::clamp(static_cast<double>(action[i]), -1.0, 1.0);
+    episode.SetParameter(action_.params[i], action_.Value(i, a));
+  }
+}
+
+}  // namespace barn

@@ -1,0 +1,50 @@
+// Frozen policies standing in for a trained layer inside the engine: a compensation policy
+// as rc50's feedback under the tuning face, and a tuning policy as the 1 Hz tuner above
+// the compensation face. Each computes the observation of the face it was trained on
+// (envs/face_observations.h) and maps its action the way that face does.
+#pragma once
+
+#include <memory>
+
+#include "envs/episode/navigation_episode.h"
+#include "envs/faces/face_observations.h"
+#include "envs/faces/policy.h"
+#include "envs/planning/controller.h"
+
+namespace barn {
+
+class FrozenCompensator : public FeedbackPolicy {
+ public:
+  // Throws std::invalid_argument when the policy's inputs are not compensation-face keys.
+  explicit FrozenCompensator(std::shared_ptr<const Policy> policy);
+  // The episode it drives (the observations are read from it).
+  void Attach(const NavigationEpisode* episode) {
+    episode_ = episode;
+    window_plan_time_ = -1;  // a new episode starts a new tracking window at its first plan
+  }
+  void Feedback(const ControlContext& context, double* linear, double* angular) override;
+
+ private:
+  std::shared_ptr<const Policy> policy_;
+  const NavigationEpisode* episode_ = nullptr;
+  double laser_clip_, max_dv_, max_dw_;
+  TrackingWindow window_;
+  double window_plan_time_ = -1;
+};
+
+class FrozenTuner {
+ public:
+  // Throws std::invalid_argument when the policy's inputs or face_config do not fit the
+  // tuning face.
+  explicit FrozenTuner(std::shared_ptr<const Policy> policy);
+  // The tuner hook: sets the tuned parameters from the policy's action.
+  void operator()(NavigationEpisode& episode) const;
+
+ private:
+  std::shared_ptr<const Policy> policy_;
+  TuningAction action_;
+  std::vector<std::string> observe_;
+  double laser_clip_;
+};
+
+}  // namespace barn

@@ -1,0 +1,14 @@
+// The global planner's configuration (navfn's cost model), apart from the planner.
+#pragma once
+
+namespace barn {
+
+struct GlobalPlannerParams {
+  // navfn's step cost: neutral_cost + cost_factor * cell cost, per cell moved (x sqrt 2 on
+  // diagonals), in units of neutral_cost.
+  double neutral_cost = 50;
+  double cost_factor = 0.8;
+  double replan_period = 1.0;  // s, and whenever the path ahead is blocked
+};
+
+}  // namespace barn

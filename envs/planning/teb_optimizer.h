@@ -1,0 +1,50 @@
+// The TEB optimisation problem and its Levenberg-Marquardt solver: every cost term of the
+// reference planner (velocity, acceleration with start and goal edges, non-holonomic
+// kinematics, forward drive, time optimal, shortest path, obstacles with the left/right
+// association and inflation, via points), analytic Jacobians (checked against finite
+// differences in the tests), and a banded Cholesky solve of the damped normal equations.
+#pragma once
+
+#include <vector>
+
+#include "common/geometry.h"
+#include "envs/planning/teb_params.h"
+#include "envs/planning/timed_elastic_band.h"
+
+namespace barn {
+
+struct TebProblem {
+  double start_linear_velocity = 0;   // m/s, measured: the start acceleration edge uses it
+  double start_angular_velocity = 0;  // rad/s
+  std::vector<Point2> obstacles;      // point obstacles (world frame)
+  std::vector<Point2> via_points;     // attracted to the closest pose
+};
+
+struct TebOptimizerStats {
+  int lm_iterations = 0;
+  int rejected_steps = 0;
+  int obstacle_edges = 0;
+  double final_cost = 0;
+};
+
+// Signed distance from the robot footprint at `pose` to `point` (negative inside).
+double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 point);
+// The same with the heading's cosine and sine already computed.
+double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_yaw, double sin_yaw,
+                         Point2 point);
+
+// Runs TEB's optimizeTEB: no_outer_iterations times (auto-resize, fresh obstacle and
+// via-point association, no_inner_iterations LM iterations, obstacle weight multiplier *=
+// weight_adapt_factor). The first and last poses stay fixed. `damping`, when given,
+// carries the Levenberg-Marquardt damping over from the previous call (a warm start; g2o
+// restarts every call from 1e-5 max diag(H) and spends rejected steps finding the scale
+// again), and the outer iterations share it too.
+TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
+                              const TebParams& params, double* damping = nullptr);
+
+// The largest difference between the analytic Jacobians the optimiser uses and forward
+// differences, relative to max(1, |numeric|), over all edges of the band (for tests).
+double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,
+                        const TebParams& params);
+
+}  // namespace barn

@@ -1,0 +1,67 @@
+// The rigid-body world of one episode (Box2D 2.4, top-down, no gravity): the world's
+// cylinders and walls as static shapes, the Jackal as a dynamic body moved by the drive
+// model, and every contact of the robot with anything recorded as a collision.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "envs/robot/drive_model.h"
+#include "envs/robot/robot_params.h"
+#include "worlds/world.h"
+
+class b2World;
+class b2Body;
+
+namespace barn {
+
+struct CollisionEvent {
+  double time = 0;  // s, simulated time at the end of the step in which contact began
+  Point2 point;     // m, world frame contact point
+};
+
+// Body-frame velocity of the robot.
+struct BodyTwist {
+  double forward = 0;   // m/s
+  double lateral = 0;   // m/s, +left (non-zero means the wheels are scrubbing sideways)
+  double yaw_rate = 0;  // rad/s
+};
+
+class PhysicsWorld {
+ public:
+  // The robot starts at rest at `start`. Throws std::invalid_argument on bad parameters.
+  PhysicsWorld(const World& world, const JackalParams& params, Pose2 start);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  // A velocity command received now (m/s, rad/s); it holds until the next one or until
+  // the controller's command timeout.
+  void SetCommand(double linear, double angular);
+  // One fixed physics step of params.physics_step seconds.
+  void Step();
+  // Steps until `seconds` more of simulated time have passed (rounded to whole steps).
+  void Advance(double seconds);
+
+  double time() const { return time_; }  // s
+  long steps() const { return steps_; }
+  Pose2 robot_pose() const;
+  BodyTwist robot_twist() const;
+  const JackalParams& params() const { return params_; }
+  const std::vector<CollisionEvent>& collisions() const { return collisions_; }
+  bool collided() const { return !collisions_.empty(); }
+
+ private:
+  class ContactRecorder;
+
+  JackalParams params_;
+  DriveModel drive_;
+  std::unique_ptr<b2World> world_;
+  std::unique_ptr<ContactRecorder> recorder_;
+  b2Body* robot_ = nullptr;
+  double time_ = 0;
+  long steps_ = 0;
+  std::vector<CollisionEvent> collisions_;
+};
+
+}  // namespace barn

@@ -1,0 +1,58 @@
+#!/usr/bin/env python3
+"""Whether two barn-eval reports hold the same results: every field equal except the wall
+clock (summary.wall_seconds). Prints the first differences; exit status 0 when the same,
+1 when not. Used to show that a change left behaviour untouched.
+
+  scripts/same_report.py NEW.json COMMITTED.json [--digits N]
+
+--digits N compares numbers at N significant digits (for reports written with different
+number formatting); by default numbers must be equal exactly as parsed."""
+import argparse
+import json
+import sys
+
+
+def differences(a, b, path="", digits=None):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for key in sorted(set(a) | set(b)):
+            if path == ".summary" and key == "wall_seconds":
+                continue
+            if key not in a or key not in b:
+                yield f"{path}.{key}: only in {'the second' if key not in a else 'the first'}"
+                continue
+            yield from differences(a[key], b[key], f"{path}.{key}", digits)
+    elif isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            yield f"{path}: {len(a)} entries vs {len(b)}"
+        for i, (x, y) in enumerate(zip(a, b)):
+            yield from differences(x, y, f"{path}[{i}]", digits)
+    elif (isinstance(a, (int, float)) and isinstance(b, (int, float))
+          and not isinstance(a, bool) and not isinstance(b, bool)):
+        same = a == b if digits is None else f"{a:.{digits}g}" == f"{b:.{digits}g}"
+        if not same:
+            yield f"{path}: {a!r} vs {b!r}"
+    elif a != b:
+        yield f"{path}: {a!r} vs {b!r}"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("first")
+    parser.add_argument("second")
+    parser.add_argument("--digits", type=int, default=None)
+    args = parser.parse_args()
+    with open(args.first) as f:
+        first = json.load(f)
+    with open(args.second) as f:
+        second = json.load(f)
+    found = list(differences(first, second, digits=args.digits))
+    for line in found[:20]:
+        print(line)
+    if len(found) > 20:
+        print(f"... {len(found) - 20} more")
+    print("same results" if not found else f"{len(found)} differences")
+    return 0 if not found else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,124 @@
+#include "envs/faces/compensation_face.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "worlds/world_set.h"
+
+namespace barn {
+namespace {
+
+TEST(CompensationFaceTest, SpecHasThePapersKeys) {
+  const FaceSpec spec = CompensationFace::MakeSpec({});
+  EXPECT_EQ(spec.name, "compensation");
+  EXPECT_DOUBLE_EQ(spec.step_seconds, 0.02);
+  EXPECT_EQ(spec.max_episode_steps, 5);
+  std::vector<std::string> keys;
+  for (const ArraySpec& a : spec.observation) keys.push_back(a.key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"obs:scan", "obs:waypoints", "obs:step", "obs:pose",
+                                            "obs:velocity", "obs:feedforward"}));
+  EXPECT_EQ(spec.observation[1].shape, (std::vector<int64_t>{5, 3}));
+  EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
+  EXPECT_THROW(CompensationFace::MakeSpec({{"w_tracking", 3.0}}), std::invalid_argument);
+  EXPECT_THROW(CompensationFace::MakeSpec({{"param_names", std::vector<std::string>{"max_vel_x"}}}),
+               std::invalid_argument);
+}
+
+TEST(CompensationFaceTest, FiveStepEpisodesOverANavigationEpisodeThatRunsOn) {
+  CompensationFace face({{"world_set", std::string("gen:2:3")}});
+  Observation obs;
+  Info info;
+  face.Reset(3, {}, &obs, &info);
+  const std::string world = std::get<std::string>(info.back().second);
+  for (int episode = 0; episode < 3; ++episode) {
+    const double t0 = face.episode()->time();
+    EXPECT_NEAR(std::fmod(t0 + 1e-9, 0.1), 0.0, 1e-6)
+        << "a tracking episode starts at a planning cycle";
+    EXPECT_EQ(obs[2][0], 0.0f);
+    for (int step = 1; step <= 5; ++step) {
+      const StepOutcome out = face.Step({0.0f, 0.0f}, &obs, &info);
+      EXPECT_EQ(out.truncated, step == 5);
+      EXPECT_FALSE(out.terminated);
+      EXPECT_EQ(obs[2][0], static_cast<float>(step));
+      EXPECT_NEAR(face.episode()->time(), t0 + 0.02 * step, 1e-9);
+      EXPECT_NEAR(out.reward, -10.0 * std::get<double>(info[4].second),
+                  1e-12);  // w_tracking * error
+    }
+    EXPECT_THROW(face.Step({0.0f, 0.0f}, &obs, &info), std::invalid_argument);
+    face.Reset(std::nullopt, {}, &obs, &info);
+    EXPECT_EQ(std::get<std::string>(info.back().second), world)
+        << "the navigation episode continues";
+  }
+}
+
+TEST(CompensationFaceTest, WaypointsInterpolateTheBandInTheStartFrame) {
+  CompensationFace face({{"world_set", std::string("gen:2:3")}});
+  Observation obs;
+  Info info;
+  face.Reset(5, {}, &obs, &info);
+  for (int k = 0; k < 6; ++k) {  // into the episode, where the band is moving
+    for (int s = 0; s < 5; ++s) face.Step({0.0f, 0.0f}, &obs, &info);
+    face.Reset(std::nullopt, {}, &obs, &info);
+  }
+  const TimedElasticBand* band = face.episode()->band();
+  ASSERT_NE(band, nullptr);
+  const Pose2 start = face.episode()->robot_pose();
+  ASSERT_EQ(obs[1].size(), 15u);
+  for (int j = 0; j < 5; ++j) {
+    const Pose2 p = band->PoseAtTime(0.02 * (j + 1));
+    const double c = std::cos(start.yaw), s = std::sin(start.yaw);
+    EXPECT_NEAR(obs[1][3 * j], c * (p.x - start.x) + s * (p.y - start.y), 1e-5);
+    EXPECT_NEAR(obs[1][3 * j + 1], -s * (p.x - start.x) + c * (p.y - start.y), 1e-5);
+    EXPECT_NEAR(obs[1][3 * j + 2], WrapAngle(p.yaw - start.yaw), 1e-5);
+  }
+  // Moving at some speed, the waypoints advance along the way.
+  EXPECT_GT(obs[1][12], obs[1][0]);
+  EXPECT_NEAR(obs[3][0], 0.0f, 1e-6);  // the pose relative to the start is zero at a reset
+}
+
+TEST(CompensationFaceTest, ZeroFeedbackIsTheFeedforwardController) {
+  const uint64_t seed = 8;
+  CompensationFace face({{"world_set", std::string("gen:2:3")}, {"laser_noise", false}});
+  Observation obs;
+  Info info;
+  face.Reset(seed, {ResetOptions{1}}, &obs, &info);
+  for (int k = 0; k < 20; ++k) {
+    for (int s = 0; s < 5; ++s) face.Step({0.0f, 0.0f}, &obs, &info);
+    face.Reset(std::nullopt, {}, &obs, &info);
+  }
+  NavigationConfig config;
+  config.controller = ControllerKind::kFc50;
+  config.laser_noise = false;
+  NavigationEpisode reference(WorldSet::Parse("gen:2:3", std::nullopt).Load(1), config,
+                              Random(seed).NextU64());
+  reference.Advance(face.episode()->time());
+  EXPECT_EQ(reference.robot_pose().x, face.episode()->robot_pose().x);
+  EXPECT_EQ(reference.robot_pose().y, face.episode()->robot_pose().y);
+}
+
+TEST(CompensationFaceTest, FeedbackChangesTheMotionAndIsScaled) {
+  auto final_yaw = [](float dw) {
+    CompensationFace face({{"world_set", std::string("gen:2:3")}, {"laser_noise", false}});
+    Observation obs;
+    Info info;
+    face.Reset(2, {ResetOptions{0}}, &obs, &info);
+    for (int s = 0; s < 5; ++s) face.Step({0.0f, dw}, &obs, &info);
+    return obs[3][2];  // yaw relative to the tracking episode's start
+  };
+  const float none = final_yaw(0.0f), left = final_yaw(1.0f), right = final_yaw(-1.0f);
+  // dw = +-1 rad/s for 0.1 s from rest: at most 0.1 rad more turn, less while the yaw rate
+  // ramps up (25 rad/s^2) and the wheels take up the slip.
+  EXPECT_GT(left - none, 0.02f);
+  EXPECT_LT(left - none, 0.1f);
+  EXPECT_LT(right - none, -0.02f);
+  CompensationFace face({});
+  Observation obs;
+  Info info;
+  face.Reset(1, {}, &obs, &info);
+  EXPECT_THROW(face.Step({0.0f, INFINITY}, &obs, &info), std::invalid_argument);
+  EXPECT_THROW(face.Step({0.0f}, &obs, &info), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace barn

@@ -1,0 +1,177 @@
+#include "envs/faces/tuning_face.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace barn {
+namespace {
+
+std::string Key(const ArraySpec& spec) { return spec.key; }
+
+TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
+  const FaceSpec spec = TuningFace::MakeSpec({});
+  EXPECT_EQ(spec.name, "tuning");
+  EXPECT_DOUBLE_EQ(spec.step_seconds, 1.0);
+  ASSERT_EQ(spec.observation.size(), 1u);
+  EXPECT_EQ(spec.observation[0].key, "obs:scan");
+  EXPECT_EQ(spec.observation[0].shape, (std::vector<int64_t>{720}));
+  EXPECT_EQ(spec.observation[0].dtype, DType::kFloat32);
+  EXPECT_DOUBLE_EQ(spec.observation[0].high, 2.0);
+  EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{4}));
+  EXPECT_DOUBLE_EQ(spec.action.low, -1);
+  EXPECT_DOUBLE_EQ(spec.action.high, 1);
+  std::vector<std::string> info;
+  for (const ArraySpec& a : spec.info) info.push_back(Key(a));
+  EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
+                                            "info:time", "info:score", "info:tracking_error",
+                                            "info:world", "info:params"}));
+}
+
+TEST(TuningFaceTest, ConfigChangesTheSpec) {
+  const FaceSpec spec =
+      TuningFace::MakeSpec({{"tuned_params", std::vector<std::string>{"max_vel_x", "dt_ref"}},
+                            {"param_low", std::vector<double>{0.3, 0.1}},
+                            {"param_high", std::vector<double>{1.5, 0.35}},
+                            {"observe", std::vector<std::string>{"goal", "velocity", "params"}},
+                            {"laser_clip", 5.0}});
+  EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
+  ASSERT_EQ(spec.observation.size(), 4u);
+  EXPECT_EQ(spec.observation[1].key, "obs:goal");
+  EXPECT_EQ(spec.observation[3].shape, (std::vector<int64_t>{2}));
+  EXPECT_DOUBLE_EQ(spec.observation[0].high, 5.0);
+}
+
+void ExpectBadConfig(const ConfigMap& config, const std::string& needle) {
+  try {
+    TuningFace::MakeSpec(config);
+    FAIL() << "expected a config error mentioning " << needle;
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();
+  }
+}
+
+TEST(TuningFaceTest, BadConfigsNameTheProblem) {
+  ExpectBadConfig({{"speed", 1.0}}, "unknown config key 'speed'");
+  ExpectBadConfig({{"laser_clip", std::string("far")}}, "'laser_clip' must be a number");
+  ExpectBadConfig({{"tuned_params", std::vector<std::string>{"warp"}},
+                   {"param_low", std::vector<double>{0}},
+                   {"param_high", std::vector<double>{1}}},
+                  "unknown parameter 'warp'");
+  ExpectBadConfig({{"param_low", std::vector<double>{0.2}}}, "one value per tuned parameter");
+  ExpectBadConfig({{"tuned_params", std::vector<std::string>{"max_vel_x"}},
+                   {"param_low", std::vector<double>{0.2}},
+                   {"param_high", std::vector<double>{9.0}}},
+                  "range of max_vel_x");
+  ExpectBadConfig({{"observe", std::vector<std::string>{"lidar"}}}, "unknown key 'lidar'");
+  EXPECT_THROW(TuningFace({{"world_set", std::string("barn:all")},
+                           {"data_dir", std::string("/nonexistent")}}),
+               std::runtime_error);
+}
+
+TEST(TuningFaceTest, ActionsMapLinearlyOntoTheRanges) {
+  TuningFace face({});
+  const std::vector<double> low = face.ParametersFor({-1, -1, -1, -1});
+  const std::vector<double> high = face.ParametersFor({1, 1, 1, 1});
+  const std::vector<double> mid = face.ParametersFor({0, 0, 0, 0});
+  EXPECT_DOUBLE_EQ(low[0], 0.2);
+  EXPECT_DOUBLE_EQ(high[1], 3.14);
+  EXPECT_DOUBLE_EQ(mid[2], 50.5);
+  EXPECT_DOUBLE_EQ(face.ParametersFor({5, 0, 0, 0})[0], 2.0);  // clipped
+  EXPECT_THROW(face.ParametersFor({NAN, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(face.ParametersFor({0, 0, 0}), std::invalid_argument);
+}
+
+TEST(TuningFaceTest, RewardTermsFollowThePaper) {
+  const TuningRewardWeights w;  // 20, -20, 1, -1
+  EXPECT_NEAR(TuningReward(w, false, false, 5.0, 4.2), -1 + 0.8, 1e-12);
+  EXPECT_NEAR(TuningReward(w, true, false, 1.5, 0.99), -1 + 20,
+              1e-12);  // arrival replaces progress
+  EXPECT_NEAR(TuningReward(w, false, true, 5.0, 4.9), -1 + 0.1 - 20, 1e-12);
+  EXPECT_NEAR(TuningReward(w, false, false, 5.0, 5.3), -1 - 0.3, 1e-12);  // moving away costs
+}
+
+TEST(TuningFaceTest, StepsAreOneSecondAndRewardTracksProgress) {
+  TuningFace face({{"world_set", std::string("gen:2:3")}});
+  Observation obs;
+  Info info;
+  face.Reset(4, {}, &obs, &info);
+  ASSERT_EQ(obs.size(), 1u);
+  ASSERT_EQ(obs[0].size(), 720u);
+  for (float r : obs[0]) EXPECT_LE(r, 2.0f);
+  const Point2 goal = face.episode()->world().goal;
+  auto distance = [&] {
+    const Pose2 p = face.episode()->robot_pose();
+    return std::hypot(goal.x - p.x, goal.y - p.y);
+  };
+  double before = distance();
+  for (int k = 0; k < 3; ++k) {
+    const StepOutcome out = face.Step({0.0f, 0.0f, 0.0f, 0.0f}, &obs, &info);
+    EXPECT_NEAR(face.episode()->time(), k + 1.0, 1e-9);
+    EXPECT_NEAR(out.reward, -1 + (before - distance()), 1e-9);
+    EXPECT_FALSE(out.terminated || out.truncated);
+    before = distance();
+  }
+  EXPECT_DOUBLE_EQ(face.episode()->GetParameter("max_vel_x"), 1.1);  // the mid-range action
+  EXPECT_EQ(std::get<std::vector<double>>(info[7].second)[0], 1.1);
+}
+
+TEST(TuningFaceTest, ReachingTheGoalTerminatesWithTheArrivalReward) {
+  TuningFace face({{"world_set", std::string("gen:2:3")}});
+  Observation obs;
+  Info info;
+  face.Reset(1, {ResetOptions{0}}, &obs, &info);
+  StepOutcome out;
+  int steps = 0;
+  do {
+    out = face.Step({0.0f, 0.0f, 0.0f, 0.0f}, &obs, &info);
+    ++steps;
+  } while (!out.terminated && !out.truncated && steps < 100);
+  ASSERT_TRUE(out.terminated);
+  EXPECT_TRUE(std::get<bool>(info[0].second));  // success
+  EXPECT_NEAR(out.reward, -1 + 20, 1e-12);
+  EXPECT_GT(std::get<double>(info[4].second), 0.1);                           // score
+  EXPECT_THROW(face.Step({0, 0, 0, 0}, &obs, &info), std::invalid_argument);  // must reset
+}
+
+TEST(TuningFaceTest, TheTimeLimitTruncates) {
+  TuningFace face({{"world_set", std::string("gen:2:1")},
+                   {"tuned_params", std::vector<std::string>{"max_vel_x"}},
+                   {"param_low", std::vector<double>{0.05}},
+                   {"param_high", std::vector<double>{0.06}}});
+  Observation obs;
+  Info info;
+  face.Reset(1, {}, &obs, &info);
+  StepOutcome out;
+  int steps = 0;
+  do {
+    out = face.Step({-1.0f}, &obs, &info);
+    ++steps;
+  } while (!out.terminated && !out.truncated && steps < 200);
+  EXPECT_TRUE(out.truncated);
+  EXPECT_FALSE(out.terminated);
+  EXPECT_TRUE(std::get<bool>(info[2].second));  // timeout
+  EXPECT_GE(steps, 100);
+}
+
+TEST(TuningFaceTest, SameSeedSameEpisode) {
+  auto run = [](uint64_t seed) {
+    TuningFace face({});
+    Observation obs;
+    Info info;
+    face.Reset(seed, {}, &obs, &info);
+    std::vector<float> trace = obs[0];
+    for (int k = 0; k < 3; ++k) {
+      face.Step({0.5f, -0.2f, 0.1f, 0.3f}, &obs, &info);
+      trace.insert(trace.end(), obs[0].begin(), obs[0].end());
+    }
+    return std::make_pair(trace, std::get<std::string>(info[6].second));
+  };
+  const auto a = run(11), b = run(11), c = run(12);
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_NE(a.first, c.first);
+}
+
+}  // namespace
+}  // namespace barn

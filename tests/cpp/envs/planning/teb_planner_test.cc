@@ -1,0 +1,243 @@
+#include "envs/planning/teb_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/random.h"
+#include "envs/planning/teb_penalties.h"
+
+namespace barn {
+namespace {
+
+std::vector<Point2> StraightPlan(double length, double y = 0.0) {
+  std::vector<Point2> plan;
+  for (double x = 0; x <= length + 1e-9; x += 0.05) plan.push_back({x, y});
+  return plan;
+}
+
+// Drives an ideal robot along the command for `cycles` planning cycles of 0.1 s.
+TebPlanResult DriveCycles(TebPlanner& planner, Pose2& robot, double& v, double& w,
+                          const std::vector<Point2>& plan, const std::vector<Point2>& obstacles,
+                          int cycles) {
+  TebPlanResult result;
+  for (int k = 0; k < cycles; ++k) {
+    result = planner.Plan(robot, v, w, plan, obstacles);
+    v = result.linear;
+    w = result.angular;
+    for (int s = 0; s < 10; ++s) {  // 0.1 s in 10 ms steps
+      robot.x += v * std::cos(robot.yaw) * 0.01;
+      robot.y += v * std::sin(robot.yaw) * 0.01;
+      robot.yaw = WrapAngle(robot.yaw + w * 0.01);
+    }
+  }
+  return result;
+}
+
+TEST(TebPlannerTest, StraightCorridorIsDrivenAtMaxVelX) {
+  TebParams params;
+  TebPlanner planner(params);
+  Pose2 robot{0, 0, 0};
+  double v = 0, w = 0;
+  const std::vector<Point2> corridor = [] {
+    std::vector<Point2> walls;
+    for (double x = -1; x <= 12; x += 0.05) walls.push_back({x, 0.7}), walls.push_back({x, -0.7});
+    return walls;
+  }();
+  const TebPlanResult result = DriveCycles(planner, robot, v, w, StraightPlan(10), corridor, 30);
+  ASSERT_TRUE(result.feasible) << result.failure;
+  EXPECT_NEAR(result.linear, params.max_vel_x, 0.02);
+  EXPECT_NEAR(result.angular, 0.0, 0.05);
+  EXPECT_NEAR(robot.y, 0.0, 0.05);
+  EXPECT_GT(robot.x, 1.2);  // 3 s, mostly at 0.5 m/s
+}
+
+TEST(TebPlannerTest, FasterLimitIsReachedToo) {
+  TebParams params;
+  params.max_vel_x = 1.5;
+  TebPlanner planner(params);
+  Pose2 robot{0, 0, 0};
+  double v = 0, w = 0;
+  const TebPlanResult result = DriveCycles(planner, robot, v, w, StraightPlan(20), {}, 30);
+  ASSERT_TRUE(result.feasible) << result.failure;
+  EXPECT_NEAR(result.linear, 1.5, 0.06);
+}
+
+double MinClearance(const TebParams& params, const TimedElasticBand& band,
+                    const std::vector<Point2>& obstacles) {
+  double best = 1e9;
+  for (int i = 1; i + 1 < band.size(); ++i) {
+    for (const Point2& o : obstacles)
+      best = std::min(best, FootprintDistance(params, band.poses[i], o));
+  }
+  return best;
+}
+
+TEST(TebPlannerTest, WallOfObstaclesIsPassedKeepingMinObstacleDist) {
+  TebParams params;
+  TebPlanner planner(params);
+  // A wall across the left half of the straight path at x = 1.5; the plan goes around it
+  // on the right, as a global planner would, and TEB must keep its distance.
+  std::vector<Point2> wall;
+  for (double y = -0.2; y <= 1.5; y += 0.05) wall.push_back({1.5, y});
+  std::vector<Point2> plan;
+  for (double x = 0; x <= 3.0; x += 0.05) {
+    const double offset = x < 0.5   ? 0
+                          : x < 1.0 ? -(x - 0.5) * 1.4
+                          : x < 2.0 ? -0.7
+                          : x < 2.5 ? -0.7 + (x - 2.0) * 1.4
+                                    : 0;
+    plan.push_back({x, offset});
+  }
+  Pose2 robot{0, 0, 0};
+  double v = 0, w = 0;
+  double closest = 1e9;
+  for (int k = 0; k < 60 && robot.x < 2.6; ++k) {
+    const TebPlanResult result = DriveCycles(planner, robot, v, w, plan, wall, 1);
+    ASSERT_TRUE(result.feasible) << "cycle " << k << ": " << result.failure;
+    closest = std::min(closest, MinClearance(params, result.band, wall));
+    for (const Point2& o : wall) closest = std::min(closest, FootprintDistance(params, robot, o));
+  }
+  EXPECT_GT(robot.x, 2.5) << "the robot passed the wall";
+  // Obstacle distance is a soft constraint: TEB keeps it up to a few centimetres.
+  EXPECT_GT(closest, params.min_obstacle_dist - 0.05);
+}
+
+TEST(TebPlannerTest, VelocityAndAccelerationLimitsHoldAlongTheBand) {
+  TebParams params;
+  params.max_vel_x = 0.8;
+  params.max_vel_theta = 1.0;
+  TebPlanner planner(params);
+  // A plan with a 90 degree turn.
+  std::vector<Point2> plan;
+  for (double x = 0; x <= 1.5; x += 0.05) plan.push_back({x, 0});
+  for (double y = 0.05; y <= 2.0; y += 0.05) plan.push_back({1.5, y});
+  Pose2 robot{0, 0, 0};
+  double v = 0, w = 0;
+  for (int cycle = 0; cycle < 15; ++cycle) {
+    const TebPlanResult result = DriveCycles(planner, robot, v, w, plan, {}, 1);
+    ASSERT_TRUE(result.feasible);
+    // The command itself is saturated: the hard limits always hold.
+    EXPECT_LE(result.linear, params.max_vel_x);
+    EXPECT_LE(std::abs(result.angular), params.max_vel_theta);
+    const TimedElasticBand& band = result.band;
+    const double eps = params.penalty_epsilon;
+    std::vector<double> lin, ang;
+    for (int i = 0; i + 1 < band.size(); ++i) {
+      const Pose2& a = band.poses[i];
+      const Pose2& b = band.poses[i + 1];
+      const double dt = band.dts[i];
+      lin.push_back(
+          std::hypot(b.x - a.x, b.y - a.y) / dt *
+          teb::FastSigmoid(100 * ((b.x - a.x) * std::cos(a.yaw) + (b.y - a.y) * std::sin(a.yaw))));
+      ang.push_back(WrapAngle(b.yaw - a.yaw) / dt);
+      // The limits are soft (quadratic penalties traded against time): with the BARN
+      // weights the band may exceed them by a small fraction, never by much.
+      EXPECT_LT(lin.back(), params.max_vel_x * 1.15) << "cycle " << cycle << " segment " << i;
+      EXPECT_LT(std::abs(ang.back()), params.max_vel_theta * 1.15 + eps)
+          << "cycle " << cycle << " segment " << i;
+    }
+    for (size_t i = 0; i + 1 < lin.size(); ++i) {
+      const double dt = (band.dts[i] + band.dts[i + 1]) / 2;
+      EXPECT_LT(std::abs(lin[i + 1] - lin[i]) / dt, params.acc_lim_x * 1.1 + eps)
+          << "cycle " << cycle;
+      EXPECT_LT(std::abs(ang[i + 1] - ang[i]) / dt, params.acc_lim_theta * 1.2 + eps)
+          << "cycle " << cycle;
+    }
+  }
+}
+
+TEST(TebPlannerTest, WarmStartKeepsTheBand) {
+  TebParams params;
+  TebPlanner planner(params);
+  const std::vector<Point2> plan = StraightPlan(10, 0.0);
+  std::vector<Point2> obstacles{{1.2, 0.25}};
+  const TebPlanResult first = planner.Plan({0, 0, 0}, 0.3, 0, plan, obstacles);
+  ASSERT_TRUE(first.feasible);
+  const TebPlanResult second = planner.Plan({0.03, 0, 0}, 0.3, 0, plan, obstacles);
+  ASSERT_TRUE(second.feasible);
+  // The band bends away from the obstacle both times; the second is the first continued.
+  ASSERT_GE(second.band.size(), 4);
+  int matched = 0;
+  for (int i = 1; i + 1 < second.band.size(); ++i) {
+    double best = 1e9;
+    for (const Pose2& p : first.band.poses)
+      best = std::min(best, std::hypot(p.x - second.band.poses[i].x, p.y - second.band.poses[i].y));
+    matched += best < 0.08;
+  }
+  EXPECT_GE(matched, (second.band.size() - 2) * 3 / 4);
+}
+
+TEST(TebPlannerTest, AutoResizeKeepsDtNearDtRef) {
+  TebParams params;
+  TimedElasticBand band;
+  band.InitFromPlan({0, 0, 0}, StraightPlan(3), {3, 0, 0}, params);
+  band.AutoResize(params);
+  ASSERT_GE(band.size(), params.min_samples);
+  for (size_t i = 0; i + 1 < band.dts.size(); ++i) {
+    EXPECT_GE(band.dts[i], params.dt_ref - params.dt_hysteresis - 1e-9) << i;
+    EXPECT_LE(band.dts[i], params.dt_ref + params.dt_hysteresis + 1e-9) << i;
+  }
+  EXPECT_NEAR(band.TotalTime(), 3.0 / params.max_vel_x, 1e-9);  // resizing keeps total time
+}
+
+TEST(TebPlannerTest, ObstacleOnTheRobotMakesThePlanInfeasible) {
+  TebPlanner planner{TebParams{}};
+  const TebPlanResult result = planner.Plan({0, 0, 0}, 0, 0, StraightPlan(5), {{0.1, 0.0}});
+  EXPECT_FALSE(result.feasible);
+  EXPECT_EQ(result.linear, 0.0);
+  EXPECT_NE(result.failure.find("not feasible"), std::string::npos);
+}
+
+TEST(TebPlannerTest, InvalidParametersAreRejected) {
+  TebParams params;
+  params.max_vel_x = -1;
+  EXPECT_THROW(TebPlanner{params}, std::invalid_argument);
+  TebPlanner planner{TebParams{}};
+  params = TebParams{};
+  params.weight_obstacle = NAN;
+  try {
+    planner.SetParams(params);
+    FAIL();
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("weight_obstacle"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace barn
+
+namespace barn {
+namespace {
+
+// The analytic Jacobians of every edge kind agree with finite differences on random bands
+// around obstacles and via points, for every footprint model.
+TEST(TebOptimizerTest, AnalyticJacobiansMatchFiniteDifferences) {
+  Random random(21);
+  for (FootprintModel model :
+       {FootprintModel::kRectangle, FootprintModel::kCircle, FootprintModel::kPoint}) {
+    TebParams params;
+    params.footprint = model;
+    params.weight_shortest_path = 1;
+    for (int trial = 0; trial < 20; ++trial) {
+      TimedElasticBand band;
+      band.poses.push_back({0, 0, 0.1});
+      for (int i = 1; i < 12; ++i) {
+        band.poses.push_back(
+            {0.2 * i + 0.05 * random.Normal(), 0.1 * random.Normal(), 0.4 * random.Normal()});
+      }
+      for (int i = 0; i + 1 < band.size(); ++i) band.dts.push_back(0.1 + 0.3 * random.Uniform());
+      TebProblem problem;
+      problem.start_linear_velocity = random.Uniform();
+      problem.start_angular_velocity = random.Normal();
+      for (int k = 0; k < 15; ++k)
+        problem.obstacles.push_back({2.4 * random.Uniform(), 0.6 * random.Normal()});
+      problem.via_points = {{0.7, 0.1}, {1.6, -0.1}};
+      // Finite differences truncate at ~1e-4 here; a wrong derivative is off by O(1).
+      EXPECT_LT(TebJacobianError(band, problem, params), 1e-3) << "trial " << trial;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace barn
