@@ -69,13 +69,13 @@ barn_add_library(barn_robot envs/robot
   DEPENDS barn_worlds Eigen3::Eigen box2d::box2d)
 # Planning: costmap, global planner, TEB and its solver, controllers.
 barn_add_library(barn_planning envs/planning
-  SOURCES costmap.cc global_planner.cc teb_params.cc banded_cholesky.cc timed_elastic_band.cc
+  SOURCES costmap_params.cc costmap.cc global_planner_params.cc global_planner.cc teb_params.cc banded_cholesky.cc timed_elastic_band.cc
           teb_optimizer.cc teb_planner.cc controller.cc
   DEPENDS barn_robot Eigen3::Eigen)
 # One navigation episode: its configuration and parameters, the three-rate pipeline,
 # rendering, the BARN evaluation.
 barn_add_library(barn_episode envs/episode
-  SOURCES navigation_config.cc navigation_episode.cc episode_render.cc evaluation.cc
+  SOURCES navigation_config.cc parameter_registry.cc navigation_episode.cc episode_render.cc evaluation.cc
   DEPENDS barn_planning)
 # The env faces: specs, faces, observations, frozen policies, the face registry.
 barn_add_library(barn_faces envs/faces

@@ -36,7 +36,8 @@ barn_add_tests(envs/robot barn_robot
 barn_add_tests(envs/planning barn_planning
   costmap_test global_planner_test banded_cholesky_test teb_planner_test)
 barn_add_tests(envs/episode barn_episode
-  navigation_episode_test evaluation_deterministic_test episode_render_test)
+  parameter_registry_test navigation_episode_test evaluation_deterministic_test
+  episode_render_test)
 barn_add_tests(envs/faces barn_faces
   env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test)
 barn_add_tests(server barn_server wire_test env_host_test)

@@ -11,6 +11,7 @@
 
 #include "envs/episode/navigation_config.h"
 #include "envs/episode/navigation_episode.h"
+#include "envs/episode/parameter_registry.h"
 #include "worlds/world_set.h"
 
 namespace barn {

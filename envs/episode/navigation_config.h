@@ -55,21 +55,4 @@ struct NavigationConfig {
 
 NavigationConfig DefaultNavigationConfig();
 
-// A named runtime parameter: the knobs `--param NAME=VALUE` and the tuning policy set.
-struct ParameterInfo {
-  std::string name;
-  std::string unit;
-  double min;
-  double max;
-  std::string help;
-};
-
-// Every settable parameter (TEB, costmap inflation, global planner), with its range.
-const std::vector<ParameterInfo>& NavigationParameters();
-const ParameterInfo* FindNavigationParameter(const std::string& name);
-double GetNavigationParameter(const NavigationConfig& config, const std::string& name);
-// Sets a parameter; throws std::invalid_argument for an unknown name or a value outside
-// its range (naming both).
-void SetNavigationParameter(NavigationConfig& config, const std::string& name, double value);
-
 }  // namespace barn

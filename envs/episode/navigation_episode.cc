@@ -78,10 +78,10 @@ NavigationEpisode::~NavigationEpisode() = default;
 
 void NavigationEpisode::SetParameter(const std::string& name, double value) {
   NavigationConfig changed = config_;
-  SetNavigationParameter(changed, name, value);
+  const ParameterTarget target = SetNavigationParameter(changed, name, value);
   changed.Validate();  // cross-field rules (e.g. dt_hysteresis < dt_ref)
   config_ = changed;
-  params_dirty_ = true;
+  changed_targets_.insert(target);
 }
 
 double NavigationEpisode::GetParameter(const std::string& name) const {
@@ -163,13 +163,22 @@ void NavigationEpisode::RunPlanner() {
   const Pose2 robot = physics_->robot_pose();
   const BodyTwist twist = physics_->robot_twist();
   trajectory_.push_back({robot.x, robot.y});
-  if (params_dirty_) {
-    // Every tunable parameter of the registry takes effect here (navigation_config.cc).
-    teb_->SetParams(config_.teb);
-    costmap_->SetInflation(config_.costmap.inflation_radius, config_.costmap.cost_scaling_factor);
-    replan_every_ = ReplanEvery();
-    params_dirty_ = false;
+  // Changed parameters take effect here, each in the part of the stack it belongs to.
+  for (const ParameterTarget target : changed_targets_) {
+    switch (target) {
+      case ParameterTarget::kTeb:
+        teb_->SetParams(config_.teb);
+        break;
+      case ParameterTarget::kCostmap:
+        costmap_->SetInflation(config_.costmap.inflation_radius,
+                               config_.costmap.cost_scaling_factor);
+        break;
+      case ParameterTarget::kGlobalPlanner:
+        replan_every_ = ReplanEvery();
+        break;
+    }
   }
+  changed_targets_.clear();
   // Costmaps from the latest scan.
   if (!scan_.empty())
     costmap_->UpdateFromScan(config_.laser.SensorPose(robot), config_.laser, scan_);

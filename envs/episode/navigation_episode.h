@@ -13,11 +13,13 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "common/random.h"
 #include "envs/episode/navigation_config.h"
+#include "envs/episode/parameter_registry.h"
 #include "envs/planning/controller.h"
 #include "envs/planning/costmap.h"
 #include "envs/planning/teb_planner.h"
@@ -147,7 +149,7 @@ class NavigationEpisode {
   double plan_time_ = 0;
   Pose2 plan_pose_;
   double plan_linear_ = 0, plan_angular_ = 0;
-  bool params_dirty_ = false;
+  std::set<ParameterTarget> changed_targets_;  // parameters changed since the last plan
 
   std::optional<Pose2> pending_tracking_target_;
   double tracking_sum_ = 0;

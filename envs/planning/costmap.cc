@@ -7,31 +7,6 @@
 
 namespace barn {
 
-void CostmapParams::Validate() const {
-  auto positive = [](double v, const char* name) {
-    if (!(v > 0) || !std::isfinite(v)) {
-      throw std::invalid_argument(std::string("costmap parameter ") + name +
-                                  " must be a positive number, got " + std::to_string(v));
-    }
-  };
-  positive(resolution, "resolution");
-  positive(width, "width");
-  positive(height, "height");
-  positive(obstacle_range, "obstacle_range");
-  positive(raytrace_range, "raytrace_range");
-  positive(cost_scaling_factor, "cost_scaling_factor");
-  if (!(inflation_radius >= 0) || inflation_radius > 5) {
-    throw std::invalid_argument("costmap parameter inflation_radius must be in [0, 5] m, got " +
-                                std::to_string(inflation_radius));
-  }
-  if (!(inscribed_radius >= 0) || !std::isfinite(inscribed_radius)) {
-    throw std::invalid_argument("costmap parameter inscribed_radius must be >= 0");
-  }
-  if (width / resolution * height / resolution > 16e6) {
-    throw std::invalid_argument("costmap is larger than 16 million cells");
-  }
-}
-
 Costmap::Costmap(const CostmapParams& params, Point2 center) : params_(params) {
   params_.Validate();
   size_x_ = static_cast<int>(std::ceil(params_.width / params_.resolution));

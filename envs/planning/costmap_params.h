@@ -3,6 +3,10 @@
 // pull it in.
 #pragma once
 
+#include <vector>
+
+#include "common/param_field.h"
+
 namespace barn {
 
 struct CostmapParams {
@@ -17,5 +21,8 @@ struct CostmapParams {
 
   void Validate() const;  // throws std::invalid_argument naming the bad field
 };
+
+// The tunable fields (the inflation) with their units and ranges.
+const std::vector<ParamField<CostmapParams>>& CostmapParamFields();
 
 }  // namespace barn

@@ -15,56 +15,81 @@ bool Finite(double v) { return std::isfinite(v); }
 
 }  // namespace
 
+const std::vector<ParamField<TebParams>>& TebParamFields() {
+  using P = TebParams;
+  static const std::vector<ParamField<TebParams>> fields = {
+      {"max_vel_x", "m/s", 0.05, 2.0, "maximum forward velocity", &P::max_vel_x},
+      {"max_vel_x_backwards", "m/s", 0.01, 2.0, "maximum backward velocity",
+       &P::max_vel_x_backwards},
+      {"max_vel_theta", "rad/s", 0.05, 4.0, "maximum angular velocity", &P::max_vel_theta},
+      {"acc_lim_x", "m/s^2", 0.05, 20.0, "maximum linear acceleration", &P::acc_lim_x},
+      {"acc_lim_theta", "rad/s^2", 0.05, 25.0, "maximum angular acceleration", &P::acc_lim_theta},
+      {"dt_ref", "s", 0.01, 1.0, "desired time between band poses", &P::dt_ref},
+      {"dt_hysteresis", "s", 0.0, 0.5, "band resize hysteresis", &P::dt_hysteresis},
+      {"min_obstacle_dist", "m", 0.0, 1.0, "minimum distance to obstacles", &P::min_obstacle_dist},
+      {"inflation_dist", "m", 0.0, 2.0, "distance at which the inflation penalty starts",
+       &P::inflation_dist},
+      {"max_global_plan_lookahead_dist", "m", 0.3, 10.0,
+       "how far along the global plan the local goal lies", &P::max_global_plan_lookahead_dist},
+      {"global_plan_viapoint_sep", "m", -1.0, 5.0, "via point spacing (<= 0 disables)",
+       &P::global_plan_viapoint_sep},
+      {"penalty_epsilon", "m/s", 0.0, 1.0, "safety margin of the penalty functions",
+       &P::penalty_epsilon},
+      {"weight_max_vel_x", "1", 0.0, 1000.0, "weight of the velocity limit", &P::weight_max_vel_x},
+      {"weight_max_vel_theta", "1", 0.0, 1000.0, "weight of the angular velocity limit",
+       &P::weight_max_vel_theta},
+      {"weight_acc_lim_x", "1", 0.0, 1000.0, "weight of the acceleration limit",
+       &P::weight_acc_lim_x},
+      {"weight_acc_lim_theta", "1", 0.0, 1000.0, "weight of the angular acceleration limit",
+       &P::weight_acc_lim_theta},
+      {"weight_kinematics_nh", "1", 0.0, 10000.0, "weight of the non-holonomic constraint",
+       &P::weight_kinematics_nh},
+      {"weight_kinematics_forward_drive", "1", 0.0, 1000.0, "weight of driving forward",
+       &P::weight_kinematics_forward_drive},
+      {"weight_optimaltime", "1", 0.0, 1000.0, "weight of the trajectory time",
+       &P::weight_optimaltime},
+      {"weight_shortest_path", "1", 0.0, 1000.0, "weight of the path length",
+       &P::weight_shortest_path},
+      {"weight_obstacle", "1", 0.0, 1000.0, "weight of the obstacle distance", &P::weight_obstacle},
+      {"weight_inflation", "1", 0.0, 1000.0, "weight of the inflation distance",
+       &P::weight_inflation},
+      {"weight_viapoint", "1", 0.0, 1000.0, "weight of the via points", &P::weight_viapoint},
+      {"weight_adapt_factor", "1", 1.0, 100.0, "obstacle weight growth per outer iteration",
+       &P::weight_adapt_factor},
+      {"no_inner_iterations", "1", 1, 100, "LM iterations per outer iteration",
+       &P::no_inner_iterations},
+      {"no_outer_iterations", "1", 1, 100, "outer iterations (resize, association)",
+       &P::no_outer_iterations},
+      {"feasibility_check_no_poses", "1", 0, 100, "band poses checked for collision",
+       &P::feasibility_check_no_poses},
+  };
+  return fields;
+}
+
 void TebParams::Validate() const {
-  Require(Finite(dt_ref) && dt_ref >= 0.01 && dt_ref <= 1.0,
-          "dt_ref must be in [0.01, 1] s, got " + std::to_string(dt_ref));
-  Require(Finite(dt_hysteresis) && dt_hysteresis >= 0 && dt_hysteresis < dt_ref,
-          "dt_hysteresis must be in [0, dt_ref), got " + std::to_string(dt_hysteresis));
+  CheckParamFields(TebParamFields(), *this, "TEB parameter");
+  // Rules between fields, and the fields that are configured but not tuned.
+  Require(dt_hysteresis < dt_ref,
+          "dt_hysteresis must be below dt_ref, got " + std::to_string(dt_hysteresis));
   Require(min_samples >= 2 && min_samples <= max_samples,
           "min_samples must be in [2, max_samples]");
   Require(max_samples <= 1000, "max_samples must be <= 1000");
-  Require(Finite(max_global_plan_lookahead_dist) && max_global_plan_lookahead_dist > 0,
-          "max_global_plan_lookahead_dist must be > 0");
-  Require(Finite(global_plan_viapoint_sep), "global_plan_viapoint_sep must be finite");
-  Require(feasibility_check_no_poses >= 0, "feasibility_check_no_poses must be >= 0");
-  Require(Finite(max_vel_x) && max_vel_x > 0,
-          "max_vel_x must be > 0 m/s, got " + std::to_string(max_vel_x));
-  Require(Finite(max_vel_x_backwards) && max_vel_x_backwards > 0,
-          "max_vel_x_backwards must be > 0 m/s");
-  Require(Finite(max_vel_theta) && max_vel_theta > 0,
-          "max_vel_theta must be > 0 rad/s, got " + std::to_string(max_vel_theta));
-  Require(Finite(acc_lim_x) && acc_lim_x > 0, "acc_lim_x must be > 0 m/s^2");
-  Require(Finite(acc_lim_theta) && acc_lim_theta > 0, "acc_lim_theta must be > 0 rad/s^2");
+  Require(Finite(force_reinit_new_goal_dist) && force_reinit_new_goal_dist >= 0,
+          "force_reinit_new_goal_dist must be >= 0 m");
+  Require(Finite(force_reinit_new_goal_angular) && force_reinit_new_goal_angular >= 0,
+          "force_reinit_new_goal_angular must be >= 0 rad");
   Require(Finite(footprint_radius) && footprint_radius >= 0, "footprint_radius must be >= 0");
   Require(Finite(footprint_half_length) && footprint_half_length > 0,
           "footprint_half_length must be > 0");
   Require(Finite(footprint_half_width) && footprint_half_width > 0,
           "footprint_half_width must be > 0");
-  Require(Finite(min_obstacle_dist) && min_obstacle_dist >= 0,
-          "min_obstacle_dist must be >= 0 m, got " + std::to_string(min_obstacle_dist));
-  Require(Finite(inflation_dist) && inflation_dist >= 0, "inflation_dist must be >= 0 m");
   Require(Finite(costmap_obstacles_behind_robot_dist),
           "costmap_obstacles_behind_robot_dist must be finite");
-  Require(no_inner_iterations >= 1 && no_inner_iterations <= 100,
-          "no_inner_iterations must be in [1, 100]");
-  Require(no_outer_iterations >= 1 && no_outer_iterations <= 100,
-          "no_outer_iterations must be in [1, 100]");
-  Require(Finite(penalty_epsilon) && penalty_epsilon >= 0, "penalty_epsilon must be >= 0");
-  for (auto [value, name] : {std::pair{weight_max_vel_x, "weight_max_vel_x"},
-                             {weight_max_vel_theta, "weight_max_vel_theta"},
-                             {weight_acc_lim_x, "weight_acc_lim_x"},
-                             {weight_acc_lim_theta, "weight_acc_lim_theta"},
-                             {weight_kinematics_nh, "weight_kinematics_nh"},
-                             {weight_kinematics_forward_drive, "weight_kinematics_forward_drive"},
-                             {weight_optimaltime, "weight_optimaltime"},
-                             {weight_shortest_path, "weight_shortest_path"},
-                             {weight_obstacle, "weight_obstacle"},
-                             {weight_inflation, "weight_inflation"},
-                             {weight_viapoint, "weight_viapoint"},
-                             {weight_adapt_factor, "weight_adapt_factor"}}) {
-    Require(Finite(value) && value >= 0 && value <= 1e6,
-            std::string(name) + " must be in [0, 1e6], got " + std::to_string(value));
-  }
+  Require(Finite(obstacle_association_force_inclusion_factor) &&
+              obstacle_association_force_inclusion_factor >= 0,
+          "obstacle_association_force_inclusion_factor must be >= 0");
+  Require(Finite(obstacle_association_cutoff_factor) && obstacle_association_cutoff_factor >= 0,
+          "obstacle_association_cutoff_factor must be >= 0");
 }
 
 }  // namespace barn

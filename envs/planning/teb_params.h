@@ -1,8 +1,12 @@
 // Parameters of the Timed-Elastic-Band local planner. Defaults are the BARN TEB settings
 // (reference/barn.md, yuanjielu-64/applr) where they exist, else the reference planner's
-// (reference/teb.md). Every field can be changed between planning cycles: they are the
-// knobs the tuning policy turns.
+// (reference/teb.md). Every field can be changed between planning cycles; those in
+// TebParamFields() (with their ranges) are the knobs --param and the tuning policy turn.
 #pragma once
+
+#include <vector>
+
+#include "common/param_field.h"
 
 namespace barn {
 
@@ -55,5 +59,8 @@ struct TebParams {
 
   void Validate() const;  // throws std::invalid_argument naming the bad field
 };
+
+// The tunable fields with their units and ranges (the only place the ranges are written).
+const std::vector<ParamField<TebParams>>& TebParamFields();
 
 }  // namespace barn

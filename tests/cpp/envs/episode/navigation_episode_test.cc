@@ -131,31 +131,7 @@ TEST(NavigationEpisodeTest, ParametersChangeBetweenCyclesAndBadOnesAreRejected) 
   EXPECT_DOUBLE_EQ(episode.GetParameter("dt_hysteresis"), 0.05);  // unchanged after a rejection
 }
 
-// A parameter set through the tuner before the first planning cycle must give the episode
-// it gives when set in the config: every tunable parameter reaches the stack.
-TEST(NavigationEpisodeTest, TunedParametersActLikeConfiguredOnes) {
-  const World world = WorldSet::Parse("gen:0:4", std::nullopt).Load(3);
-  for (const auto& [name, value] :
-       std::vector<std::pair<std::string, double>>{{"global_replan_period", 5.0},
-                                                   {"cost_scaling_factor", 0.5},
-                                                   {"inflation_radius", 0.3},
-                                                   {"max_vel_x", 1.2}}) {
-    NavigationConfig configured = DefaultNavigationConfig();
-    SetNavigationParameter(configured, name, value);
-    NavigationEpisode a(world, configured, 5);
-    NavigationEpisode b(world, DefaultNavigationConfig(), 5);
-    b.SetParameter(name, value);
-    NavigationEpisode untouched(world, DefaultNavigationConfig(), 5);
-    for (NavigationEpisode* e : {&a, &b, &untouched}) e->Advance(20.0);
-    EXPECT_EQ(a.counters().global_plans, b.counters().global_plans) << name;
-    EXPECT_EQ(a.robot_pose().x, b.robot_pose().x) << name;
-    EXPECT_EQ(a.robot_pose().y, b.robot_pose().y) << name;
-    // ... and it does change the episode.
-    EXPECT_TRUE(a.robot_pose().x != untouched.robot_pose().x ||
-                a.counters().global_plans != untouched.counters().global_plans)
-        << name;
-  }
-}
+// Every registered parameter reaching the stack: parameter_registry_test.cc.
 
 TEST(NavigationEpisodeTest, Rc50WithoutAPolicyIsAnError) {
   NavigationConfig config;

@@ -1,0 +1,43 @@
+// The navigation parameters that can change at runtime (--param, the tuning face, a frozen
+// tuner): every tunable field of the parameter structs, each with the one range its struct
+// declares, and the part of the stack it lands in, so that a change is applied by that
+// part and only there.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "envs/episode/navigation_config.h"
+
+namespace barn {
+
+// Where a parameter takes effect.
+enum class ParameterTarget {
+  kTeb,            // the local planner (TebPlanner::SetParams)
+  kCostmap,        // the costmap's inflation (Costmap::SetInflation)
+  kGlobalPlanner,  // the global planner's replanning period
+};
+const char* ParameterTargetName(ParameterTarget target);  // "teb", "costmap", "global_planner"
+
+struct ParameterInfo {
+  std::string name;
+  std::string unit;
+  double min;  // inclusive, in `unit`
+  double max;
+  std::string help;
+  ParameterTarget target;
+  bool integer;
+};
+
+// Every runtime parameter, TEB's first, in a fixed order.
+const std::vector<ParameterInfo>& NavigationParameters();
+const ParameterInfo* FindNavigationParameter(const std::string& name);
+// Throws std::invalid_argument for an unknown name.
+double GetNavigationParameter(const NavigationConfig& config, const std::string& name);
+// Sets a parameter and returns where it lands; throws std::invalid_argument for an unknown
+// name or a value outside its range (naming both). Rules between fields are checked by
+// NavigationConfig::Validate.
+ParameterTarget SetNavigationParameter(NavigationConfig& config, const std::string& name,
+                                       double value);
+
+}  // namespace barn
