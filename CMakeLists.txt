@@ -80,7 +80,7 @@ barn_add_library(barn_episode envs/episode
 # The env faces: specs, faces, observations, frozen policies, the face registry.
 barn_add_library(barn_faces envs/faces
   SOURCES env_spec.cc env_face.cc face_observations.cc policy.cc frozen_policies.cc
-          tuning_face.cc compensation_face.cc
+          tuning_spec.cc tuning_face.cc compensation_spec.cc compensation_face.cc face_registry.cc
   DEPENDS barn_episode Eigen3::Eigen msgpackc-cxx)
 # The env server: wire format, a worker's env host, the supervising process.
 barn_add_library(barn_server server

@@ -29,7 +29,7 @@ struct ParamField {
   // Stores `value` without checking it (CheckValue does).
   void Set(Params& params, double value) const {
     if (const auto* d = std::get_if<double Params::*>(&member))
-      params.**d = value;
+      params.** d = value;
     else
       params.*std::get<int Params::*>(member) = static_cast<int>(value);
   }

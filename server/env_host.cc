@@ -2,9 +2,8 @@
 
 #include <cstring>
 
-#include "envs/faces/compensation_face.h"
+#include "envs/faces/face_registry.h"
 #include "envs/faces/policy.h"
-#include "envs/faces/tuning_face.h"
 
 namespace barn {
 
@@ -13,17 +12,18 @@ using wire::RequestError;
 
 namespace {
 
-std::unique_ptr<EnvFace> MakeFace(const std::string& face, const ConfigMap& config) {
+std::unique_ptr<EnvFace> MakeFace(const std::string& name, const ConfigMap& config) {
+  const FaceEntry* face = FindFace(name);
+  if (!face) {
+    throw RequestError("bad_request", "unknown face '" + name + "' (expected " + FaceNames() + ")");
+  }
   try {
-    if (face == "tuning") return std::make_unique<TuningFace>(config);
-    if (face == "compensation") return std::make_unique<CompensationFace>(config);
+    return face->make(config);
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_config", error.what());
   } catch (const std::runtime_error& error) {
     throw RequestError("bad_config", error.what());
   }
-  throw RequestError("bad_request",
-                     "unknown face '" + face + "' (expected tuning or compensation)");
 }
 
 // {"ok": true}: the reply of the ops that return nothing else.
@@ -184,12 +184,7 @@ std::string EnvHost::LoadPolicy(const MsgpackValue& request) {
   std::shared_ptr<const Policy> policy;
   try {
     policy = std::make_shared<const Policy>(Policy::Parse(request.Get("policy").Binary()));
-    for (Env& env : group.envs) {
-      if (auto* tuning = dynamic_cast<TuningFace*>(env.face.get()))
-        tuning->LoadPolicy(role, policy);
-      else if (auto* compensation = dynamic_cast<CompensationFace*>(env.face.get()))
-        compensation->LoadPolicy(role, policy);
-    }
+    for (Env& env : group.envs) env.face->LoadPolicy(role, policy);
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_policy", error.what());
   }

@@ -12,8 +12,7 @@
 #include <set>
 
 #include "common/random.h"
-#include "envs/faces/compensation_face.h"
-#include "envs/faces/tuning_face.h"
+#include "envs/faces/face_registry.h"
 #include "server/env_host.h"
 
 namespace barn {
@@ -117,15 +116,16 @@ class WorkerReplies {
   std::map<int, int> index_of_slot_;
 };
 
-FaceSpec SpecFor(const std::string& face, const ConfigMap& config) {
+FaceSpec SpecFor(const std::string& name, const ConfigMap& config) {
+  const FaceEntry* face = FindFace(name);
+  if (!face) {
+    throw RequestError("bad_request", "unknown face '" + name + "' (expected " + FaceNames() + ")");
+  }
   try {
-    if (face == "tuning") return TuningFace::MakeSpec(config);
-    if (face == "compensation") return CompensationFace::MakeSpec(config);
+    return face->spec(config);
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_config", error.what());
   }
-  throw RequestError("bad_request",
-                     "unknown face '" + face + "' (expected tuning or compensation)");
 }
 
 }  // namespace
@@ -277,7 +277,14 @@ std::string Supervisor::Hello(const MsgpackValue& request, const msgpack::object
         p.pack("server");
         p.pack("barn-gym 0.1.0");
         p.pack("faces");
-        p.pack(std::vector<std::string>{"tuning", "compensation"});
+        p.pack_array(static_cast<uint32_t>(Faces().size()));
+        for (const FaceEntry& face : Faces()) p.pack(face.name);
+        p.pack("env_ids");
+        p.pack_map(static_cast<uint32_t>(Faces().size()));
+        for (const FaceEntry& face : Faces()) {
+          p.pack(face.name);
+          p.pack(face.env_id);
+        }
         p.pack("limits");
         p.pack_map(3);
         p.pack("max_message_bytes");
@@ -287,7 +294,7 @@ std::string Supervisor::Hello(const MsgpackValue& request, const msgpack::object
         p.pack("workers");
         p.pack(options_.workers);
       },
-      4);
+      5);
 }
 
 std::string Supervisor::Make(const MsgpackValue& request, const msgpack::object* id) {

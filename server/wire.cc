@@ -119,7 +119,7 @@ void PackArraySpec(Packer& p, const ArraySpec& a) {
 }  // namespace
 
 void PackSpec(Packer& p, const FaceSpec& spec) {
-  p.pack_map(7);
+  p.pack_map(8);
   p.pack("name");
   p.pack(spec.name);
   p.pack("step_seconds");
@@ -149,6 +149,8 @@ void PackSpec(Packer& p, const FaceSpec& spec) {
   p.pack("info");
   p.pack_array(static_cast<uint32_t>(spec.info.size()));
   for (const ArraySpec& a : spec.info) PackArraySpec(p, a);
+  p.pack("policy_roles");
+  p.pack(spec.policy_roles);
 }
 
 ConfigMap ReadConfig(const MsgpackValue& value) {

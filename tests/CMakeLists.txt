@@ -39,7 +39,8 @@ barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_episode_test evaluation_deterministic_test
   episode_render_test)
 barn_add_tests(envs/faces barn_faces
-  env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test)
+  env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test
+  face_registry_test)
 barn_add_tests(server barn_server wire_test env_host_test)
 
 # The layering holds: a robot-layer file that includes a faces header does not compile.

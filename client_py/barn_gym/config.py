@@ -1,4 +1,4 @@
-"""Env kwargs into the face config the server reads (the C++ config of envs/*_face.cc),
+"""Env kwargs into the face config the server reads (the C++ config of envs/faces/*_spec.cc),
 checked by name against the server's spec so that a typo fails before any env is made."""
 
 import numbers
@@ -7,10 +7,7 @@ import pathlib
 import numpy as np
 
 from barn_gym.errors import BadConfig, BadRequest
-
-# Client-side kwargs that are not face config: the frozen policy each face can run.
-POLICY_KWARGS = {"tuning": {"compensation_policy": "compensation"},
-                 "compensation": {"tuning_policy": "tuning"}}
+from barn_gym.spaces import config_fields
 
 
 def positive_int(what, value):
@@ -46,17 +43,24 @@ def _plain(name, value):
     raise BadConfig(f"{name}: cannot send a {type(value).__name__} ({value!r}) as config")
 
 
-def face_config(env_id, face, fields, kwargs):
+def policy_kwargs(spec):
+    """{kwarg: role}: the client-side kwarg of each frozen-policy role the face declares
+    ("compensation" -> compensation_policy=)."""
+    return {f"{role}_policy": role for role in spec.get("policy_roles", [])}
+
+
+def face_config(env_id, face, spec, kwargs):
     """(config for the server, {role: policy file} for load_policy) from an env's kwargs."""
     config, policies = {}, {}
-    policy_kwargs = POLICY_KWARGS[face]
+    fields = config_fields(spec)
+    policy_kwargs_ = policy_kwargs(spec)
     for name, value in kwargs.items():
-        if name in policy_kwargs:
+        if name in policy_kwargs_:
             if value is not None:
-                policies[policy_kwargs[name]] = value
+                policies[policy_kwargs_[name]] = value
             continue
         if name not in fields:
-            known = sorted(list(fields) + list(policy_kwargs))
+            known = sorted(list(fields) + list(policy_kwargs_))
             raise BadConfig(f"{env_id}: unknown keyword argument {name!r}; "
                             f"the {face} face takes {', '.join(known)}")
         if value is None:

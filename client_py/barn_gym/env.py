@@ -60,21 +60,21 @@ def info_row(info, j):
 
 
 class BarnEnv(gym.Env):
-    """One server-side env. kwargs: the face's config (see `barn-server`'s `spec` op or the
-    README), `compensation_policy=`/`tuning_policy=` (frozen policy files), and the client's
-    own: `address` (endpoint or list; none = an auto-started local server), `timeout` (s),
-    `server_workers`, `server_executable`."""
+    """One server-side env of a face ("tuning", "compensation": the registered ids pass it).
+    kwargs: the face's config (see `barn-server`'s `spec` op or the README), a frozen policy
+    file per role the face declares (`compensation_policy=`, `tuning_policy=`), and the
+    client's own: `address` (endpoint or list; none = an auto-started local server),
+    `timeout` (s), `server_workers`, `server_executable`."""
 
     # gymnasium.make reads the render modes off the class; render_fps comes from the spec.
     metadata = {"render_modes": ["rgb_array"]}
-    face = None
-    env_id = None
 
-    def __init__(self, render_mode=None, address=None, timeout=DEFAULT_TIMEOUT,
+    def __init__(self, face, render_mode=None, address=None, timeout=DEFAULT_TIMEOUT,
                  server_workers=None, server_executable=None, **kwargs):
         self.render_mode = check_render_mode(render_mode)
-        self._group = EnvGroup(self.env_id, self.face, 1, kwargs, address=address, timeout=timeout,
+        self._group = EnvGroup(face, 1, kwargs, address=address, timeout=timeout,
                                server_workers=server_workers, server_executable=server_executable)
+        self.face = face
         self.server_spec = self._group.spec
         self.observation_space = observation_space(self.server_spec)
         self.action_space = action_space(self.server_spec)
@@ -119,17 +119,3 @@ class BarnEnv(gym.Env):
         if group is not None:
             group.close()
         super().close()
-
-
-class TuningEnv(BarnEnv):
-    """1 Hz TEB parameter tuning (see envs/faces/tuning_face.h)."""
-
-    face = "tuning"
-    env_id = "barn_gym/Tuning-v0"
-
-
-class CompensationEnv(BarnEnv):
-    """50 Hz feedback compensation, 5-step tracking episodes (see envs/faces/compensation_face.h)."""
-
-    face = "compensation"
-    env_id = "barn_gym/Compensation-v0"

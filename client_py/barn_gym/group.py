@@ -22,7 +22,7 @@ from barn_gym import errors, wire
 from barn_gym.config import face_config, positive_int, positive_seconds, read_policy
 from barn_gym.connection import DEFAULT_TIMEOUT, Connection
 from barn_gym.local_server import shared_local_server
-from barn_gym.spaces import config_fields, short_key
+from barn_gym.spaces import short_key
 
 _LOST_ERRORS = (errors.WorkerLost, errors.UnknownGroup)
 _GONE_ERRORS = (errors.ServerUnavailable, errors.ServerTimeout)
@@ -69,7 +69,7 @@ class _Part:
 
 
 class EnvGroup:
-    def __init__(self, env_id, face, count, kwargs, address=None, timeout=DEFAULT_TIMEOUT,
+    def __init__(self, face, count, kwargs, address=None, timeout=DEFAULT_TIMEOUT,
                  server_workers=None, server_executable=None):
         """`kwargs` are the env's face kwargs, checked against the server's spec here."""
         self.face, self.count = face, positive_int("the number of envs", count)
@@ -96,8 +96,13 @@ class EnvGroup:
         self.closed = False
         try:
             first = self._connect(self.parts[0])
-            fields = config_fields(first.call("spec", face=face)["spec"])
-            self.config, policies = face_config(env_id, face, fields, kwargs)
+            env_ids = first.hello.get("env_ids", {})
+            if face not in env_ids:
+                raise errors.BadRequest(f"the server at {self.parts[0].where()} has no face "
+                                        f"{face!r} (it has {', '.join(env_ids) or 'none'})")
+            self.env_id = env_ids[face]
+            spec = first.call("spec", face=face)["spec"]
+            self.config, policies = face_config(self.env_id, face, spec, kwargs)
             self.policies = {role: read_policy(role, p) for role, p in policies.items()}
             for part in self.parts:
                 self._make(part)

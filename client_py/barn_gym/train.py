@@ -21,8 +21,9 @@ import numpy as np
 
 import barn_gym  # noqa: F401  (registers the ids)
 from barn_gym.errors import BarnGymError
+from barn_gym.faces import BUILT_IN_FACES
 
-ENV_IDS = {"tuning": "barn_gym/Tuning-v0", "compensation": "barn_gym/Compensation-v0"}
+ENV_IDS = {face: env_id for env_id, face in BUILT_IN_FACES.items()}
 
 
 def baseline_action(venv):

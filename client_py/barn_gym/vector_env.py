@@ -39,23 +39,22 @@ def _masked(info, mask):
 
 
 class BarnVectorEnv(gym.vector.VectorEnv):
-    """N envs of one face. kwargs as for the single env (face config, policies, address,
-    timeout, server_workers, server_executable); `max_episode_steps` adds a client-side
-    time limit on top of the face's own."""
+    """N envs of one face (the registered ids pass it). kwargs as for the single env (face
+    config, policies, address, timeout, server_workers, server_executable);
+    `max_episode_steps` adds a client-side time limit on top of the face's own."""
 
     # gymnasium.make reads the render modes off the class; render_fps comes from the spec.
     metadata = {"render_modes": ["rgb_array"]}
-    face = None
-    env_id = None
 
-    def __init__(self, num_envs=1, render_mode=None, address=None, timeout=DEFAULT_TIMEOUT,
+    def __init__(self, face, num_envs=1, render_mode=None, address=None, timeout=DEFAULT_TIMEOUT,
                  server_workers=None, server_executable=None, max_episode_steps=None, **kwargs):
         render_mode = check_render_mode(render_mode)
         if max_episode_steps is not None:
             max_episode_steps = positive_int("max_episode_steps", max_episode_steps)
-        self._group = EnvGroup(self.env_id, self.face, num_envs, kwargs, address=address,
+        self._group = EnvGroup(face, num_envs, kwargs, address=address,
                                timeout=timeout, server_workers=server_workers,
                                server_executable=server_executable)
+        self.face = face
         self.num_envs = self._group.count
         self.render_mode = render_mode
         self.server_spec = self._group.spec
@@ -170,13 +169,3 @@ class BarnVectorEnv(gym.vector.VectorEnv):
         group = getattr(self, "_group", None)
         if group is not None:
             group.close()
-
-
-class TuningVectorEnv(BarnVectorEnv):
-    face = "tuning"
-    env_id = "barn_gym/Tuning-v0"
-
-
-class CompensationVectorEnv(BarnVectorEnv):
-    face = "compensation"
-    env_id = "barn_gym/Compensation-v0"

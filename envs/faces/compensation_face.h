@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "envs/episode/navigation_episode.h"
+#include "envs/faces/compensation_spec.h"
 #include "envs/faces/env_face.h"
 #include "envs/faces/face_observations.h"
 #include "envs/faces/frozen_policies.h"
@@ -18,11 +19,8 @@
 
 namespace barn {
 
-inline constexpr int kCompensationSteps = 5;
-
 class CompensationFace : public EnvFace, private FeedbackPolicy {
  public:
-  static FaceSpec MakeSpec(const ConfigMap& config);
   explicit CompensationFace(const ConfigMap& config);
 
   const FaceSpec& spec() const override { return spec_; }
@@ -36,7 +34,7 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
   const std::vector<Pose2>& waypoints() const { return window_.waypoints; }
   // Loads a frozen policy: role "tuning" sets the planner parameters at 1 Hz from the next
   // navigation episode on. Throws std::invalid_argument for another role or a misfit.
-  void LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy);
+  void LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy) override;
 
  private:
   void Feedback(const ControlContext& context, double* linear, double* angular) override;

@@ -18,6 +18,7 @@
 namespace barn {
 
 class NavigationEpisode;
+class Policy;
 
 using InfoValue = std::variant<bool, double, std::string, std::vector<double>>;
 // Info entries in the order of FaceSpec::info, keyed without the "info:" prefix.
@@ -47,6 +48,9 @@ class EnvFace {
   virtual StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) = 0;
   // The navigation episode underneath (for rendering); null before the first reset.
   virtual const NavigationEpisode* episode() const = 0;
+  // Loads a frozen policy into the role the face offers for it (see each face). Throws
+  // std::invalid_argument for a role the face does not have or a policy that does not fit.
+  virtual void LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy) = 0;
 };
 
 // Worlds of a set, chosen by the env's generator and cached once loaded.

@@ -49,6 +49,9 @@ struct FaceSpec {
   std::vector<ArraySpec> observation;
   ArraySpec action;
   std::vector<ArraySpec> info;
+  // Roles of the frozen policies the face can load (load_policy's "role"): the other layer
+  // of the hierarchy, run inside the engine.
+  std::vector<std::string> policy_roles;
 };
 
 // Reads typed values out of a client's config, with the spec's defaults, and rejects

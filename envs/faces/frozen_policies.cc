@@ -5,8 +5,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "envs/faces/compensation_face.h"
-#include "envs/faces/tuning_face.h"
+#include "envs/faces/compensation_spec.h"
+#include "envs/faces/tuning_spec.h"
 
 namespace barn {
 namespace {
@@ -45,7 +45,7 @@ FrozenCompensator::FrozenCompensator(std::shared_ptr<const Policy> policy)
     : policy_(std::move(policy)) {
   const ConfigMap config =
       Only(policy_->face_config(), {"max_feedback_linear", "max_feedback_angular", "laser_clip"});
-  const FaceSpec spec = CompensationFace::MakeSpec(config);
+  const FaceSpec spec = CompensationSpec(config);
   CheckInputs(*policy_, spec);
   if (policy_->output_size() != 2)
     throw std::invalid_argument("a compensation policy must output 2 values (dv, dw)");
@@ -73,7 +73,7 @@ void FrozenCompensator::Feedback(const ControlContext& context, double* linear, 
 FrozenTuner::FrozenTuner(std::shared_ptr<const Policy> policy) : policy_(std::move(policy)) {
   const ConfigMap config = Only(
       policy_->face_config(), {"tuned_params", "param_low", "param_high", "observe", "laser_clip"});
-  const FaceSpec spec = TuningFace::MakeSpec(config);
+  const FaceSpec spec = TuningSpec(config);
   CheckInputs(*policy_, spec);
   const ConfigReader read(spec.config, config);
   action_ = {read.StringList("tuned_params"), read.FloatList("param_low"),

@@ -7,33 +7,6 @@
 #include "worlds/barn_dataset.h"
 
 namespace barn {
-namespace {
-
-std::vector<ConfigFieldSpec> TuningConfigFields() {
-  return {
-      {"world_set", std::string("default"), "",
-       "worlds sampled at each navigation reset (see barn-worlds)"},
-      {"data_dir", std::string(""), "", "the BARN dataset on the server (default $BARN_DATA_DIR)"},
-      {"controller", std::string("fc10"), "", "controller under the planner: fc10 or fc50"},
-      {"tuned_params",
-       std::vector<std::string>{"max_vel_x", "max_vel_theta", "weight_obstacle",
-                                "inflation_radius"},
-       "", "parameters the action sets (any of barn-eval --list-params)"},
-      {"param_low", std::vector<double>{0.2, 0.314, 1.0, 0.1}, "param units", "value at action -1"},
-      {"param_high", std::vector<double>{2.0, 3.14, 100.0, 0.6}, "param units",
-       "value at action +1"},
-      {"laser_clip", 2.0, "m", "scan ranges are clipped to this"},
-      {"r_arrival", 20.0, "1", "reward on reaching the goal"},
-      {"r_collision", -20.0, "1", "reward on a collision"},
-      {"w_progress", 1.0, "1/m", "weight of the progress toward the goal"},
-      {"step_penalty", -1.0, "1", "reward added every step"},
-      {"observe", std::vector<std::string>{}, "", "extra observation keys: goal, velocity, params"},
-      {"laser_noise", true, "", "Gaussian laser noise (sigma 1 mm)"},
-      {"planner_latency", 0.0, "s", "delay from a plan's state to its command"},
-  };
-}
-
-}  // namespace
 
 double TuningReward(const TuningRewardWeights& weights, bool success, bool collision,
                     double d_before, double d_after) {
@@ -43,87 +16,7 @@ double TuningReward(const TuningRewardWeights& weights, bool success, bool colli
   return reward;
 }
 
-FaceSpec TuningFace::MakeSpec(const ConfigMap& config) {
-  const std::vector<ConfigFieldSpec> fields = TuningConfigFields();
-  const ConfigReader read(fields, config);
-  FaceSpec spec;
-  spec.name = "tuning";
-  spec.step_seconds = 1.0;
-  spec.max_episode_steps = 100;
-  spec.config = fields;
-  const std::vector<std::string> tuned = read.StringList("tuned_params");
-  const std::vector<double> low = read.FloatList("param_low"), high = read.FloatList("param_high");
-  if (tuned.empty()) throw std::invalid_argument("tuned_params must name at least one parameter");
-  if (low.size() != tuned.size() || high.size() != tuned.size()) {
-    throw std::invalid_argument("param_low and param_high need one value per tuned parameter (" +
-                                std::to_string(tuned.size()) + "), got " +
-                                std::to_string(low.size()) + " and " + std::to_string(high.size()));
-  }
-  for (size_t i = 0; i < tuned.size(); ++i) {
-    const ParameterInfo* info = FindNavigationParameter(tuned[i]);
-    if (!info) throw std::invalid_argument("tuned_params: unknown parameter '" + tuned[i] + "'");
-    if (!(low[i] < high[i]) || low[i] < info->min || high[i] > info->max) {
-      throw std::invalid_argument("range of " + tuned[i] + " must satisfy " +
-                                  std::to_string(info->min) +
-                                  " <= low < high <= " + std::to_string(info->max) + ", got [" +
-                                  std::to_string(low[i]) + ", " + std::to_string(high[i]) + "]");
-    }
-  }
-  const double clip = read.Float("laser_clip");
-  if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
-  spec.observation.push_back(
-      {"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"});
-  for (const std::string& key : read.StringList("observe")) {
-    if (key == "goal") {
-      spec.observation.push_back({"obs:goal",
-                                  DType::kFloat32,
-                                  {2},
-                                  -1e3,
-                                  1e3,
-                                  "m, rad",
-                                  "goal distance and bearing in the robot frame"});
-    } else if (key == "velocity") {
-      spec.observation.push_back(
-          {"obs:velocity", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "v and w"});
-    } else if (key == "params") {
-      spec.observation.push_back({"obs:params",
-                                  DType::kFloat32,
-                                  {static_cast<int64_t>(tuned.size())},
-                                  -1,
-                                  1,
-                                  "1",
-                                  "current tuned parameters, normalised to the action range"});
-    } else {
-      throw std::invalid_argument("observe: unknown key '" + key +
-                                  "' (expected goal, velocity, params)");
-    }
-  }
-  spec.action = {"action",
-                 DType::kFloat32,
-                 {static_cast<int64_t>(tuned.size())},
-                 -1,
-                 1,
-                 "1",
-                 "tuned parameters, -1 = param_low, +1 = param_high"};
-  spec.info = {
-      {"info:success", DType::kBool, {}, 0, 1, "", "reached the goal"},
-      {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
-      {"info:timeout", DType::kBool, {}, 0, 1, "", "hit the 100 s limit"},
-      {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "time since the clock started"},
-      {"info:score", DType::kFloat64, {}, 0, 0.5, "1", "BARN score (at the end)"},
-      {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "mean tracking error so far"},
-      {"info:world", DType::kString, {}, 0, 0, "", "world id"},
-      {"info:params",
-       DType::kFloat64,
-       {static_cast<int64_t>(tuned.size())},
-       -1e9,
-       1e9,
-       "param units",
-       "the applied parameter values"}};
-  return spec;
-}
-
-TuningFace::TuningFace(const ConfigMap& config) : spec_(MakeSpec(config)) {
+TuningFace::TuningFace(const ConfigMap& config) : spec_(TuningSpec(config)) {
   const ConfigReader read(spec_.config, config);
   action_ = {read.StringList("tuned_params"), read.FloatList("param_low"),
              read.FloatList("param_high")};

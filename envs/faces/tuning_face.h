@@ -12,6 +12,7 @@
 #include "envs/faces/env_face.h"
 #include "envs/faces/face_observations.h"
 #include "envs/faces/frozen_policies.h"
+#include "envs/faces/tuning_spec.h"
 
 namespace barn {
 
@@ -25,9 +26,6 @@ double TuningReward(const TuningRewardWeights& weights, bool success, bool colli
 
 class TuningFace : public EnvFace {
  public:
-  // The spec under a config (the number of tuned parameters and the optional
-  // observation keys depend on it). Throws std::invalid_argument for a bad config.
-  static FaceSpec MakeSpec(const ConfigMap& config);
   explicit TuningFace(const ConfigMap& config);
 
   const FaceSpec& spec() const override { return spec_; }
@@ -39,7 +37,7 @@ class TuningFace : public EnvFace {
   // Loads a frozen policy into the face: role "compensation" drives controller rc50 (it
   // takes effect at the next reset). Throws std::invalid_argument for another role or a
   // policy that does not fit.
-  void LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy);
+  void LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy) override;
   // The physical parameter values for an action (after clipping).
   std::vector<double> ParametersFor(const std::vector<float>& action) const;
 

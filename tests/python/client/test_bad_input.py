@@ -70,9 +70,9 @@ def test_bad_kwargs_raise_clear_errors(kwargs, error, needle):
 
 
 def test_only_rgb_array_rendering():
-    from barn_gym.env import TuningEnv
+    from barn_gym.env import BarnEnv
     with pytest.raises(barn_gym.BadRequest, match="render_mode"):
-        TuningEnv(render_mode="human")
+        BarnEnv("tuning", render_mode="human")
 
 
 def test_unknown_kwarg_lists_the_known_ones():

@@ -19,7 +19,7 @@ def compensation():
 
 
 def test_make_vec_uses_the_server_batch_and_declares_same_step(compensation):
-    assert type(compensation).__name__ == "CompensationVectorEnv"
+    assert type(compensation).__name__ == "BarnVectorEnv" and compensation.face == "compensation"
     assert compensation.num_envs == 3
     assert compensation.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
     assert compensation.single_action_space.shape == (2,)

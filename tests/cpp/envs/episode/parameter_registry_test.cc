@@ -86,14 +86,19 @@ struct Fingerprint {
 };
 
 Fingerprint RunFor15Seconds(const World& world, const NavigationConfig& config,
-                const std::string& tuned = "", double value = 0) {
+                            const std::string& tuned = "", double value = 0) {
   NavigationEpisode episode(world, config, 5);
   if (!tuned.empty()) episode.SetParameter(tuned, value);  // before the first planning cycle
   episode.Advance(15.0);
   const PipelineCounters& c = episode.counters();
   const Pose2 pose = episode.robot_pose();
-  return {pose.x,         pose.y,          pose.yaw,       c.global_plans, c.infeasible_plans,
-          c.lm_iterations, c.lm_rejected_steps};
+  return {pose.x,
+          pose.y,
+          pose.yaw,
+          c.global_plans,
+          c.infeasible_plans,
+          c.lm_iterations,
+          c.lm_rejected_steps};
 }
 
 // Every registered parameter, set through the tuner before the first planning cycle, gives

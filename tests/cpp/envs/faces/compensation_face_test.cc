@@ -10,7 +10,7 @@ namespace barn {
 namespace {
 
 TEST(CompensationFaceTest, SpecHasThePapersKeys) {
-  const FaceSpec spec = CompensationFace::MakeSpec({});
+  const FaceSpec spec = CompensationSpec({});
   EXPECT_EQ(spec.name, "compensation");
   EXPECT_DOUBLE_EQ(spec.step_seconds, 0.02);
   EXPECT_EQ(spec.max_episode_steps, 5);
@@ -20,8 +20,8 @@ TEST(CompensationFaceTest, SpecHasThePapersKeys) {
                                             "obs:velocity", "obs:feedforward"}));
   EXPECT_EQ(spec.observation[1].shape, (std::vector<int64_t>{5, 3}));
   EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
-  EXPECT_THROW(CompensationFace::MakeSpec({{"w_tracking", 3.0}}), std::invalid_argument);
-  EXPECT_THROW(CompensationFace::MakeSpec({{"param_names", std::vector<std::string>{"max_vel_x"}}}),
+  EXPECT_THROW(CompensationSpec({{"w_tracking", 3.0}}), std::invalid_argument);
+  EXPECT_THROW(CompensationSpec({{"param_names", std::vector<std::string>{"max_vel_x"}}}),
                std::invalid_argument);
 }
 

@@ -10,7 +10,7 @@ namespace {
 std::string Key(const ArraySpec& spec) { return spec.key; }
 
 TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
-  const FaceSpec spec = TuningFace::MakeSpec({});
+  const FaceSpec spec = TuningSpec({});
   EXPECT_EQ(spec.name, "tuning");
   EXPECT_DOUBLE_EQ(spec.step_seconds, 1.0);
   ASSERT_EQ(spec.observation.size(), 1u);
@@ -30,11 +30,11 @@ TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
 
 TEST(TuningFaceTest, ConfigChangesTheSpec) {
   const FaceSpec spec =
-      TuningFace::MakeSpec({{"tuned_params", std::vector<std::string>{"max_vel_x", "dt_ref"}},
-                            {"param_low", std::vector<double>{0.3, 0.1}},
-                            {"param_high", std::vector<double>{1.5, 0.35}},
-                            {"observe", std::vector<std::string>{"goal", "velocity", "params"}},
-                            {"laser_clip", 5.0}});
+      TuningSpec({{"tuned_params", std::vector<std::string>{"max_vel_x", "dt_ref"}},
+                  {"param_low", std::vector<double>{0.3, 0.1}},
+                  {"param_high", std::vector<double>{1.5, 0.35}},
+                  {"observe", std::vector<std::string>{"goal", "velocity", "params"}},
+                  {"laser_clip", 5.0}});
   EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
   ASSERT_EQ(spec.observation.size(), 4u);
   EXPECT_EQ(spec.observation[1].key, "obs:goal");
@@ -44,7 +44,7 @@ TEST(TuningFaceTest, ConfigChangesTheSpec) {
 
 void ExpectBadConfig(const ConfigMap& config, const std::string& needle) {
   try {
-    TuningFace::MakeSpec(config);
+    TuningSpec(config);
     FAIL() << "expected a config error mentioning " << needle;
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();

@@ -1,0 +1,84 @@
+#include "envs/faces/compensation_spec.h"
+
+#include <stdexcept>
+
+namespace barn {
+namespace {
+
+std::vector<ConfigFieldSpec> CompensationConfigFields() {
+  return {
+      {"world_set", std::string("default"), "", "worlds sampled at each navigation reset"},
+      {"data_dir", std::string(""), "", "the BARN dataset on the server (default $BARN_DATA_DIR)"},
+      {"param_names", std::vector<std::string>{}, "",
+       "planner parameters fixed for the tuner above"},
+      {"param_values", std::vector<double>{}, "param units", "their values"},
+      {"max_feedback_linear", 0.5, "m/s", "dv at action +1"},
+      {"max_feedback_angular", 1.0, "rad/s", "dw at action +1"},
+      {"w_tracking", -10.0, "1/m", "weight of the tracking distance (negative)"},
+      {"r_collision", -10.0, "1", "reward on a collision"},
+      {"laser_clip", 2.0, "m", "scan ranges are clipped to this"},
+      {"laser_noise", true, "", "Gaussian laser noise (sigma 1 mm)"},
+      {"planner_latency", 0.0, "s", "delay from a plan's state to its command"},
+  };
+}
+
+}  // namespace
+
+FaceSpec CompensationSpec(const ConfigMap& config) {
+  const std::vector<ConfigFieldSpec> fields = CompensationConfigFields();
+  const ConfigReader read(fields, config);
+  const double clip = read.Float("laser_clip");
+  if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
+  if (!(read.Float("max_feedback_linear") > 0) || !(read.Float("max_feedback_angular") > 0)) {
+    throw std::invalid_argument("max_feedback_linear and max_feedback_angular must be > 0");
+  }
+  if (read.Float("w_tracking") > 0)
+    throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
+  if (read.StringList("param_names").size() != read.FloatList("param_values").size()) {
+    throw std::invalid_argument("param_names and param_values must have the same length");
+  }
+  FaceSpec spec;
+  spec.name = "compensation";
+  spec.step_seconds = 0.02;
+  spec.max_episode_steps = kCompensationSteps;
+  spec.config = fields;
+  spec.policy_roles = {"tuning"};  // the 1 Hz tuner above
+  spec.observation = {
+      {"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"},
+      {"obs:waypoints",
+       DType::kFloat32,
+       {kCompensationSteps, 3},
+       -100,
+       100,
+       "m, m, rad",
+       "planned poses at 0.02 .. 0.1 s after the plan, relative to the episode's start pose"},
+      {"obs:step",
+       DType::kFloat32,
+       {1},
+       0,
+       kCompensationSteps,
+       "1",
+       "steps taken in this tracking episode (5 only in the final observation)"},
+      {"obs:pose",
+       DType::kFloat32,
+       {3},
+       -100,
+       100,
+       "m, m, rad",
+       "pose relative to the episode's start pose"},
+      {"obs:velocity", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "measured v and w"},
+      {"obs:feedforward", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "the planner's command now"},
+  };
+  spec.action = {"action", DType::kFloat32, {2}, -1, 1, "1", "feedback (dv, dw) / max_feedback_*"};
+  spec.info = {
+      {"info:success", DType::kBool, {}, 0, 1, "", "the navigation episode reached the goal"},
+      {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
+      {"info:timeout", DType::kBool, {}, 0, 1, "", "the navigation episode hit its time limit"},
+      {"info:navigation_done", DType::kBool, {}, 0, 1, "", "the navigation episode ended"},
+      {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "distance to this step's waypoint"},
+      {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "navigation clock"},
+      {"info:world", DType::kString, {}, 0, 0, "", "world id"}};
+  return spec;
+}
+
+}  // namespace barn

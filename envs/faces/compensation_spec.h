@@ -1,0 +1,16 @@
+// The declaration of barn_gym/Compensation-v0 (the seed paper's 50 Hz lower layer): its
+// config with defaults and units, its observation, action and info. Apart from the face so
+// that a frozen compensation policy can read its face_config without the face.
+#pragma once
+
+#include "envs/faces/env_spec.h"
+
+namespace barn {
+
+// One tracking episode: 5 controller steps of 0.02 s, the planner's 0.1 s period.
+inline constexpr int kCompensationSteps = 5;
+
+// The spec under a config; throws std::invalid_argument naming a bad config value.
+FaceSpec CompensationSpec(const ConfigMap& config);
+
+}  // namespace barn

@@ -1,0 +1,14 @@
+// The declaration of barn_gym/Tuning-v0 (the seed paper's 1 Hz upper layer): its config
+// with defaults and units, its observation, action and info. Apart from the face so that a
+// frozen tuning policy can read its face_config without the face.
+#pragma once
+
+#include "envs/faces/env_spec.h"
+
+namespace barn {
+
+// The spec under a config (the number of tuned parameters and the optional observation
+// keys depend on it). Throws std::invalid_argument naming a bad config value.
+FaceSpec TuningSpec(const ConfigMap& config);
+
+}  // namespace barn
