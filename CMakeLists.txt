@@ -84,7 +84,7 @@ barn_add_library(barn_faces envs/faces
   DEPENDS barn_episode Eigen3::Eigen msgpackc-cxx)
 # The env server: wire format, a worker's env host, the supervising process.
 barn_add_library(barn_server server
-  SOURCES wire.cc env_host.cc supervisor.cc
+  SOURCES wire.cc env_host.cc worker_main.cc worker_pool.cc request_handlers.cc supervisor.cc
   DEPENDS barn_faces cppzmq spdlog::spdlog)
 
 add_executable(barn-worlds worlds/barn_worlds_main.cc)

@@ -9,6 +9,7 @@
 
 #include "common/command_line.h"
 #include "server/supervisor.h"
+#include "server/worker_main.h"
 
 namespace barn {
 namespace {
@@ -25,7 +26,7 @@ void OnSignal(int) { Supervisor::RequestStop(); }
 
 int Main(int argc, char** argv) {
   ServerOptions options;
-  options.workers = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  options.pool.workers = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   std::string log_level = "info";
   auto value = [&](int& i) { return OptionValue(argc, argv, &i); };
   std::string worker_endpoint, worker_id;
@@ -34,12 +35,12 @@ int Main(int argc, char** argv) {
     if (arg == "--bind")
       options.bind = value(i);
     else if (arg == "--workers")
-      options.workers = static_cast<int>(ParseInteger(value(i), "--workers", 1, 256));
+      options.pool.workers = static_cast<int>(ParseInteger(value(i), "--workers", 1, 256));
     else if (arg == "--max-message-bytes")
-      options.max_message_bytes =
+      options.limits.max_message_bytes =
           static_cast<size_t>(ParseInteger(value(i), "--max-message-bytes", 1024, 1L << 30));
     else if (arg == "--idle-timeout")
-      options.idle_timeout = ParseNumber(value(i), "--idle-timeout");
+      options.limits.idle_timeout = ParseNumber(value(i), "--idle-timeout");
     else if (arg == "--log-level")
       log_level = value(i);
     else if (arg == "--worker")
@@ -58,7 +59,7 @@ int Main(int argc, char** argv) {
     throw UsageError("unknown --log-level '" + log_level + "'");
   spdlog::set_level(level);
   if (!worker_endpoint.empty()) return RunWorker(worker_endpoint, worker_id);
-  if (!(options.idle_timeout > 0)) throw UsageError("--idle-timeout must be > 0 s");
+  if (!(options.limits.idle_timeout > 0)) throw UsageError("--idle-timeout must be > 0 s");
   struct sigaction action {};
   action.sa_handler = OnSignal;
   sigaction(SIGINT, &action, nullptr);

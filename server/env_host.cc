@@ -27,14 +27,7 @@ std::unique_ptr<EnvFace> MakeFace(const std::string& name, const ConfigMap& conf
 }
 
 // {"ok": true}: the reply of the ops that return nothing else.
-std::string OkOnly() {
-  msgpack::sbuffer buffer;
-  Packer p(buffer);
-  p.pack_map(1);
-  p.pack("ok");
-  p.pack(true);
-  return std::string(buffer.data(), buffer.size());
-}
+std::string OkOnly() { return MsgpackMap().AddValue("ok", true).Bytes(); }
 
 std::optional<uint64_t> OptionalSeed(const MsgpackValue& value) {
   if (value.IsNil()) return std::nullopt;
@@ -209,26 +202,19 @@ std::string EnvHost::Render(const MsgpackValue& request) {
     width = frame.width();
     pixels += frame.RgbBytes();
   }
-  msgpack::sbuffer buffer;
-  Packer p(buffer);
-  p.pack_map(2);
-  p.pack("ok");
-  p.pack(true);
-  p.pack("frames");
-  wire::PackArray(p, DType::kUInt8, {static_cast<int64_t>(envs.size()), height, width, 3},
-                  pixels.data(), pixels.size());
-  return std::string(buffer.data(), buffer.size());
+  const std::vector<int64_t> shape{static_cast<int64_t>(envs.size()), height, width, 3};
+  return MsgpackMap()
+      .AddValue("ok", true)
+      .Add("frames",
+           [&](Packer& p) {
+             wire::PackArray(p, DType::kUInt8, shape, pixels.data(), pixels.size());
+           })
+      .Bytes();
 }
 
 std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* outcomes) const {
   const int64_t n = static_cast<int64_t>(group.envs.size());
-  msgpack::sbuffer buffer;
-  Packer p(buffer);
-  p.pack_map(outcomes ? 6 : 3);
-  p.pack("ok");
-  p.pack(true);
-  p.pack("obs");
-  p.pack_map(static_cast<uint32_t>(group.spec.observation.size()));
+  MsgpackMap obs;
   for (size_t k = 0; k < group.spec.observation.size(); ++k) {
     const ArraySpec& spec = group.spec.observation[k];
     std::vector<float> data;
@@ -241,25 +227,27 @@ std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* o
     }
     std::vector<int64_t> shape{n};
     shape.insert(shape.end(), spec.shape.begin(), spec.shape.end());
-    p.pack(spec.key);
-    wire::PackArray(p, DType::kFloat32, shape, data.data(), data.size() * 4);
+    obs.Add(spec.key, [data = std::move(data), shape = std::move(shape)](Packer& p) {
+      wire::PackArray(p, DType::kFloat32, shape, data.data(), data.size() * 4);
+    });
   }
-  p.pack("info");
-  p.pack_map(static_cast<uint32_t>(group.spec.info.size()));
+  MsgpackMap info;
   for (size_t k = 0; k < group.spec.info.size(); ++k) {
     const ArraySpec& spec = group.spec.info[k];
-    p.pack(spec.key);
     if (spec.dtype == DType::kString) {
-      p.pack_array(static_cast<uint32_t>(n));
+      std::vector<std::string> values;
       for (const Env& env : group.envs)
-        p.pack(env.has_obs ? std::get<std::string>(env.info[k].second) : std::string());
+        values.push_back(env.has_obs ? std::get<std::string>(env.info[k].second) : std::string());
+      info.AddValue(spec.key, std::move(values));
       continue;
     }
     if (spec.dtype == DType::kBool) {
       std::vector<uint8_t> data;
       for (const Env& env : group.envs)
         data.push_back(env.has_obs && std::get<bool>(env.info[k].second));
-      wire::PackArray(p, DType::kBool, {n}, data.data(), data.size());
+      info.Add(spec.key, [data = std::move(data), n](Packer& p) {
+        wire::PackArray(p, DType::kBool, {n}, data.data(), data.size());
+      });
       continue;
     }
     std::vector<double> data;
@@ -275,8 +263,12 @@ std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* o
     }
     std::vector<int64_t> shape{n};
     shape.insert(shape.end(), spec.shape.begin(), spec.shape.end());
-    wire::PackArray(p, DType::kFloat64, shape, data.data(), data.size() * 8);
+    info.Add(spec.key, [data = std::move(data), shape = std::move(shape)](Packer& p) {
+      wire::PackArray(p, DType::kFloat64, shape, data.data(), data.size() * 8);
+    });
   }
+  MsgpackMap reply;
+  reply.AddValue("ok", true).AddMap("obs", std::move(obs)).AddMap("info", std::move(info));
   if (outcomes) {
     std::vector<double> reward;
     std::vector<uint8_t> terminated, truncated;
@@ -285,14 +277,16 @@ std::string EnvHost::Reply(const Group& group, const std::vector<StepOutcome>* o
       terminated.push_back(o.terminated);
       truncated.push_back(o.truncated);
     }
-    p.pack("reward");
-    wire::PackArray(p, DType::kFloat64, {n}, reward.data(), reward.size() * 8);
-    p.pack("terminated");
-    wire::PackArray(p, DType::kBool, {n}, terminated.data(), terminated.size());
-    p.pack("truncated");
-    wire::PackArray(p, DType::kBool, {n}, truncated.data(), truncated.size());
+    reply.Add("reward", [reward, n](Packer& p) {
+      wire::PackArray(p, DType::kFloat64, {n}, reward.data(), reward.size() * 8);
+    });
+    for (auto [key, flags] : {std::pair{"terminated", &terminated}, {"truncated", &truncated}}) {
+      reply.Add(key, [values = *flags, n](Packer& p) {
+        wire::PackArray(p, DType::kBool, {n}, values.data(), values.size());
+      });
+    }
   }
-  return std::string(buffer.data(), buffer.size());
+  return reply.Bytes();
 }
 
 }  // namespace barn

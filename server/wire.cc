@@ -1,6 +1,8 @@
 #include "server/wire.h"
 
 #include <cstring>
+#include <limits>
+#include <stdexcept>
 
 namespace barn::wire {
 
@@ -66,14 +68,19 @@ Array ReadArray(const MsgpackValue& value) {
 
 void PackArray(Packer& p, DType dtype, const std::vector<int64_t>& shape, const void* data,
                size_t bytes) {
-  p.pack_map(3);
-  p.pack("dtype");
-  p.pack(DTypeName(dtype));
-  p.pack("shape");
-  p.pack(shape);
-  p.pack("data");
-  p.pack_bin(static_cast<uint32_t>(bytes));
-  p.pack_bin_body(static_cast<const char*>(data), static_cast<uint32_t>(bytes));
+  if (bytes > std::numeric_limits<uint32_t>::max()) {
+    throw std::length_error("array of " + std::to_string(bytes) +
+                            " bytes exceeds msgpack's 4 GiB bin limit");
+  }
+  MsgpackMap()
+      .AddValue("dtype", std::string(DTypeName(dtype)))
+      .Add("shape", [&](Packer& q) { q.pack(shape); })
+      .Add("data",
+           [&](Packer& q) {
+             q.pack_bin(static_cast<uint32_t>(bytes));
+             q.pack_bin_body(static_cast<const char*>(data), static_cast<uint32_t>(bytes));
+           })
+      .PackTo(p);
 }
 
 void PackArray(Packer& p, const Array& array) {
@@ -98,59 +105,53 @@ void PackConfigValue(Packer& p, const ConfigValue& value) {
       value);
 }
 
-void PackArraySpec(Packer& p, const ArraySpec& a) {
-  p.pack_map(7);
-  p.pack("key");
-  p.pack(a.key);
-  p.pack("dtype");
-  p.pack(DTypeName(a.dtype));
-  p.pack("shape");
-  p.pack(a.shape);
-  p.pack("low");
-  p.pack_double(a.low);
-  p.pack("high");
-  p.pack_double(a.high);
-  p.pack("unit");
-  p.pack(a.unit);
-  p.pack("help");
-  p.pack(a.help);
+MsgpackMap ArraySpecMap(const ArraySpec& a) {
+  MsgpackMap map;
+  map.AddValue("key", a.key)
+      .AddValue("dtype", std::string(DTypeName(a.dtype)))
+      .AddValue("shape", a.shape)
+      .AddDouble("low", a.low)
+      .AddDouble("high", a.high)
+      .AddValue("unit", a.unit)
+      .AddValue("help", a.help);
+  return map;
 }
+
+void PackArraySpec(Packer& p, const ArraySpec& a) { ArraySpecMap(a).PackTo(p); }
 
 }  // namespace
 
 void PackSpec(Packer& p, const FaceSpec& spec) {
-  p.pack_map(8);
-  p.pack("name");
-  p.pack(spec.name);
-  p.pack("step_seconds");
-  p.pack_double(spec.step_seconds);
-  p.pack("max_episode_steps");
-  p.pack(spec.max_episode_steps);
-  p.pack("config");
-  p.pack_array(static_cast<uint32_t>(spec.config.size()));
-  for (const ConfigFieldSpec& field : spec.config) {
-    p.pack_map(5);
-    p.pack("name");
-    p.pack(field.name);
-    p.pack("type");
-    p.pack(ConfigTypeName(field.default_value));
-    p.pack("default");
-    PackConfigValue(p, field.default_value);
-    p.pack("unit");
-    p.pack(field.unit);
-    p.pack("help");
-    p.pack(field.help);
-  }
-  p.pack("observation");
-  p.pack_array(static_cast<uint32_t>(spec.observation.size()));
-  for (const ArraySpec& a : spec.observation) PackArraySpec(p, a);
-  p.pack("action");
-  PackArraySpec(p, spec.action);
-  p.pack("info");
-  p.pack_array(static_cast<uint32_t>(spec.info.size()));
-  for (const ArraySpec& a : spec.info) PackArraySpec(p, a);
-  p.pack("policy_roles");
-  p.pack(spec.policy_roles);
+  MsgpackMap()
+      .AddValue("name", spec.name)
+      .AddDouble("step_seconds", spec.step_seconds)
+      .AddValue("max_episode_steps", spec.max_episode_steps)
+      .Add("config",
+           [&](Packer& q) {
+             q.pack_array(static_cast<uint32_t>(spec.config.size()));
+             for (const ConfigFieldSpec& field : spec.config) {
+               MsgpackMap()
+                   .AddValue("name", field.name)
+                   .AddValue("type", std::string(ConfigTypeName(field.default_value)))
+                   .Add("default", [&](Packer& r) { PackConfigValue(r, field.default_value); })
+                   .AddValue("unit", field.unit)
+                   .AddValue("help", field.help)
+                   .PackTo(q);
+             }
+           })
+      .Add("observation",
+           [&](Packer& q) {
+             q.pack_array(static_cast<uint32_t>(spec.observation.size()));
+             for (const ArraySpec& a : spec.observation) PackArraySpec(q, a);
+           })
+      .Add("action", [&](Packer& q) { PackArraySpec(q, spec.action); })
+      .Add("info",
+           [&](Packer& q) {
+             q.pack_array(static_cast<uint32_t>(spec.info.size()));
+             for (const ArraySpec& a : spec.info) PackArraySpec(q, a);
+           })
+      .AddValue("policy_roles", spec.policy_roles)
+      .PackTo(p);
 }
 
 ConfigMap ReadConfig(const MsgpackValue& value) {
@@ -210,22 +211,11 @@ Array Gather(const std::vector<const Array*>& parts,
 
 std::string ErrorReply(const msgpack::object* id, const std::string& code,
                        const std::string& message) {
-  msgpack::sbuffer buffer;
-  Packer p(buffer);
-  p.pack_map(id ? 3 : 2);
-  p.pack("ok");
-  p.pack(false);
-  if (id) {
-    p.pack("id");
-    p.pack(*id);
-  }
-  p.pack("error");
-  p.pack_map(2);
-  p.pack("code");
-  p.pack(code);
-  p.pack("message");
-  p.pack(message);
-  return std::string(buffer.data(), buffer.size());
+  MsgpackMap reply;
+  reply.AddValue("ok", false);
+  if (id) reply.Add("id", [id](Packer& p) { p.pack(*id); });
+  reply.AddMap("error", MsgpackMap().AddValue("code", code).AddValue("message", message));
+  return reply.Bytes();
 }
 
 }  // namespace barn::wire

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/msgpack_map_writer.h"
 #include "common/msgpack_value.h"
 #include "envs/faces/env_face.h"
 #include "envs/faces/env_spec.h"
@@ -16,7 +17,7 @@ namespace barn::wire {
 
 inline constexpr int kProtocolVersion = 1;
 
-using Packer = msgpack::packer<msgpack::sbuffer>;
+using Packer = MsgpackPacker;
 
 // A request failure that becomes an error reply with this code.
 struct RequestError : std::runtime_error {

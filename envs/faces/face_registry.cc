@@ -7,8 +7,7 @@ namespace barn {
 
 const std::vector<FaceEntry>& Faces() {
   static const std::vector<FaceEntry> faces = {
-      {"tuning", "barn_gym/Tuning-v0", "1 Hz planner-parameter tuning (one step = 1 s)",
-       TuningSpec,
+      {"tuning", "barn_gym/Tuning-v0", "1 Hz planner-parameter tuning (one step = 1 s)", TuningSpec,
        [](const ConfigMap& config) -> std::unique_ptr<EnvFace> {
          return std::make_unique<TuningFace>(config);
        }},

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/msgpack_map_writer.h"
+
 namespace barn::testing {
 
 struct PolicyInputSpec {
@@ -14,17 +16,18 @@ struct PolicyInputSpec {
   int size;
 };
 
-inline void PackFloat32(msgpack::packer<msgpack::sbuffer>& p, const std::vector<float>& values,
+inline void PackFloat32(MsgpackPacker& p, const std::vector<float>& values,
                         std::vector<int> shape) {
-  p.pack_map(3);
-  p.pack("dtype");
-  p.pack("float32");
-  p.pack("shape");
-  p.pack(shape);
-  p.pack("data");
-  p.pack_bin(static_cast<uint32_t>(values.size() * 4));
-  p.pack_bin_body(reinterpret_cast<const char*>(values.data()),
-                  static_cast<uint32_t>(values.size() * 4));
+  MsgpackMap()
+      .AddValue("dtype", std::string("float32"))
+      .AddValue("shape", shape)
+      .Add("data",
+           [&](MsgpackPacker& q) {
+             q.pack_bin(static_cast<uint32_t>(values.size() * 4));
+             q.pack_bin_body(reinterpret_cast<const char*>(values.data()),
+                             static_cast<uint32_t>(values.size() * 4));
+           })
+      .PackTo(p);
 }
 
 // `config` entries are packed as given (strings, numbers or string lists).
@@ -33,49 +36,42 @@ inline std::string BuildPolicy(
     const std::vector<float>& weight, const std::vector<float>& bias,
     const std::vector<std::pair<std::string, std::vector<std::string>>>& string_lists = {},
     const std::vector<std::pair<std::string, std::vector<double>>>& number_lists = {}) {
-  msgpack::sbuffer buffer;
-  msgpack::packer<msgpack::sbuffer> p(buffer);
-  p.pack_map(6);
-  p.pack("format");
-  p.pack("barn-gym-policy");
-  p.pack("version");
-  p.pack(1);
-  p.pack("face");
-  p.pack(face);
-  p.pack("face_config");
-  p.pack_map(static_cast<uint32_t>(string_lists.size() + number_lists.size()));
-  for (const auto& [key, values] : string_lists) {
-    p.pack(key);
-    p.pack(values);
-  }
+  MsgpackMap face_config;
+  for (const auto& [key, values] : string_lists) face_config.AddValue(key, values);
   for (const auto& [key, values] : number_lists) {
-    p.pack(key);
-    p.pack_array(static_cast<uint32_t>(values.size()));
-    for (double v : values) p.pack_double(v);
+    face_config.Add(key, [values = values](MsgpackPacker& p) {
+      p.pack_array(static_cast<uint32_t>(values.size()));
+      for (double v : values) p.pack_double(v);
+    });
   }
-  p.pack("inputs");
-  p.pack_array(static_cast<uint32_t>(inputs.size()));
   int width = 0;
-  for (const PolicyInputSpec& input : inputs) {
-    p.pack_map(2);
-    p.pack("key");
-    p.pack(input.key);
-    p.pack("size");
-    p.pack(input.size);
-    width += input.size;
-  }
-  p.pack("layers");
-  p.pack_array(1);
-  p.pack_map(3);
-  p.pack("weight");
-  PackFloat32(
-      p, weight.empty() ? std::vector<float>(static_cast<size_t>(outputs * width), 0.0f) : weight,
-      {outputs, width});
-  p.pack("bias");
-  PackFloat32(p, bias, {outputs});
-  p.pack("activation");
-  p.pack("linear");
-  return std::string(buffer.data(), buffer.size());
+  for (const PolicyInputSpec& input : inputs) width += input.size;
+  const std::vector<float> weights =
+      weight.empty() ? std::vector<float>(static_cast<size_t>(outputs * width), 0.0f) : weight;
+  return MsgpackMap()
+      .AddValue("format", std::string("barn-gym-policy"))
+      .AddValue("version", 1)
+      .AddValue("face", face)
+      .AddMap("face_config", std::move(face_config))
+      .Add("inputs",
+           [&](MsgpackPacker& p) {
+             p.pack_array(static_cast<uint32_t>(inputs.size()));
+             for (const PolicyInputSpec& input : inputs)
+               MsgpackMap().AddValue("key", input.key).AddValue("size", input.size).PackTo(p);
+           })
+      .Add("layers",
+           [&](MsgpackPacker& p) {
+             p.pack_array(1);
+             MsgpackMap()
+                 .Add("weight",
+                      [&](MsgpackPacker& q) {
+                        PackFloat32(q, weights, {outputs, width});
+                      })
+                 .Add("bias", [&](MsgpackPacker& q) { PackFloat32(q, bias, {outputs}); })
+                 .AddValue("activation", std::string("linear"))
+                 .PackTo(p);
+           })
+      .Bytes();
 }
 
 }  // namespace barn::testing
