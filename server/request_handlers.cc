@@ -368,13 +368,13 @@ void RequestHandlers::Step(const MsgpackValue& request, MsgpackMap& reply) {
     std::string rows;
     for (int j : envs) rows.append(action.bytes, static_cast<size_t>(j) * row, row);
     const int64_t count = static_cast<int64_t>(envs.size());
-    requests[slot] = WorkerRequest("step", group_id)
-                         .Add("action",
-                              [&](Packer& p) {
-                                wire::PackArray(p, DType::kFloat32, {count, width}, rows.data(),
-                                                rows.size());
-                              })
-                         .Bytes();
+    requests[slot] =
+        WorkerRequest("step", group_id)
+            .Add("action",
+                 [&](Packer& p) {
+                   wire::PackArray(p, DType::kFloat32, {count, width}, rows.data(), rows.size());
+                 })
+            .Bytes();
   }
   MergeReplies(group, workers_.Call(requests), true, reply);
   env_steps_ += group.count;
@@ -387,15 +387,15 @@ void RequestHandlers::LoadPolicy(const MsgpackValue& request, MsgpackMap&) {
   const std::string policy = request.Get("policy").Binary();
   std::map<int, std::string> requests;
   for (const auto& [slot, envs] : group.envs_of) {
-    requests[slot] = WorkerRequest("load_policy", group_id)
-                         .AddValue("role", role)
-                         .Add("policy",
-                              [&](Packer& p) {
-                                p.pack_bin(static_cast<uint32_t>(policy.size()));
-                                p.pack_bin_body(policy.data(),
-                                                static_cast<uint32_t>(policy.size()));
-                              })
-                         .Bytes();
+    requests[slot] =
+        WorkerRequest("load_policy", group_id)
+            .AddValue("role", role)
+            .Add("policy",
+                 [&](Packer& p) {
+                   p.pack_bin(static_cast<uint32_t>(policy.size()));
+                   p.pack_bin_body(policy.data(), static_cast<uint32_t>(policy.size()));
+                 })
+            .Bytes();
   }
   workers_.Call(requests);
 }

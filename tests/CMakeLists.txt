@@ -34,7 +34,7 @@ barn_add_tests(worlds barn_worlds
 barn_add_tests(envs/robot barn_robot
   drive_model_test physics_world_test physics_deterministic_test laser_scanner_test)
 barn_add_tests(envs/planning barn_planning
-  costmap_test global_planner_test banded_cholesky_test teb_planner_test)
+  costmap_test global_planner_test banded_cholesky_test teb_optimizer_test teb_planner_test)
 barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_episode_test evaluation_deterministic_test
   episode_render_test)

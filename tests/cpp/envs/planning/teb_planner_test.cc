@@ -206,38 +206,3 @@ TEST(TebPlannerTest, InvalidParametersAreRejected) {
 
 }  // namespace
 }  // namespace barn
-
-namespace barn {
-namespace {
-
-// The analytic Jacobians of every edge kind agree with finite differences on random bands
-// around obstacles and via points, for every footprint model.
-TEST(TebOptimizerTest, AnalyticJacobiansMatchFiniteDifferences) {
-  Random random(21);
-  for (FootprintModel model :
-       {FootprintModel::kRectangle, FootprintModel::kCircle, FootprintModel::kPoint}) {
-    TebParams params;
-    params.footprint = model;
-    params.weight_shortest_path = 1;
-    for (int trial = 0; trial < 20; ++trial) {
-      TimedElasticBand band;
-      band.poses.push_back({0, 0, 0.1});
-      for (int i = 1; i < 12; ++i) {
-        band.poses.push_back(
-            {0.2 * i + 0.05 * random.Normal(), 0.1 * random.Normal(), 0.4 * random.Normal()});
-      }
-      for (int i = 0; i + 1 < band.size(); ++i) band.dts.push_back(0.1 + 0.3 * random.Uniform());
-      TebProblem problem;
-      problem.start_linear_velocity = random.Uniform();
-      problem.start_angular_velocity = random.Normal();
-      for (int k = 0; k < 15; ++k)
-        problem.obstacles.push_back({2.4 * random.Uniform(), 0.6 * random.Normal()});
-      problem.via_points = {{0.7, 0.1}, {1.6, -0.1}};
-      // Finite differences truncate at ~1e-4 here; a wrong derivative is off by O(1).
-      EXPECT_LT(TebJacobianError(band, problem, params), 1e-3) << "trial " << trial;
-    }
-  }
-}
-
-}  // namespace
-}  // namespace barn
