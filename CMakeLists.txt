@@ -34,6 +34,9 @@ find_package(ZLIB REQUIRED)
 find_package(msgpack REQUIRED)  # msgpack-cxx 4.x: target msgpackc-cxx
 find_package(cppzmq REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(PNG REQUIRED)
 
 # One static library per folder, each linked only to the layers below it:
 #   barn_common -> barn_worlds -> barn_robot -> barn_planning -> barn_episode -> barn_faces
@@ -57,7 +60,7 @@ endfunction()
 # reading, command lines.
 barn_add_library(barn_common common
   SOURCES random.cc npy.cc image.cc msgpack_value.cc command_line.cc
-  DEPENDS ZLIB::ZLIB msgpackc-cxx)
+  DEPENDS ZLIB::ZLIB PNG::PNG msgpackc-cxx CLI11::CLI11)
 # World model, BARN dataset loader, generator, difficulty metrics, world sets.
 barn_add_library(barn_worlds worlds
   SOURCES occupancy_grid.cc world.cc sdf_world_file.cc reference_path.cc barn_dataset.cc
@@ -76,7 +79,7 @@ barn_add_library(barn_planning envs/planning
 # rendering, the BARN evaluation.
 barn_add_library(barn_episode envs/episode
   SOURCES navigation_config.cc parameter_registry.cc navigation_episode.cc episode_render.cc evaluation.cc
-  DEPENDS barn_planning)
+  DEPENDS barn_planning nlohmann_json::nlohmann_json)
 # The env faces: specs, faces, observations, frozen policies, the face registry.
 barn_add_library(barn_faces envs/faces
   SOURCES env_spec.cc env_face.cc face_observations.cc policy.cc frozen_policies.cc

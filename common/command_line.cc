@@ -5,11 +5,6 @@
 
 namespace barn {
 
-std::string OptionValue(int argc, char** argv, int* i) {
-  if (*i + 1 >= argc) throw UsageError(std::string(argv[*i]) + " needs a value");
-  return argv[++*i];
-}
-
 long ParseInteger(const std::string& text, const std::string& what, long min, long max) {
   size_t used = 0;
   long value = 0;
@@ -39,17 +34,50 @@ double ParseNumber(const std::string& text, const std::string& what) {
   return value;
 }
 
-int RunCommandLine(const char* program, const char* usage, const std::function<int()>& body) {
+CLI::Validator IntegerIn(long min, long max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  return CLI::Validator(
+      [min, max, range](std::string& text) -> std::string {
+        size_t used = 0;
+        long value = 0;
+        try {
+          value = std::stol(text, &used);
+        } catch (const std::logic_error&) {
+          used = 0;
+        }
+        if (text.empty() || used != text.size() || value < min || value > max)
+          return "must be an integer in " + range + ", got '" + text + "'";
+        return "";
+      },
+      "in " + range);
+}
+
+int RunCommandLine(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  const std::string program = app.get_name();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    std::fputs(app.help("", CLI::AppFormatMode::All).c_str(), stdout);
+    return 0;
+  } catch (const CLI::ParseError& error) {
+    std::fprintf(stderr, "%s: %s\nRun with --help for more information.\n", program.c_str(),
+                 error.what());
+    return 2;
+  }
   try {
     return body();
   } catch (const UsageError& error) {
-    std::fprintf(stderr, "%s: %s\n%s", program, error.what(), usage);
+    std::fprintf(stderr, "%s: %s\nRun with --help for more information.\n", program.c_str(),
+                 error.what());
     return 2;
   } catch (const std::invalid_argument& error) {  // a bad value inside an argument
-    std::fprintf(stderr, "%s: %s\n", program, error.what());
+    std::fprintf(stderr, "%s: %s\n", program.c_str(), error.what());
     return 2;
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s: %s\n", program, error.what());
+    std::fprintf(stderr, "%s: %s\n", program.c_str(), error.what());
     return 1;
   }
 }

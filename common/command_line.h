@@ -1,27 +1,32 @@
-// What the command-line tools share: the usage-error type, strict number parsing that
-// names the bad argument, and the top-level handler that turns errors into exit codes
-// (2: bad usage or argument, 1: anything else that failed).
+// What the command-line tools share: parsing with CLI11 and one way of ending. Usage
+// errors (a bad or missing argument) exit with status 2 and a message naming the argument;
+// a bad value found later (std::invalid_argument) also exits 2; anything else that failed
+// exits 1. Help exits 0.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <stdexcept>
 #include <string>
 
 namespace barn {
 
+// A usage error found after parsing (a combination of arguments that does not work).
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-// The value after option argv[*i] (advancing *i); throws UsageError when it is missing.
-std::string OptionValue(int argc, char** argv, int* i);
 
 // The whole of `text` as an integer in [min, max]; throws UsageError naming `what`.
 long ParseInteger(const std::string& text, const std::string& what, long min, long max);
 // The whole of `text` as a finite number; throws UsageError naming `what`.
 double ParseNumber(const std::string& text, const std::string& what);
 
-// Runs `body`; prints errors as "program: message" (with the usage for UsageError).
-int RunCommandLine(const char* program, const char* usage, const std::function<int()>& body);
+// A CLI11 check that an option's text is a whole integer in [min, max]; its message reads
+// "--runs: must be an integer in [1, 1000], got '0'".
+CLI::Validator IntegerIn(long min, long max);
+
+// Parses argv into `app`, then runs `body`; prints errors as "program: message" and
+// returns the exit status described above.
+int RunCommandLine(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
 }  // namespace barn

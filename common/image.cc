@@ -1,6 +1,6 @@
 #include "common/image.h"
 
-#include <zlib.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,24 +8,7 @@
 #include <stdexcept>
 
 namespace barn {
-namespace {
-
-void AppendU32(std::string& out, uint32_t v) {
-  out.push_back(static_cast<char>(v >> 24));
-  out.push_back(static_cast<char>(v >> 16));
-  out.push_back(static_cast<char>(v >> 8));
-  out.push_back(static_cast<char>(v));
-}
-
-void AppendChunk(std::string& out, const char* type, const std::string& data) {
-  AppendU32(out, static_cast<uint32_t>(data.size()));
-  const std::string body = std::string(type, 4) + data;
-  out += body;
-  AppendU32(out, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(body.data()),
-                                             static_cast<uInt>(body.size()))));
-}
-
-}  // namespace
+static_assert(sizeof(Rgb) == 3, "pixels are packed r, g, b bytes");
 
 Image::Image(int width, int height, Rgb background)
     : width_(width), height_(height), pixels_(static_cast<size_t>(width) * height, background) {
@@ -80,34 +63,23 @@ std::string Image::RgbBytes() const {
   return bytes;
 }
 
+// libpng's simplified writer: 8-bit RGB, default compression.
 std::string Image::EncodePng() const {
-  std::string raw;
-  raw.reserve(static_cast<size_t>(height_) * (1 + 3 * width_));
-  for (int y = 0; y < height_; ++y) {
-    raw.push_back(0);  // filter type: none
-    for (int x = 0; x < width_; ++x) {
-      const Rgb p = At(x, y);
-      raw.push_back(static_cast<char>(p.r));
-      raw.push_back(static_cast<char>(p.g));
-      raw.push_back(static_cast<char>(p.b));
-    }
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(width_);
+  image.height = static_cast<png_uint_32>(height_);
+  image.format = PNG_FORMAT_RGB;
+  const png_int_32 stride = 3 * width_;
+  png_alloc_size_t size = 0;
+  if (!png_image_write_to_memory(&image, nullptr, &size, 0, pixels_.data(), stride, nullptr)) {
+    throw std::runtime_error(std::string("PNG encoding failed: ") + image.message);
   }
-  uLongf compressed_size = compressBound(static_cast<uLong>(raw.size()));
-  std::string compressed(compressed_size, '\0');
-  if (compress2(reinterpret_cast<Bytef*>(compressed.data()), &compressed_size,
-                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()),
-                6) != Z_OK) {
-    throw std::runtime_error("PNG compression failed");
+  std::string png(size, '\0');
+  if (!png_image_write_to_memory(&image, png.data(), &size, 0, pixels_.data(), stride, nullptr)) {
+    throw std::runtime_error(std::string("PNG encoding failed: ") + image.message);
   }
-  compressed.resize(compressed_size);
-  std::string png("\x89PNG\r\n\x1a\n", 8);
-  std::string header;
-  AppendU32(header, static_cast<uint32_t>(width_));
-  AppendU32(header, static_cast<uint32_t>(height_));
-  header += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, no interlace
-  AppendChunk(png, "IHDR", header);
-  AppendChunk(png, "IDAT", compressed);
-  AppendChunk(png, "IEND", "");
+  png.resize(size);
   return png;
 }
 

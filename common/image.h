@@ -1,4 +1,4 @@
-// A small RGB raster with the few primitives the renderers need, and a PNG encoder (zlib).
+// A small RGB raster with the few primitives the renderers need, and PNG output (libpng).
 #pragma once
 
 #include <cstdint>

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libbox2d-dev cppzmq-dev libzmq3-dev libmsgpack-cxx-dev libboost-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libtinyxml2-dev zlib1g-dev clang-format
+  libtinyxml2-dev zlib1g-dev libpng-dev nlohmann-json3-dev libcli11-dev clang-format
   python3 python3-venv python3-pip
 )
 missing=()

@@ -21,54 +21,13 @@
 namespace barn {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: barn-worlds [--worlds SET] [--data DIR] COMMAND\n"
-    "  list                         one line per world of SET\n"
-    "  show N [--png FILE]          world N of SET as text (and a picture)\n"
-    "  generate --seed S --count K --out DIR\n"
-    "                               write K generated worlds in the BARN layout\n"
-    "  metrics                      the five BARN difficulty metrics per world\n"
-    "SET: default (embedded generated worlds, the default), barn:all, barn:test, barn:train,\n"
-    "     barn:N[,M...], gen:SEED:COUNT. DIR: the BARN dataset (default $BARN_DATA_DIR).\n";
-
 struct Arguments {
   std::string worlds = "default";
   std::string data_dir;
-  std::string command;
-  std::vector<std::string> positional;
+  int world = 0;  // show's world number
   std::string png, out;
-  std::string seed, count;
+  int64_t seed = 0, count = 0;
 };
-
-Arguments ParseArguments(int argc, char** argv) {
-  Arguments args;
-  auto value = [&](int& i) { return OptionValue(argc, argv, &i); };
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--worlds")
-      args.worlds = value(i);
-    else if (arg == "--data")
-      args.data_dir = value(i);
-    else if (arg == "--png")
-      args.png = value(i);
-    else if (arg == "--out")
-      args.out = value(i);
-    else if (arg == "--seed")
-      args.seed = value(i);
-    else if (arg == "--count")
-      args.count = value(i);
-    else if (arg == "-h" || arg == "--help")
-      args.command = "help";
-    else if (arg.rfind("--", 0) == 0)
-      throw UsageError("unknown option " + arg);
-    else if (args.command.empty())
-      args.command = arg;
-    else
-      args.positional.push_back(arg);
-  }
-  if (args.command.empty()) throw UsageError("no command given");
-  return args;
-}
 
 WorldSet OpenSet(const Arguments& args) {
   return WorldSet::Parse(args.worlds, BarnDataDirFromEnvironment(args.data_dir));
@@ -86,10 +45,12 @@ int List(const Arguments& args) {
 }
 
 int Show(const Arguments& args) {
-  if (args.positional.size() != 1) throw UsageError("show takes one world number");
   const WorldSet set = OpenSet(args);
-  const int position =
-      static_cast<int>(ParseInteger(args.positional[0], "world number", 0, set.size() - 1));
+  if (args.world >= set.size()) {
+    throw UsageError("world number must be an integer in [0, " + std::to_string(set.size() - 1) +
+                     "], got " + std::to_string(args.world));
+  }
+  const int position = args.world;
   const World world = set.Load(position);
   std::printf("world %s (position %d of set %s)\n", world.id.c_str(), position, set.name().c_str());
   std::printf("start (%.3f, %.3f) m, yaw %.3f rad; goal (%.3f, %.3f) m, radius %.2f m\n",
@@ -131,15 +92,11 @@ int Show(const Arguments& args) {
 }
 
 int Generate(const Arguments& args) {
-  if (args.seed.empty() || args.count.empty() || args.out.empty()) {
-    throw UsageError("generate needs --seed S --count K --out DIR");
-  }
-  const long seed = ParseInteger(args.seed, "--seed", 0, 9007199254740991L);
-  const long count = ParseInteger(args.count, "--count", 1, 1000000);
+  const int64_t seed = args.seed, count = args.count;
   namespace fs = std::filesystem;
   fs::create_directories(fs::path(args.out) / "path_files");
   fs::create_directories(fs::path(args.out) / "grid_files");
-  for (long i = 0; i < count; ++i) {
+  for (int64_t i = 0; i < count; ++i) {
     const GeneratedWorld generated =
         GenerateBarnWorld(static_cast<uint64_t>(seed), static_cast<uint64_t>(i));
     const World world = MakeBarnWorld("gen", generated.grid, generated.path);
@@ -153,8 +110,8 @@ int Generate(const Arguments& args) {
         n.c_str(), generated.params.fill_pct, generated.params.smooth_iter, world.cylinders.size(),
         world.path.length, generated.attempts);
   }
-  std::printf("wrote %ld worlds to %s (BARN layout: world_N.world, path_files/, grid_files/)\n",
-              count, args.out.c_str());
+  std::printf("wrote %lld worlds to %s (BARN layout: world_N.world, path_files/, grid_files/)\n",
+              static_cast<long long>(count), args.out.c_str());
   return 0;
 }
 
@@ -176,22 +133,41 @@ int Metrics(const Arguments& args) {
   return 0;
 }
 
-int Main(int argc, char** argv) {
-  const Arguments args = ParseArguments(argc, argv);
-  if (args.command == "help") {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (args.command == "list") return List(args);
-  if (args.command == "show") return Show(args);
-  if (args.command == "generate") return Generate(args);
-  if (args.command == "metrics") return Metrics(args);
-  throw UsageError("unknown command '" + args.command + "'");
-}
-
 }  // namespace
 }  // namespace barn
 
 int main(int argc, char** argv) {
-  return barn::RunCommandLine("barn-worlds", barn::kUsage, [&] { return barn::Main(argc, argv); });
+  using namespace barn;
+  CLI::App app{"Inspect, draw, generate and measure world sets.", "barn-worlds"};
+  Arguments args;
+  app.add_option("--worlds", args.worlds,
+                 "world set: default (embedded generated worlds), barn:all, barn:test, "
+                 "barn:train, barn:N[,M...], gen:SEED:COUNT")
+      ->capture_default_str();
+  app.add_option("--data", args.data_dir, "the BARN dataset (default $BARN_DATA_DIR)");
+  app.require_subcommand(0, 1);
+  app.fallthrough();  // --worlds and --data after the command too
+  CLI::App* list = app.add_subcommand("list", "one line per world of the set");
+  CLI::App* show = app.add_subcommand("show", "one world of the set as text (and a picture)");
+  show->add_option("N", args.world, "the world's position in the set")
+      ->required()
+      ->check(IntegerIn(0, 99999999));
+  show->add_option("--png", args.png, "also draw it into this PNG file");
+  CLI::App* generate =
+      app.add_subcommand("generate", "write generated worlds in the BARN dataset layout");
+  generate->add_option("--seed", args.seed, "generator seed")
+      ->required()
+      ->check(IntegerIn(0, 9007199254740991L));
+  generate->add_option("--count", args.count, "how many worlds")
+      ->required()
+      ->check(IntegerIn(1, 1000000));
+  generate->add_option("--out", args.out, "folder to write them to")->required();
+  CLI::App* metrics = app.add_subcommand("metrics", "the five BARN difficulty metrics per world");
+  return RunCommandLine(app, argc, argv, [&] {
+    if (list->parsed()) return List(args);
+    if (show->parsed()) return Show(args);
+    if (generate->parsed()) return Generate(args);
+    if (metrics->parsed()) return Metrics(args);
+    throw UsageError("no command given (list, show, generate or metrics)");
+  });
 }

@@ -1,7 +1,8 @@
 // barn-eval: headless BARN evaluation of the navigation stack over a world set.
-//   barn-eval --worlds SET --controller fc10|fc50 [--param NAME=VALUE ...] [--runs N]
-//             [--jobs J] [--seed S] [--data DIR] [--no-noise] [--drive skid|ideal]
-//             --out FILE [--render DIR]
+//   barn-eval --out FILE [--worlds SET] [--controller fc10|fc50] [--param NAME=VALUE ...]
+//             [--runs N] [--jobs J] [--seed S] [--data DIR] [--no-noise] [--drive skid|ideal]
+//             [--latency SECONDS] [--render DIR] [--quiet]
+//   barn-eval --list-params
 #include <unistd.h>
 
 #include <cstdio>
@@ -17,84 +18,33 @@
 namespace barn {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: barn-eval --out FILE [--worlds SET] [--controller fc10|fc50] [--param NAME=VALUE ...]\n"
-    "                 [--runs N] [--jobs J] [--seed S] [--data DIR] [--no-noise]\n"
-    "                 [--drive skid|ideal] [--latency SECONDS] [--render DIR] [--quiet]\n"
-    "       barn-eval --list-params\n"
-    "  SET: default (embedded generated worlds), barn:test, barn:all, barn:train, barn:N[,M...],\n"
-    "       gen:SEED:COUNT. DIR: the BARN dataset (default $BARN_DATA_DIR).\n"
-    "  --jobs defaults to the number of cores; --runs to 1 (the challenge runs 10).\n";
-
-int Main(int argc, char** argv) {
-  EvaluationOptions options;
-  options.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
-  std::string out, data_dir;
-  bool quiet = false;
-  auto value = [&](int& i) { return OptionValue(argc, argv, &i); };
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--worlds")
-      options.world_set = value(i);
-    else if (arg == "--controller") {
-      const std::string name = value(i);
-      options.config.controller = ParseController(name);
-      if (options.config.controller == ControllerKind::kRc50) {
-        throw UsageError(
-            "controller rc50 needs a compensation policy; barn-eval runs fc10 and fc50");
-      }
-    } else if (arg == "--param") {
-      const std::string assignment = value(i);
-      const size_t equals = assignment.find('=');
-      if (equals == std::string::npos)
-        throw UsageError("--param needs NAME=VALUE, got '" + assignment + "'");
-      const std::string name = assignment.substr(0, equals), text = assignment.substr(equals + 1);
-      if (!FindNavigationParameter(name))
-        throw UsageError("unknown parameter '" + name + "' (see --list-params)");
-      const double number = ParseNumber(text, "--param " + name);
-      options.params.emplace_back(name, number);
-    } else if (arg == "--runs")
-      options.runs = static_cast<int>(ParseInteger(value(i), "--runs", 1, 1000));
-    else if (arg == "--jobs")
-      options.jobs = static_cast<int>(ParseInteger(value(i), "--jobs", 1, 256));
-    else if (arg == "--seed")
-      options.seed = static_cast<uint64_t>(ParseInteger(value(i), "--seed", 0, 9007199254740991L));
-    else if (arg == "--data")
-      data_dir = value(i);
-    else if (arg == "--out")
-      out = value(i);
-    else if (arg == "--render")
-      options.render_dir = value(i);
-    else if (arg == "--no-noise")
-      options.config.laser_noise = false;
-    else if (arg == "--latency") {
-      options.config.planner_latency = ParseNumber(value(i), "--latency");
-    } else if (arg == "--drive") {
-      const std::string drive = value(i);
-      if (drive == "skid")
-        options.config.robot.drive = DriveKind::kSkidSteer;
-      else if (drive == "ideal")
-        options.config.robot.drive = DriveKind::kIdealUnicycle;
-      else
-        throw UsageError("--drive must be skid or ideal, got '" + drive + "'");
-    } else if (arg == "--quiet")
-      quiet = true;
-    else if (arg == "--list-params") {
-      std::printf("%-34s %-8s %10s %10s %10s  %s\n", "name", "unit", "default", "min", "max",
-                  "meaning");
-      const NavigationConfig defaults = DefaultNavigationConfig();
-      for (const ParameterInfo& p : NavigationParameters()) {
-        std::printf("%-34s %-8s %10.4g %10.4g %10.4g  %s\n", p.name.c_str(), p.unit.c_str(),
-                    GetNavigationParameter(defaults, p.name), p.min, p.max, p.help.c_str());
-      }
-      return 0;
-    } else if (arg == "-h" || arg == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else {
-      throw UsageError("unknown argument '" + arg + "'");
-    }
+void ListParams() {
+  std::printf("%-34s %-8s %10s %10s %10s  %s\n", "name", "unit", "default", "min", "max",
+              "meaning");
+  const NavigationConfig defaults = DefaultNavigationConfig();
+  for (const ParameterInfo& p : NavigationParameters()) {
+    std::printf("%-34s %-8s %10.4g %10.4g %10.4g  %s\n", p.name.c_str(), p.unit.c_str(),
+                GetNavigationParameter(defaults, p.name), p.min, p.max, p.help.c_str());
   }
+}
+
+// "NAME=VALUE" into the option's list; UsageError naming what is wrong.
+std::pair<std::string, double> ParseAssignment(const std::string& assignment) {
+  const size_t equals = assignment.find('=');
+  if (equals == std::string::npos)
+    throw UsageError("--param needs NAME=VALUE, got '" + assignment + "'");
+  const std::string name = assignment.substr(0, equals), text = assignment.substr(equals + 1);
+  if (!FindNavigationParameter(name))
+    throw UsageError("unknown parameter '" + name + "' (see --list-params)");
+  return {name, ParseNumber(text, "--param " + name)};
+}
+
+int Run(EvaluationOptions options, const std::string& out, const std::string& data_dir,
+        const std::vector<std::string>& assignments, bool quiet) {
+  for (const std::string& assignment : assignments)
+    options.params.push_back(ParseAssignment(assignment));
+  if (options.config.controller == ControllerKind::kRc50)
+    throw UsageError("controller rc50 needs a compensation policy; barn-eval runs fc10 and fc50");
   if (out.empty()) throw UsageError("--out FILE is required");
   options.data_dir = BarnDataDirFromEnvironment(data_dir);
   // Fail before hours of work, not after, and leave no empty report behind on failure.
@@ -136,5 +86,57 @@ int Main(int argc, char** argv) {
 }  // namespace barn
 
 int main(int argc, char** argv) {
-  return barn::RunCommandLine("barn-eval", barn::kUsage, [&] { return barn::Main(argc, argv); });
+  using namespace barn;
+  CLI::App app{
+      "Headless BARN evaluation of the navigation stack: every world of a set, N runs each, "
+      "scored as the BARN challenge scores them, over J worker processes.",
+      "barn-eval"};
+  EvaluationOptions options;
+  options.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  std::string out, data_dir, controller = "fc10", drive = "skid";
+  std::vector<std::string> assignments;
+  bool quiet = false, list_params = false, no_noise = false;
+  app.add_option("--out", out, "the JSON report to write (required)")
+      ->check([](const std::string& path) {
+        return path.rfind('-', 0) == 0 ? "a file name, not an option: " + path : std::string();
+      });
+  app.add_option("--worlds", options.world_set,
+                 "world set: default (embedded generated worlds), barn:test, barn:all, "
+                 "barn:train, barn:N[,M...], gen:SEED:COUNT")
+      ->capture_default_str();
+  app.add_option("--controller", controller, "fc10 or fc50")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fc10", "fc50", "rc50"}));
+  app.add_option("--param", assignments, "NAME=VALUE: a navigation parameter (see --list-params)");
+  app.add_option("--runs", options.runs, "runs per world (the challenge runs 10)")
+      ->capture_default_str()
+      ->check(IntegerIn(1, 1000));
+  app.add_option("--jobs", options.jobs, "worker processes (default: the number of cores)")
+      ->check(IntegerIn(1, 256));
+  app.add_option("--seed", options.seed, "seed of the runs")
+      ->capture_default_str()
+      ->check(IntegerIn(0, 9007199254740991L));
+  app.add_option("--data", data_dir, "the BARN dataset (default $BARN_DATA_DIR)");
+  app.add_flag("--no-noise", no_noise, "an exact laser (no range noise)");
+  app.add_option("--drive", drive, "skid (the Jackal's traction) or ideal (a unicycle)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"skid", "ideal"}));
+  app.add_option("--latency", options.config.planner_latency,
+                 "seconds from a plan's state to its command")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--render", options.render_dir, "one PNG per world into this folder");
+  app.add_flag("--quiet", quiet, "no progress lines");
+  app.add_flag("--list-params", list_params,
+               "list every settable parameter with unit, default and range");
+  return RunCommandLine(app, argc, argv, [&] {
+    if (list_params) {
+      ListParams();
+      return 0;
+    }
+    options.config.controller = ParseController(controller);
+    options.config.laser_noise = !no_noise;
+    options.config.robot.drive =
+        drive == "ideal" ? DriveKind::kIdealUnicycle : DriveKind::kSkidSteer;
+    return Run(options, out, data_dir, assignments, quiet);
+  });
 }

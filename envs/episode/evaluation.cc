@@ -7,10 +7,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
-#include <sstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "common/random.h"
@@ -44,29 +45,49 @@ void RenderWorldRuns(const World& world, const std::vector<std::vector<Point2>>&
   image.WritePng((std::filesystem::path(dir) / (name + ".png")).string());
 }
 
-// One line per world on the pipe from a worker: "position run s c t time score track sim ..."
+using Json = nlohmann::ordered_json;  // keys in the order written
+
+// A report number at 9 significant digits (the report's precision: a time of 18.9 s reads
+// 18.9, not 18.900000000000002); non-finite values stay NaN, which the report writes as null.
+double ReportNumber(double value) {
+  if (!std::isfinite(value)) return NAN;
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
+  return std::strtod(buffer, nullptr);
+}
+
+Json RunToJson(const RunRecord& r) {
+  return {{"success", r.success},
+          {"collision", r.collision},
+          {"timeout", r.timeout},
+          {"time", r.time},
+          {"score", r.score},
+          {"tracking_error", r.tracking_error},
+          {"sim_seconds", r.sim_seconds}};
+}
+
+// One line per world on the pipe from a worker: {"position": p, "runs": [...]} (numbers
+// exact: nlohmann writes the shortest decimal that reads back as the same double).
 std::string EncodeRecord(int position, const WorldRecord& record) {
-  std::ostringstream out;
-  out.precision(17);
-  out << position << ' ' << record.runs.size();
-  for (const RunRecord& r : record.runs) {
-    out << ' ' << r.success << ' ' << r.collision << ' ' << r.timeout << ' ' << r.time << ' '
-        << r.score << ' ' << r.tracking_error << ' ' << r.sim_seconds;
-  }
-  out << '\n';
-  return out.str();
+  Json runs = Json::array();
+  for (const RunRecord& r : record.runs) runs.push_back(RunToJson(r));
+  return Json{{"position", position}, {"runs", runs}}.dump() + "\n";
 }
 
 bool DecodeRecord(const std::string& line, int* position, WorldRecord* record) {
-  std::istringstream in(line);
-  size_t runs = 0;
-  if (!(in >> *position >> runs)) return false;
-  record->runs.resize(runs);
-  for (RunRecord& r : record->runs) {
-    if (!(in >> r.success >> r.collision >> r.timeout >> r.time >> r.score >> r.tracking_error >>
-          r.sim_seconds)) {
-      return false;
+  const Json json = Json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (json.is_discarded() || !json.contains("position") || !json.contains("runs")) return false;
+  try {
+    *position = json.at("position").get<int>();
+    record->runs.clear();
+    for (const Json& r : json.at("runs")) {
+      record->runs.push_back({r.at("success").get<bool>(), r.at("collision").get<bool>(),
+                              r.at("timeout").get<bool>(), r.at("time").get<double>(),
+                              r.at("score").get<double>(), r.at("tracking_error").get<double>(),
+                              r.at("sim_seconds").get<double>()});
     }
+  } catch (const Json::exception&) {
+    return false;
   }
   return true;
 }
@@ -81,22 +102,6 @@ void WriteAll(int fd, const std::string& data) {
     }
     written += static_cast<size_t>(n);
   }
-}
-
-std::string Number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
-  return buffer;
-}
-
-std::string Quote(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
 }
 
 }  // namespace
@@ -284,43 +289,45 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options,
 }
 
 std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions& options) {
-  std::ostringstream out;
-  out << "{\n  \"worlds\": [\n";
-  for (size_t w = 0; w < report.worlds.size(); ++w) {
-    const WorldRecord& world = report.worlds[w];
-    out << "    {\"world\": " << Quote(world.world) << ", \"runs\": [";
-    for (size_t r = 0; r < world.runs.size(); ++r) {
-      const RunRecord& run = world.runs[r];
-      out << (r ? ", " : "") << "{\"success\": " << (run.success ? "true" : "false")
-          << ", \"collision\": " << (run.collision ? "true" : "false")
-          << ", \"timeout\": " << (run.timeout ? "true" : "false")
-          << ", \"time\": " << Number(run.time) << ", \"score\": " << Number(run.score)
-          << ", \"tracking_error\": " << Number(run.tracking_error) << "}";
+  Json worlds = Json::array();
+  for (const WorldRecord& world : report.worlds) {
+    Json runs = Json::array();
+    for (const RunRecord& r : world.runs) {
+      runs.push_back({{"success", r.success},
+                      {"collision", r.collision},
+                      {"timeout", r.timeout},
+                      {"time", ReportNumber(r.time)},
+                      {"score", ReportNumber(r.score)},
+                      {"tracking_error", ReportNumber(r.tracking_error)}});
     }
-    out << "]}" << (w + 1 < report.worlds.size() ? "," : "") << "\n";
+    worlds.push_back({{"world", world.world}, {"runs", std::move(runs)}});
   }
+  // Non-finite numbers (a mean time with no successful run) are written as null.
   const EvaluationSummary& s = report.summary;
-  out << "  ],\n  \"summary\": {\"success\": " << Number(s.success)
-      << ", \"collision\": " << Number(s.collision) << ", \"timeout\": " << Number(s.timeout)
-      << ", \"time\": " << Number(s.time) << ", \"score\": " << Number(s.score)
-      << ", \"tracking_error\": " << Number(s.tracking_error) << ", \"episodes\": " << s.episodes
-      << ", \"sim_seconds\": " << Number(s.sim_seconds)
-      << ", \"wall_seconds\": " << Number(s.wall_seconds) << "},\n";
-  out << "  \"config\": {\"worlds\": " << Quote(options.world_set)
-      << ", \"controller\": " << Quote(ControllerName(options.config.controller))
-      << ", \"runs\": " << options.runs << ", \"seed\": " << options.seed
-      << ", \"laser_noise\": " << (options.config.laser_noise ? "true" : "false")
-      << ", \"planner_latency\": " << Number(options.config.planner_latency) << ", \"drive\": "
-      << Quote(options.config.robot.drive == DriveKind::kSkidSteer ? "skid" : "ideal")
-      << ", \"params\": {";
+  const Json summary = {{"success", ReportNumber(s.success)},
+                        {"collision", ReportNumber(s.collision)},
+                        {"timeout", ReportNumber(s.timeout)},
+                        {"time", ReportNumber(s.time)},
+                        {"score", ReportNumber(s.score)},
+                        {"tracking_error", ReportNumber(s.tracking_error)},
+                        {"episodes", s.episodes},
+                        {"sim_seconds", ReportNumber(s.sim_seconds)},
+                        {"wall_seconds", ReportNumber(s.wall_seconds)}};
   const NavigationConfig config = ConfigWithParams(options);
-  const auto& parameters = NavigationParameters();
-  for (size_t i = 0; i < parameters.size(); ++i) {
-    out << (i ? ", " : "") << Quote(parameters[i].name) << ": "
-        << Number(GetNavigationParameter(config, parameters[i].name));
-  }
-  out << "}}\n}\n";
-  return out.str();
+  Json params = Json::object();
+  for (const ParameterInfo& p : NavigationParameters())
+    params[p.name] = ReportNumber(GetNavigationParameter(config, p.name));
+  const Json settings = {
+      {"worlds", options.world_set},
+      {"controller", ControllerName(options.config.controller)},
+      {"runs", options.runs},
+      {"seed", options.seed},
+      {"laser_noise", options.config.laser_noise},
+      {"planner_latency", ReportNumber(options.config.planner_latency)},
+      {"drive", options.config.robot.drive == DriveKind::kSkidSteer ? "skid" : "ideal"},
+      {"params", std::move(params)}};
+  const Json out = {{"worlds", std::move(worlds)}, {"summary", summary}, {"config", settings}};
+  return out.dump(2) + "\n";
 }
 
 }  // namespace barn

@@ -389,9 +389,9 @@ int EvaluateEdge(const Edge& e, const Variables& vars, const EdgeContext& contex
     }
     case EdgeKind::kObstacle: {
       double dd[3];
-      const double d = FootprintDistanceTo<kJacobian>(p, vars.PoseAt(e.i), vars.Cos(e.i),
-                                                      vars.Sin(e.i),
-                                                      context.problem.obstacles[e.other], dd);
+      const double d =
+          FootprintDistanceTo<kJacobian>(p, vars.PoseAt(e.i), vars.Cos(e.i), vars.Sin(e.i),
+                                         context.problem.obstacles[e.other], dd);
       r[0] = PenaltyBoundFromBelow(d, p.min_obstacle_dist, eps);
       if constexpr (kJacobian) {
         const double slope0 = PenaltyBelowSlope(d, p.min_obstacle_dist, eps);

@@ -85,17 +85,18 @@ def test_list_params_names_ranges(barn_eval):
 
 @pytest.mark.parametrize("args, needle", [
     ([], "--out FILE is required"),
-    (["--out", "x.json", "--controller", "pid"], "unknown controller 'pid'"),
+    (["--out", "x.json", "--controller", "pid"], "--controller: pid not in"),
     (["--out", "x.json", "--controller", "rc50"], "rc50 needs a compensation policy"),
     (["--out", "x.json", "--param", "max_vel_x"], "NAME=VALUE"),
     (["--out", "x.json", "--param", "warp=3"], "unknown parameter 'warp'"),
     (["--out", "x.json", "--param", "max_vel_x=fast"], "needs a number"),
     (["--out", "x.json", "--param", "max_vel_x=9"], "outside [0.05"),
-    (["--out", "x.json", "--runs", "0"], "--runs must be"),
-    (["--out", "x.json", "--jobs", "x"], "--jobs must be"),
+    (["--out", "x.json", "--runs", "0"], "--runs: must be an integer in [1, 1000], got '0'"),
+    (["--out", "x.json", "--jobs", "x"], "--jobs: must be an integer"),
     (["--out", "x.json", "--worlds", "barn:all"], "BARN_DATA_DIR"),
-    (["--out", "x.json", "--drive", "tank"], "--drive must be"),
-    (["--bogus"], "unknown argument '--bogus'"),
+    (["--out", "x.json", "--drive", "tank"], "--drive: tank not in"),
+    (["--bogus"], "not expected: --bogus"),
+    (["--out", "--quiet"], "a file name, not an option"),
 ])
 def test_bad_arguments_get_a_clear_error(barn_eval, tmp_path, args, needle):
     report = tmp_path / "x.json"

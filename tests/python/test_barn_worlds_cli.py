@@ -78,17 +78,18 @@ def test_show_on_the_real_dataset_matches_its_files(barn_worlds, barn_data_dir):
 
 
 @pytest.mark.parametrize("args, needle", [
-    (["frobnicate"], "unknown command"),
-    (["show"], "show takes one world number"),
-    (["show", "x"], "world number must be an integer"),
+    (["frobnicate"], "not expected: frobnicate"),
+    (["show"], "N is required"),
+    (["show", "x"], "N: must be an integer"),
     (["show", "50"], "world number must be an integer in [0, 49]"),
     (["--worlds", "barn:all", "list"], "BARN_DATA_DIR"),
     (["--worlds", "gen:1", "list"], "gen:SEED:COUNT"),
     (["--worlds", "nowhere", "list"], "unknown set"),
-    (["generate", "--seed", "1"], "generate needs"),
+    (["generate", "--seed", "1"], "--count is required"),
     (["generate", "--seed", "-3", "--count", "1", "--out", "/tmp/x"], "--seed"),
-    (["--bogus"], "unknown option --bogus"),
-    (["--worlds"], "--worlds needs a value"),
+    (["--bogus"], "not expected: --bogus"),
+    (["--worlds"], "--worlds: 1 required"),
+    ([], "no command given"),
 ])
 def test_bad_arguments_get_a_clear_error(barn_worlds, args, needle):
     result = run(barn_worlds, *args, check=False)

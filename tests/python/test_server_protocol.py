@@ -230,7 +230,7 @@ def test_idle_groups_are_reclaimed():
 def test_bad_command_lines_are_refused():
     import subprocess
     exe = str(build_dir() / "bin" / "barn-server")
-    for args, needle in ((["--workers", "0"], "--workers"), (["--frobnicate"], "unknown argument"),
+    for args, needle in ((["--workers", "0"], "--workers"), (["--frobnicate"], "not expected: --frobnicate"),
                          (["--log-level", "loud"], "--log-level")):
         result = subprocess.run([exe, *args], capture_output=True, text=True, timeout=30)
         assert result.returncode == 2 and needle in result.stderr

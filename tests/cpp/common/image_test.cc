@@ -1,44 +1,35 @@
 #include "common/image.h"
 
 #include <gtest/gtest.h>
-#include <zlib.h>
+#include <png.h>
 
 #include <cmath>
+#include <vector>
 
 namespace barn {
 namespace {
-
-uint32_t ReadU32(const std::string& s, size_t at) {
-  return (static_cast<uint32_t>(static_cast<unsigned char>(s[at])) << 24) |
-         (static_cast<uint32_t>(static_cast<unsigned char>(s[at + 1])) << 16) |
-         (static_cast<uint32_t>(static_cast<unsigned char>(s[at + 2])) << 8) |
-         static_cast<uint32_t>(static_cast<unsigned char>(s[at + 3]));
-}
 
 TEST(ImageTest, PngDecodesBackToThePixels) {
   Image image(7, 5, {10, 20, 30});
   image.Set(3, 2, {200, 100, 50});
   const std::string png = image.EncodePng();
   ASSERT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  EXPECT_EQ(png.substr(12, 4), "IHDR");
-  EXPECT_EQ(ReadU32(png, 16), 7u);
-  EXPECT_EQ(ReadU32(png, 20), 5u);
-  // IHDR chunk = 8 (len+type) + 13 + 4 (crc); IDAT follows.
-  const size_t idat = 8 + 8 + 13 + 4;
-  EXPECT_EQ(png.substr(idat + 4, 4), "IDAT");
-  const uint32_t length = ReadU32(png, idat);
-  const std::string body = png.substr(idat + 4, 4 + length);
-  EXPECT_EQ(ReadU32(png, idat + 8 + length),
-            crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
-  std::string raw(5 * (1 + 7 * 3), '\0');
-  uLongf raw_size = raw.size();
-  ASSERT_EQ(uncompress(reinterpret_cast<Bytef*>(raw.data()), &raw_size,
-                       reinterpret_cast<const Bytef*>(png.data() + idat + 8), length),
-            Z_OK);
-  const size_t pixel = 2 * (1 + 7 * 3) + 1 + 3 * 3;
-  EXPECT_EQ(static_cast<unsigned char>(raw[pixel]), 200);
-  EXPECT_EQ(static_cast<unsigned char>(raw[pixel + 2]), 50);
-  EXPECT_EQ(static_cast<unsigned char>(raw[1]), 10);
+  png_image decoded{};
+  decoded.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_memory(&decoded, png.data(), png.size()));
+  EXPECT_EQ(decoded.width, 7u);
+  EXPECT_EQ(decoded.height, 5u);
+  decoded.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(decoded));
+  ASSERT_TRUE(png_image_finish_read(&decoded, nullptr, pixels.data(), 0, nullptr));
+  const size_t at = (2 * 7 + 3) * 3;
+  EXPECT_EQ(pixels[at], 200);
+  EXPECT_EQ(pixels[at + 1], 100);
+  EXPECT_EQ(pixels[at + 2], 50);
+  EXPECT_EQ(pixels[0], 10);
+  EXPECT_EQ(pixels[2], 30);
+  // The bytes are those of RgbBytes, row by row.
+  EXPECT_EQ(std::string(pixels.begin(), pixels.end()), image.RgbBytes());
 }
 
 TEST(ImageTest, CircleCoversItsAreaAndClipsAtTheBorder) {

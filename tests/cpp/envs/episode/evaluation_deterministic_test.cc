@@ -1,6 +1,7 @@
 // The same seed gives a byte-identical report (wall time aside), with one job or two.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <regex>
 
 #include "envs/episode/evaluation.h"
@@ -10,7 +11,7 @@ namespace {
 
 std::string WithoutWallTime(const std::string& json) {
   return std::regex_replace(json, std::regex("\"wall_seconds\": [0-9.e+-]+"),
-                            "\"wall_seconds\": X");
+                            "\"wall_seconds\": 0");
 }
 
 std::string Report(int jobs, uint64_t seed) {
@@ -29,7 +30,7 @@ TEST(EvaluationDeterministicTest, SameSeedSameReportWhateverTheJobs) {
   EXPECT_EQ(one, Report(2, 7));
   EXPECT_NE(one, Report(1, 8));  // the laser noise follows the seed
   EXPECT_NE(one.find("\"world\": \"gen:5:2\""), std::string::npos);
-  EXPECT_NE(one.find("\"max_vel_x\": 1,"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(one)["config"]["params"]["max_vel_x"], 1.0);
 }
 
 TEST(EvaluationDeterministicTest, SummaryAveragesPerWorldThenOverWorlds) {
