@@ -6,13 +6,28 @@ VENV_PYTHON := .venv/bin/python
 
 .PHONY: setup configure build test test-cpp test-python bench demo lint format clean
 
+# Set-up runs once, and again only when what it installs changes (the stamp is older than
+# the script or a requirements list); `make setup` forces it.
+SETUP_STAMP := .venv/.barn-setup-done
+SETUP_INPUTS := scripts/setup.sh tests/python/requirements.txt client_py/pyproject.toml
+
 setup:
 	./scripts/setup.sh
+	touch $(SETUP_STAMP)
+
+$(SETUP_STAMP): $(SETUP_INPUTS)
+	./scripts/setup.sh
+	touch $(SETUP_STAMP)
+
+# Configured once; afterwards `cmake --build` re-runs CMake by itself when a CMakeLists
+# changes.
+$(BUILD_DIR)/CMakeCache.txt: $(SETUP_STAMP)
+	$(CMAKE) -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
 
 configure:
 	$(CMAKE) -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
 
-build: setup configure
+build: $(BUILD_DIR)/CMakeCache.txt
 	$(CMAKE) --build $(BUILD_DIR) -j $(JOBS)
 
 test: build
@@ -30,10 +45,10 @@ bench: build
 demo: build
 	./scripts/demo.sh $(BUILD_DIR)
 
-lint:
+lint: $(SETUP_STAMP)
 	./scripts/lint.sh
 
-format:
+format: $(SETUP_STAMP)
 	./scripts/lint.sh --fix
 
 clean:

@@ -63,7 +63,7 @@ def server_rates(workers):
                 rates = []
                 for _ in range(3):
                     t = time.perf_counter()
-                    for k in range(steps):
+                    for _ in range(steps):
                         c.step_resetting_ended(group, action)
                     rates.append(batch * steps / (time.perf_counter() - t))
                 rows[(face, batch)] = statistics.median(rates)
@@ -94,7 +94,8 @@ def main():
              "core, but shares the machine's 2 with the supervisor and this client)", ""]
     results = {w: server_rates(w) for w in (1, 2)}
     for w, (ping, step1, _) in results.items():
-        lines.append(f"{w} worker(s): ping round trip {ping * 1e6:.0f} us, one-env compensation step {step1 * 1e6:.0f} us")
+        lines.append(f"{w} worker(s): ping round trip {ping * 1e6:.0f} us, "
+                     f"one-env compensation step {step1 * 1e6:.0f} us")
     lines.append("")
     lines.append(f"{'face':<13} {'batch':>5} {'in-process':>11} {'1 worker':>9} {'overhead':>8} {'2 workers':>9}")
     for face in FACES:

@@ -24,7 +24,7 @@ def differences(a, b, path="", digits=None):
     elif isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             yield f"{path}: {len(a)} entries vs {len(b)}"
-        for i, (x, y) in enumerate(zip(a, b)):
+        for i, (x, y) in enumerate(zip(a, b, strict=False)):  # a length mismatch is reported above
             yield from differences(x, y, f"{path}[{i}]", digits)
     elif (isinstance(a, (int, float)) and isinstance(b, (int, float))
           and not isinstance(a, bool) and not isinstance(b, bool)):

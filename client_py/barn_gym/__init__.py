@@ -5,9 +5,18 @@ feedback compensation at 50 Hz). Importing it registers
   barn_gym/Compensation-v0  gymnasium.make / gymnasium.make_vec (server-side batch)
 """
 
-from barn_gym.errors import (BadConfig, BadPolicy, BadRequest, BarnGymError, InvalidAction,
-                             ServerNotFound, ServerStartFailed, ServerTimeout, ServerUnavailable,
-                             WorkerLost)
+from barn_gym.errors import (
+    BadConfig,
+    BadPolicy,
+    BadRequest,
+    BarnGymError,
+    InvalidAction,
+    ServerNotFound,
+    ServerStartFailed,
+    ServerTimeout,
+    ServerUnavailable,
+    WorkerLost,
+)
 
 __version__ = "0.1.0"
 

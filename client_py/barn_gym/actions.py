@@ -1,12 +1,17 @@
 """Client-side checks of actions, so that a wrong one fails with the env's words before it
 travels (the server checks again: shape, dtype, finiteness)."""
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
 
 from barn_gym.errors import InvalidAction
 
 
-def checked_actions(action, shape):
+def checked_actions(action: Any, shape: Sequence[int]) -> np.ndarray:
     """`action` as a float32 array of `shape`; InvalidAction names what is wrong."""
     try:
         a = np.asarray(action)

@@ -6,13 +6,17 @@ or silent server). Where a builtin exception fits, the class is also one of thos
 `except ValueError` still catches a bad action.
 """
 
+from __future__ import annotations
+
+from typing import Any
+
 
 class BarnGymError(Exception):
     """Base of everything barn_gym raises on purpose."""
 
     code = "error"
 
-    def __init__(self, message, *, address=None, op=None):
+    def __init__(self, message: str, *, address: str | None = None, op: str | None = None) -> None:
         super().__init__(message)
         self.message = message
         self.address = address
@@ -91,12 +95,13 @@ class InternalServerError(BarnGymError, RuntimeError):
     code = "internal"
 
 
-_BY_CODE = {cls.code: cls for cls in (
+_BY_CODE: dict[str, type[BarnGymError]] = {cls.code: cls for cls in (
     BadMessage, TooLarge, UnknownOp, VersionMismatch, BadRequest, BadConfig, InvalidAction,
     UnknownGroup, WorkerLost, BadPolicy, InternalServerError)}
 
 
-def from_reply(error, *, address=None, op=None):
+def from_reply(error: dict[str, Any], *, address: str | None = None,
+               op: str | None = None) -> BarnGymError:
     """The exception for a server error reply's {"code", "message"}."""
     code = error.get("code", "internal")
     cls = _BY_CODE.get(code, InternalServerError)

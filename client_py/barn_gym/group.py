@@ -16,9 +16,15 @@ without stepping them; the next reset resets all of a lost part's envs, and tell
 caller which of them it restarted without being asked.
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
 
 from barn_gym import errors, wire
+from barn_gym._types import Array, Message, Observations, PolicySource, Spec
 from barn_gym.config import face_config, positive_int, positive_seconds, read_policy
 from barn_gym.connection import DEFAULT_TIMEOUT, Connection
 from barn_gym.local_server import shared_local_server
@@ -29,13 +35,13 @@ _GONE_ERRORS = (errors.ServerUnavailable, errors.ServerTimeout)
 _CLOSE_TIMEOUT = 2.0  # s: closing never waits long for a server that may have gone
 
 
-def _addresses(address):
+def _addresses(address: str | Sequence[str] | None) -> list[str | None]:
     if address is None:
         return [None]
     if isinstance(address, str):
         return [address]
     try:
-        addresses = list(address)
+        addresses: list[Any] = list(address)
     except TypeError:
         addresses = []
     if not addresses or not all(isinstance(a, str) for a in addresses):
@@ -43,7 +49,7 @@ def _addresses(address):
     return addresses
 
 
-def _reason(error):
+def _reason(error: BaseException | str) -> str:
     """An episode_lost reason from the error that lost the episode."""
     text = str(error).replace("; make the group again", "").replace(", make the group again", "")
     return f"{text} (barn_gym made the env group again)"
@@ -52,25 +58,26 @@ def _reason(error):
 class _Part:
     """The envs [start, start + count) of the batch, as one group on one server."""
 
-    def __init__(self, address, start, count):
+    def __init__(self, address: str | None, start: int, count: int) -> None:
         self.address = address  # None: the auto-started local server
         self.start, self.count = start, count
-        self.connection = None
-        self.group = None
-        self.broken = None  # why the part must be made again
-        self.lost = None    # why its envs' episodes cannot be continued
+        self.connection: Connection | None = None
+        self.group: int | None = None
+        self.broken: str | None = None  # why the part must be made again
+        self.lost: str | None = None    # why its envs' episodes cannot be continued
 
     @property
-    def rows(self):
+    def rows(self) -> slice:
         return slice(self.start, self.start + self.count)
 
-    def where(self):
+    def where(self) -> str:
         return self.address or "the local barn-server"
 
 
 class EnvGroup:
-    def __init__(self, face, count, kwargs, address=None, timeout=DEFAULT_TIMEOUT,
-                 server_workers=None, server_executable=None):
+    def __init__(self, face: str, count: int, kwargs: dict[str, Any],
+                 address: str | Sequence[str] | None = None, timeout: float = DEFAULT_TIMEOUT,
+                 server_workers: int | None = None, server_executable: str | None = None) -> None:
         """`kwargs` are the env's face kwargs, checked against the server's spec here."""
         self.face, self.count = face, positive_int("the number of envs", count)
         self.timeout = positive_seconds("timeout", timeout)
@@ -88,10 +95,10 @@ class EnvGroup:
         # a reset seeds it. Drawn afresh for every make, so that envs made again after a
         # crash do not all run the same episode.
         self._make_seeds = np.random.default_rng()
-        self.spec = None
-        self.last_obs = None   # {short key: (count, ...)}, the newest observation of every env
-        self.last_info = None
-        self.pending_lost = {}  # row -> reason, reported by the next step (see restarted rows)
+        self.spec: Spec = {}  # the face's spec, from the first make
+        self.last_obs: Observations | None = None  # {short key: (count, ...)}, the newest of every env
+        self.last_info: dict[str, Array] | None = None
+        self.pending_lost: dict[int, str] = {}  # row -> reason, reported by the next step (see restarted rows)
         self._reset_once = False
         self.closed = False
         try:
@@ -111,7 +118,7 @@ class EnvGroup:
             raise
 
     # -- connection and group management -------------------------------------------------
-    def _connect(self, part):
+    def _connect(self, part: _Part) -> Connection:
         if part.connection is not None:
             return part.connection
         try:
@@ -125,7 +132,7 @@ class EnvGroup:
             raise
         return part.connection
 
-    def _make(self, part):
+    def _make(self, part: _Part) -> None:
         """(Re)makes the part's group, with its policies; reconnects if its local server died."""
         if part.connection is not None and part.connection.server is not None \
                 and not part.connection.server.alive():
@@ -142,13 +149,13 @@ class EnvGroup:
             part.broken = str(error)
             raise
         part.broken = None
-        if self.spec is None:
+        if not self.spec:
             self.spec = reply["spec"]
             self._short_keys = {a["key"]: short_key(a["key"])
                                 for a in self.spec["observation"] + self.spec["info"]}
             self._no_loss = np.full(self.count, "", dtype=object)
 
-    def _repair(self):
+    def _repair(self) -> None:
         """Makes again every broken part; their envs' episodes are lost."""
         for part in self.parts:
             if part.broken is not None:
@@ -156,23 +163,25 @@ class EnvGroup:
                 self._make(part)
                 part.lost = part.lost or _reason(why)
 
-    def _calls(self, requests):
+    def _calls(self, requests: dict[_Part, tuple[str, dict[str, Any]]]) -> dict[_Part, Message | errors.BarnGymError]:
         """Sends {part: (op, fields)} to every part first, then collects the replies.
         Returns {part: reply or exception}."""
-        sent, results = [], {}
+        sent: list[tuple[_Part, str, int]] = []
+        results: dict[_Part, Message | errors.BarnGymError] = {}
         for part, (op, fields) in requests.items():
             try:
-                sent.append((part, op, part.connection.send(op, group=part.group, **fields)))
+                sent.append((part, op, self._live(part).send(op, group=part.group, **fields)))
             except errors.BarnGymError as error:
                 results[part] = error
         for part, op, request_id in sent:
             try:
-                results[part] = part.connection.receive(request_id, op)
+                results[part] = self._live(part).receive(request_id, op)
             except errors.BarnGymError as error:
                 results[part] = error
         return results
 
-    def _settle(self, results, obs, info, orphan):
+    def _settle(self, results: dict[_Part, Message | errors.BarnGymError], obs: Observations,
+                info: dict[str, Array], orphan: bool) -> None:
         """Decodes the replies that arrived; if any part failed otherwise than by losing its
         group, marks the gone ones broken, with `orphan` marks the parts that succeeded as
         lost (the caller never sees their step's results), and raises the first failure."""
@@ -193,19 +202,20 @@ class EnvGroup:
         raise first
 
     # -- decoding ------------------------------------------------------------------------
-    def _decode(self, reply, obs, info, rows):
+    def _decode(self, reply: Message, obs: Observations, info: dict[str, Array], rows: slice) -> None:
         short = self._short_keys
         for key, array in reply["obs"].items():
             obs[short[key]][rows] = wire.unpack_array(array)
         for key, value in reply["info"].items():
             info[short[key]][rows] = value if isinstance(value, list) else wire.unpack_array(value)
 
-    def _cache(self):
-        if self.last_obs is None:
+    def _cache(self) -> tuple[Observations, dict[str, Array]]:
+        spec = self.spec
+        if self.last_obs is None or self.last_info is None:
             self.last_obs = {short_key(a["key"]): np.zeros((self.count, *a["shape"]), np.float32)
-                             for a in self.spec["observation"]}
+                             for a in spec["observation"]}
             self.last_info = {}
-            for a in self.spec["info"]:
+            for a in spec["info"]:
                 key = short_key(a["key"])
                 if a["dtype"] == "str":
                     self.last_info[key] = np.full(self.count, "", dtype=object)
@@ -215,7 +225,9 @@ class EnvGroup:
         return self.last_obs, self.last_info
 
     # -- the batch operations -------------------------------------------------------------
-    def reset(self, seeds=None, mask=None, options=None):
+    def reset(self, seeds: Sequence[int | None] | None = None, mask: Any = None,
+              options: Sequence[dict[str, Any] | None] | None = None
+              ) -> tuple[Observations, dict[str, Array], list[str]]:
         """Resets the envs under `mask` (all by default). `seeds` and `options` hold one entry
         (or None) per env of the batch. Returns (obs, info, restarted): obs and info of all
         envs, and for each env the reason it was restarted although not asked ("" if not:
@@ -226,21 +238,21 @@ class EnvGroup:
         restarted = [""] * self.count
         obs, info = self._cache()
 
-        def request(part, part_mask):
+        def request(part: _Part, part_mask: Array) -> tuple[str, dict[str, Any]]:
             rows = range(part.start, part.start + part.count)
-            fields = {"mask": wire.pack_array(part_mask)}
+            fields: dict[str, Any] = {"mask": wire.pack_array(part_mask)}
             if seeds is not None:
-                fields["seeds"] = [None if seeds[j] is None else int(seeds[j]) for j in rows]
+                fields["seeds"] = [None if (seed := seeds[j]) is None else int(seed) for j in rows]
             if options is not None:
                 fields["options"] = [options[j] for j in rows]
             return "reset", fields
 
-        def restart(part, why):
+        def restart(part: _Part, why: str) -> None:
             for j in range(part.start, part.start + part.count):
                 if not mask[j]:
                     restarted[j] = why
 
-        requests = {}
+        requests: dict[_Part, tuple[str, dict[str, Any]]] = {}
         for part in self.parts:
             part_mask = mask[part.rows]
             if part.lost is not None:  # a lost part's envs all start afresh
@@ -272,7 +284,7 @@ class EnvGroup:
         info["episode_lost"] = self._no_loss
         return obs, info, restarted
 
-    def step(self, actions):
+    def step(self, actions: Array) -> tuple[Observations, Array, Array, Array, dict[str, Array], Array]:
         """Steps every env; returns (obs, reward, terminated, truncated, info, lost) with
         `lost` the envs whose episode was lost (truncated, info["episode_lost"] says why)."""
         self._check_open()
@@ -295,6 +307,7 @@ class EnvGroup:
         terminated = np.zeros(self.count, bool)
         truncated = np.zeros(self.count, bool)
         for part, reply in results.items():
+            assert not isinstance(reply, errors.BarnGymError)  # _settle raised those
             reward[part.rows] = wire.unpack_array(reply["reward"])
             terminated[part.rows] = wire.unpack_array(reply["terminated"])
             truncated[part.rows] = wire.unpack_array(reply["truncated"])
@@ -310,7 +323,7 @@ class EnvGroup:
             info["episode_lost"] = self._no_loss
         return obs, reward, terminated, truncated, info, lost
 
-    def render(self, envs=None):
+    def render(self, envs: Sequence[int] | None = None) -> Array:
         """RGB frames (k, height, width, 3) uint8 of the envs asked for (all by default)."""
         self._check_open()
         envs = list(range(self.count)) if envs is None else [int(j) for j in envs]
@@ -318,15 +331,15 @@ class EnvGroup:
             if not 0 <= j < self.count:
                 raise errors.BadRequest(f"render: env {j} is outside the batch of {self.count}")
         self._repair()
-        frames = {}
+        frames: dict[int, Array] = {}
         for part in self.parts:
             mine = [j for j in envs if part.start <= j < part.start + part.count]
             if mine:
                 reply = self._call(part, "render", envs=[j - part.start for j in mine])
-                frames.update(zip(mine, wire.unpack_array(reply["frames"])))
+                frames.update(zip(mine, wire.unpack_array(reply["frames"]), strict=True))
         return np.stack([frames[j] for j in envs])
 
-    def load_policy(self, role, policy):
+    def load_policy(self, role: str, policy: PolicySource) -> None:
         """Loads a frozen policy file (path or bytes) into every env; kept for re-makes."""
         self._check_open()
         data = read_policy(role, policy)
@@ -335,15 +348,15 @@ class EnvGroup:
             self._call(part, "load_policy", role=role, policy=data)
         self.policies[role] = data
 
-    def _call(self, part, op, **fields):
+    def _call(self, part: _Part, op: str, **fields: Any) -> Message:
         """One request to one part; a gone server marks the part broken."""
         try:
-            return part.connection.call(op, group=part.group, **fields)
+            return self._live(part).call(op, group=part.group, **fields)
         except _GONE_ERRORS as error:
             part.broken = str(error)
             raise
 
-    def close(self):
+    def close(self) -> None:
         if self.closed:
             return
         self.closed = True
@@ -358,6 +371,12 @@ class EnvGroup:
             part.connection.close()
             part.connection = None
 
-    def _check_open(self):
+    @staticmethod
+    def _live(part: _Part) -> Connection:
+        if part.connection is None:
+            raise errors.ServerUnavailable(f"no connection to {part.where()}", address=part.address)
+        return part.connection
+
+    def _check_open(self) -> None:
         if self.closed:
             raise errors.BadRequest("the env is closed")

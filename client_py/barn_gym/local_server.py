@@ -20,6 +20,8 @@ A forked child (multiprocessing, gymnasium's AsyncVectorEnv) shares its parent's
 while that lives: only the process that started a server stops it.
 """
 
+from __future__ import annotations
+
 import atexit
 import ctypes
 import glob
@@ -32,6 +34,7 @@ import sys
 import tempfile
 import threading
 import warnings
+from typing import Union
 
 from barn_gym.errors import ServerNotFound, ServerStartFailed
 
@@ -40,12 +43,14 @@ _PR_SET_PDEATHSIG = 1
 _DIR_PREFIX = "barn-gym-"
 _OWNER_FILE = "owner.pid"  # the client process that started the server of the folder
 
+PathLike = Union[str, "os.PathLike[str]"]
 
-def _process_running(pid):
+
+def _process_running(pid: int) -> bool:
     """True while `pid` exists and is not a zombie (works for processes that are not ours)."""
     try:
         with open(f"/proc/{pid}/stat") as f:
-            return not f.read().rsplit(")", 1)[-1].split()[0] == "Z"
+            return f.read().rsplit(")", 1)[-1].split()[0] != "Z"  # Z: a zombie
     except (FileNotFoundError, IndexError):
         return False
     except OSError:
@@ -58,7 +63,7 @@ def _process_running(pid):
             return True
 
 
-def _sweep_stale_folders():
+def _sweep_stale_folders() -> None:
     """Removes the private folders of servers whose owning client died without cleaning up."""
     for folder in glob.glob(os.path.join(tempfile.gettempdir(), _DIR_PREFIX + "*")):
         try:
@@ -71,12 +76,12 @@ def _sweep_stale_folders():
             shutil.rmtree(folder, ignore_errors=True)
 
 
-def find_server_executable(explicit=None):
+def find_server_executable(explicit: PathLike | None = None) -> pathlib.Path:
     """The barn-server to start; ServerNotFound lists every place looked at."""
-    looked = []
+    looked: list[str] = []
 
-    def usable(path):
-        path = pathlib.Path(path)
+    def usable(candidate: PathLike) -> bool:
+        path = pathlib.Path(candidate)
         looked.append(str(path))
         return path.is_file() and os.access(path, os.X_OK)
 
@@ -105,7 +110,7 @@ def find_server_executable(explicit=None):
         "or pass an address of a running server. Looked at: " + ", ".join(looked))
 
 
-def _die_with_parent():
+def _die_with_parent() -> None:
     """Runs in the child before exec: the kernel sends SIGTERM when the parent dies."""
     try:
         libc = ctypes.CDLL(None, use_errno=True)
@@ -117,7 +122,8 @@ def _die_with_parent():
 class LocalServer:
     """One barn-server process with `workers` worker processes."""
 
-    def __init__(self, workers=None, executable=None, log_level="warn", start_timeout=30.0):
+    def __init__(self, workers: int | None = None, executable: PathLike | None = None,
+                 log_level: str = "warn", start_timeout: float = 30.0) -> None:
         self.executable = find_server_executable(executable)
         self.workers = int(workers or os.cpu_count() or 1)
         self.owner_pid = os.getpid()
@@ -142,29 +148,31 @@ class LocalServer:
                 f"it printed {line!r}")
         atexit.register(self.stop)
 
-    def _read_first_line(self, timeout):
-        result = []
-        reader = threading.Thread(target=lambda: result.append(self.process.stdout.readline()),
-                                  daemon=True)
+    def _read_first_line(self, timeout: float) -> str:
+        result: list[str] = []
+        stdout = self.process.stdout
+        if stdout is None:
+            return ""
+        reader = threading.Thread(target=lambda: result.append(stdout.readline()), daemon=True)
         reader.start()
         reader.join(timeout)
         return result[0] if result else ""
 
     @property
-    def pid(self):
+    def pid(self) -> int:
         return self.process.pid
 
     @property
-    def owned(self):
+    def owned(self) -> bool:
         """Whether this process started the server (a forked child only borrows it)."""
         return os.getpid() == self.owner_pid
 
-    def alive(self):
+    def alive(self) -> bool:
         if not self.owned:  # not our child: poll() would misread ECHILD as an exit
             return _process_running(self.process.pid)
         return self.process.poll() is None
 
-    def exit_description(self):
+    def exit_description(self) -> str:
         if not self.owned:
             return "running" if self.alive() else "exited"
         code = self.process.poll()
@@ -174,7 +182,7 @@ class LocalServer:
             return f"killed by signal {-code}"
         return f"exited with status {code}"
 
-    def stop(self, timeout=10.0):
+    def stop(self, timeout: float = 10.0) -> None:
         """SIGTERM, then SIGKILL after `timeout` s; idempotent. A no-op in a forked child."""
         if not self.owned:
             return
@@ -191,11 +199,11 @@ class LocalServer:
         atexit.unregister(self.stop)
 
 
-_shared = None
+_shared: LocalServer | None = None
 _shared_lock = threading.Lock()
 
 
-def shared_local_server(workers=None, executable=None):
+def shared_local_server(workers: int | None = None, executable: PathLike | None = None) -> LocalServer:
     """The process's auto-started server, (re)started on first use or after it died.
 
     Envs made without an address share it, so a trainer with several envs runs one

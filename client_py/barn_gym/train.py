@@ -11,22 +11,30 @@ tuning face the default TEB parameters, for the compensation face zero feedback 
 Writes the SB3 model (model.zip) and a JSON report; prints a table.
 """
 
+from __future__ import annotations
+
 import argparse
 import json
 import pathlib
 import time
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 import barn_gym  # noqa: F401  (registers the ids)
+from barn_gym._types import Array
 from barn_gym.errors import BarnGymError
 from barn_gym.faces import BUILT_IN_FACES
 
 ENV_IDS = {face: env_id for env_id, face in BUILT_IN_FACES.items()}
 
+# A policy for an eval vector env: observations of all envs to their actions.
+Policy = Callable[[dict[str, Array]], Array]
 
-def baseline_action(venv):
+
+def baseline_action(venv: Any) -> Policy:
     """The action that leaves the stack as it is: default parameters / no feedback."""
     n, width = venv.num_envs, venv.single_action_space.shape[0]
     if venv.unwrapped.face == "compensation":
@@ -42,36 +50,38 @@ def baseline_action(venv):
     return lambda obs: np.tile(action, (n, 1))
 
 
-def evaluate(env_id, policy_for, world_indices, seed, env_kwargs, address=None):
+def evaluate(env_id: str, policy_for: Callable[[Any], Policy], world_indices: Sequence[int], seed: int,
+             env_kwargs: dict[str, Any], address: str | None = None) -> list[dict[str, Any]]:
     """One episode per world (all at once, one env each); per-world end-of-episode infos."""
     venv = gym.make_vec(env_id, num_envs=len(world_indices), address=address, **env_kwargs)
     try:
         act = policy_for(venv)
         obs, _ = venv.reset(seed=seed, options={"world_index": list(world_indices)})
-        results = [None] * venv.num_envs
+        results: list[dict[str, Any] | None] = [None] * venv.num_envs
         returns = np.zeros(venv.num_envs)
         while any(r is None for r in results):
             obs, reward, terminated, truncated, info = venv.step(act(obs))
             returns += np.where([r is None for r in results], reward, 0.0)
-            for j in np.flatnonzero(terminated | truncated):
+            for ended in np.flatnonzero(terminated | truncated):
+                j = int(ended)
                 if results[j] is None:
                     final = info["final_info"]
                     row = {k: (v[j].item() if isinstance(v[j], np.generic) else v[j])
                            for k, v in final.items() if not k.startswith("_") and np.ndim(v[j]) == 0}
                     row["return"] = float(returns[j])
                     results[j] = row
-        return results
+        return [r for r in results if r is not None]
     finally:
         venv.close()
 
 
-def summarise(results):
+def summarise(results: list[dict[str, Any]]) -> dict[str, float]:
     keys = [k for k in ("success", "collision", "timeout", "time", "score", "tracking_error", "return")
             if k in results[0]]
     return {k: float(np.mean([r[k] for r in results])) for k in keys}
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m barn_gym.train", description=__doc__.split("\n\n")[0])
     parser.add_argument("--face", choices=sorted(ENV_IDS), default="tuning")
     parser.add_argument("--steps", type=int, default=1500, help="TD3 env steps (all envs together)")
@@ -100,7 +110,7 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     try:
         venv = make_sb3_vec_env(env_id, n_envs=args.envs, address=args.address, world_set=args.world_set)
-        width = venv.action_space.shape[0]
+        width = int(np.prod(venv.action_space.shape or (0,)))
         model = TD3("MultiInputPolicy", venv, learning_starts=args.learning_starts, batch_size=256,
                     train_freq=1, gradient_steps=1, seed=args.seed, verbose=0,
                     action_noise=NormalActionNoise(np.zeros(width), 0.1 * np.ones(width)))
@@ -111,7 +121,7 @@ def main(argv=None):
         venv.close()
         model.save(out / "model.zip")
 
-        def trained(v):
+        def trained(v: Any) -> Policy:
             return lambda obs: model.predict(obs, deterministic=True)[0]
 
         worlds = range(start, start + count)
@@ -120,12 +130,14 @@ def main(argv=None):
         policy_results = evaluate(env_id, trained, worlds, args.seed + 1, kwargs, args.address)
         baseline_results = evaluate(env_id, baseline_action, worlds, args.seed + 1, kwargs, args.address)
     except BarnGymError as error:
-        raise SystemExit(f"train: {error}")
-    report = {"env_id": env_id, "train": {"steps": args.steps, "envs": args.envs, "world_set": args.world_set,
-                                          "seconds": train_seconds, "steps_per_second": args.steps / train_seconds},
-              "eval": {"world_set": args.eval_world_set, "worlds": list(worlds),
-                       "trained": summarise(policy_results), "baseline": summarise(baseline_results),
-                       "per_world": {"trained": policy_results, "baseline": baseline_results}}}
+        raise SystemExit(f"train: {error}") from error
+    report: dict[str, Any] = {
+        "env_id": env_id,
+        "train": {"steps": args.steps, "envs": args.envs, "world_set": args.world_set,
+                  "seconds": train_seconds, "steps_per_second": args.steps / train_seconds},
+        "eval": {"world_set": args.eval_world_set, "worlds": list(worlds),
+                 "trained": summarise(policy_results), "baseline": summarise(baseline_results),
+                 "per_world": {"trained": policy_results, "baseline": baseline_results}}}
     (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
     print(f"train: {args.steps} steps in {train_seconds:.0f} s ({args.steps / train_seconds:.0f} steps/s)")
     keys = list(report["eval"]["trained"])

@@ -8,7 +8,6 @@ import subprocess
 import msgpack
 import numpy as np
 import zmq
-
 from barn_paths import build_dir
 
 

@@ -4,7 +4,6 @@ import os
 import pathlib
 
 import pytest
-
 from barn_paths import REPO, build_dir
 
 

@@ -5,7 +5,6 @@ import os
 import subprocess
 
 import pytest
-
 from barn_paths import build_dir
 
 

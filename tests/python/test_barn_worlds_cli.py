@@ -21,7 +21,7 @@ def run(exe, *args, env=None, check=True):
 def dilate(grid, radius=2):
     rows, cols = grid.shape
     out = np.zeros_like(grid)
-    for r, c in zip(*np.nonzero(grid)):
+    for r, c in zip(*np.nonzero(grid), strict=True):
         out[max(0, r - radius):r + radius + 1, max(0, c - radius):c + radius + 1] = 1
     return out
 

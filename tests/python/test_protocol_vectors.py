@@ -19,7 +19,7 @@ def matches(actual, expected):
         return isinstance(actual, dict) and actual.keys() == expected.keys() and all(
             matches(actual[k], expected[k]) for k in expected)
     if isinstance(expected, list):
-        return len(actual) == len(expected) and all(matches(a, e) for a, e in zip(actual, expected))
+        return len(actual) == len(expected) and all(matches(a, e) for a, e in zip(actual, expected, strict=True))
     return actual == expected and type(actual) is type(expected)
 
 

@@ -8,7 +8,6 @@ import time
 import msgpack
 import numpy as np
 import pytest
-
 from barn_paths import build_dir
 from barn_raw_client import Client, Server, array, policy_bytes, unarray
 
@@ -57,7 +56,8 @@ def test_make_reset_step_close(client, face, action_width):
     assert len(step["info"]["info:world"]) == 3
     assert set(step["info"]) == {i["key"] for i in spec["info"]}
     client.ok(op="close", group=group)
-    assert client.call(op="step", group=group, action=array(np.zeros((3, action_width), np.float32)))["error"]["code"] == "unknown_group"
+    stepped = client.call(op="step", group=group, action=array(np.zeros((3, action_width), np.float32)))
+    assert stepped["error"]["code"] == "unknown_group"
 
 
 def test_make_without_config_uses_the_defaults(client):
@@ -182,7 +182,8 @@ def test_load_policy_enables_rc50(client):
     assert client.call(op="reset", group=group)["error"]["code"] == "bad_request"  # no policy yet
     bad = client.call(op="load_policy", group=group, role="compensation", policy=b"junk")
     assert bad["error"]["code"] == "bad_policy"
-    assert client.call(op="load_policy", group=group, role="tuning", policy=policy_bytes())["error"]["code"] == "bad_policy"
+    wrong_role = client.call(op="load_policy", group=group, role="tuning", policy=policy_bytes())
+    assert wrong_role["error"]["code"] == "bad_policy"
     client.ok(op="load_policy", group=group, role="compensation", policy=policy_bytes())
     client.ok(op="reset", group=group, seed=1)
     client.ok(op="step", group=group, action=array(np.zeros((2, 4), np.float32)))

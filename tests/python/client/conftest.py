@@ -6,7 +6,6 @@ Envs made without an address share one auto-started local server per test proces
 import os
 
 import pytest
-
 from barn_paths import build_dir
 from barn_raw_client import policy_bytes
 

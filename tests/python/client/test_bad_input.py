@@ -4,10 +4,10 @@ env carries on."""
 import gymnasium as gym
 import numpy as np
 import pytest
+from client_helpers import SMALL_WORLDS
 
 import barn_gym
 from barn_gym import errors
-from client_helpers import SMALL_WORLDS
 
 
 @pytest.fixture(scope="module")

@@ -6,11 +6,11 @@ import warnings
 import gymnasium as gym
 import numpy as np
 import pytest
+from client_helpers import SMALL_WORLDS
 from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import barn_gym
-from client_helpers import SMALL_WORLDS
 
 REGISTERED = sorted(i for i in gym.registry if i.startswith("barn_gym/"))
 

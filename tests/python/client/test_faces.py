@@ -4,12 +4,12 @@ a face the server offers can be registered from its hello."""
 
 import gymnasium as gym
 import pytest
+from client_helpers import SMALL_WORLDS
 
 import barn_gym
 from barn_gym.env import BarnEnv
 from barn_gym.faces import BUILT_IN_FACES, server_faces
 from barn_gym.vector_env import BarnVectorEnv
-from client_helpers import SMALL_WORLDS
 
 
 def test_registered_ids_are_the_servers_faces():

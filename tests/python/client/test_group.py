@@ -8,10 +8,10 @@ import time
 import gymnasium as gym
 import numpy as np
 import pytest
-
-import barn_gym
 from barn_raw_client import Server
 from client_helpers import SMALL_WORLDS
+
+import barn_gym
 
 
 def test_a_batch_spread_over_two_servers_equals_one_on_one_server():

@@ -12,10 +12,10 @@ import time
 import gymnasium as gym
 import numpy as np
 import pytest
+from client_helpers import SMALL_WORLDS
 
 import barn_gym
 from barn_gym import local_server
-from client_helpers import SMALL_WORLDS
 
 
 def gone(pid, within=10.0):

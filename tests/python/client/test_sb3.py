@@ -3,12 +3,12 @@ TD3 with a MultiInputPolicy training on both faces."""
 
 import numpy as np
 import pytest
+from client_helpers import SMALL_WORLDS
 from stable_baselines3 import TD3
 from stable_baselines3.common.noise import NormalActionNoise
 
 import barn_gym
 from barn_gym.sb3 import make_sb3_vec_env
-from client_helpers import SMALL_WORLDS
 
 
 def test_done_envs_carry_their_terminal_observation():

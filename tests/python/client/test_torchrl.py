@@ -3,10 +3,10 @@
 import gymnasium as gym
 import pytest
 import torch
+from client_helpers import SMALL_WORLDS
 from torchrl.envs import GymWrapper
 
 import barn_gym
-from client_helpers import SMALL_WORLDS
 
 
 @pytest.mark.parametrize("env_id", barn_gym.ENV_IDS)

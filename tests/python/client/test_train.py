@@ -5,9 +5,9 @@ import json
 import gymnasium as gym
 import numpy as np
 import pytest
+from client_helpers import SMALL_WORLDS
 
 from barn_gym import train
-from client_helpers import SMALL_WORLDS
 
 
 def test_the_baseline_keeps_the_default_parameters():

@@ -4,11 +4,10 @@ final obs and info, masked and seeded resets, rendering."""
 import gymnasium as gym
 import numpy as np
 import pytest
+from client_helpers import SMALL_WORLDS
 from gymnasium.vector import AutoresetMode
 
 import barn_gym  # noqa: F401  (registers the ids)
-
-from client_helpers import SMALL_WORLDS
 
 
 @pytest.fixture
