@@ -4,18 +4,30 @@
 #include <cstdio>
 
 namespace barn {
+namespace {
+
+// Whether all of `text` is an integer in [min, max] (then stored in *value).
+bool WholeIntegerIn(const std::string& text, long min, long max, long* value) {
+  size_t used = 0;
+  try {
+    *value = std::stol(text, &used);
+  } catch (const std::logic_error&) {
+    return false;
+  }
+  return !text.empty() && used == text.size() && *value >= min && *value <= max;
+}
+
+std::string IntegerRangeText(long min, long max) {
+  return "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+}
+
+}  // namespace
 
 long ParseInteger(const std::string& text, const std::string& what, long min, long max) {
-  size_t used = 0;
   long value = 0;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::logic_error&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || value < min || value > max) {
-    throw UsageError(what + " must be an integer in [" + std::to_string(min) + ", " +
-                     std::to_string(max) + "], got '" + text + "'");
+  if (!WholeIntegerIn(text, min, max, &value)) {
+    throw UsageError(what + " must be an integer in " + IntegerRangeText(min, max) + ", got '" +
+                     text + "'");
   }
   return value;
 }
@@ -35,17 +47,11 @@ double ParseNumber(const std::string& text, const std::string& what) {
 }
 
 CLI::Validator IntegerIn(long min, long max) {
-  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  const std::string range = IntegerRangeText(min, max);
   return CLI::Validator(
       [min, max, range](std::string& text) -> std::string {
-        size_t used = 0;
         long value = 0;
-        try {
-          value = std::stol(text, &used);
-        } catch (const std::logic_error&) {
-          used = 0;
-        }
-        if (text.empty() || used != text.size() || value < min || value > max)
+        if (!WholeIntegerIn(text, min, max, &value))
           return "must be an integer in " + range + ", got '" + text + "'";
         return "";
       },

@@ -13,12 +13,9 @@ using wire::RequestError;
 namespace {
 
 std::unique_ptr<EnvFace> MakeFace(const std::string& name, const ConfigMap& config) {
-  const FaceEntry* face = FindFace(name);
-  if (!face) {
-    throw RequestError("bad_request", "unknown face '" + name + "' (expected " + FaceNames() + ")");
-  }
+  const FaceEntry& face = wire::RequestedFace(name);
   try {
-    return face->make(config);
+    return face.make(config);
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_config", error.what());
   } catch (const std::runtime_error& error) {

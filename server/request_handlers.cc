@@ -26,12 +26,9 @@ MsgpackMap WorkerRequest(const char* op, int64_t group) {
 }
 
 FaceSpec SpecFor(const std::string& name, const ConfigMap& config) {
-  const FaceEntry* face = FindFace(name);
-  if (!face) {
-    throw RequestError("bad_request", "unknown face '" + name + "' (expected " + FaceNames() + ")");
-  }
+  const FaceEntry& face = wire::RequestedFace(name);
   try {
-    return face->spec(config);
+    return face.spec(config);
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_config", error.what());
   }

@@ -121,6 +121,14 @@ void PackArraySpec(Packer& p, const ArraySpec& a) { ArraySpecMap(a).PackTo(p); }
 
 }  // namespace
 
+const FaceEntry& RequestedFace(const std::string& name) {
+  const FaceEntry* face = FindFace(name);
+  if (!face) {
+    throw RequestError("bad_request", "unknown face '" + name + "' (expected " + FaceNames() + ")");
+  }
+  return *face;
+}
+
 void PackSpec(Packer& p, const FaceSpec& spec) {
   MsgpackMap()
       .AddValue("name", spec.name)

@@ -12,6 +12,7 @@
 #include "common/msgpack_value.h"
 #include "envs/faces/env_face.h"
 #include "envs/faces/env_spec.h"
+#include "envs/faces/face_registry.h"
 
 namespace barn::wire {
 
@@ -41,6 +42,9 @@ Array ReadArray(const MsgpackValue& value);   // checks byte count against shape
 void PackArray(Packer& p, const Array& array);
 void PackArray(Packer& p, DType dtype, const std::vector<int64_t>& shape, const void* data,
                size_t bytes);
+
+// The face a request names; RequestError("bad_request") naming the known faces otherwise.
+const FaceEntry& RequestedFace(const std::string& name);
 
 // The face spec as a msgpack map (see PROTOCOL.md "spec").
 void PackSpec(Packer& p, const FaceSpec& spec);
