@@ -66,19 +66,26 @@ barn_add_library(barn_worlds worlds
   SOURCES occupancy_grid.cc world.cc sdf_world_file.cc reference_path.cc barn_dataset.cc
           astar_path.cc world_generator.cc difficulty_metrics.cc world_set.cc world_render.cc
   DEPENDS barn_common tinyxml2::tinyxml2 ZLIB::ZLIB)
-# The robot: parameters, drive model, Box2D physics, laser.
+# The robot: parameters, drive model, Box2D physics, laser, and what localises it (wheel
+# odometry, IMU, the EKF).
 barn_add_library(barn_robot envs/robot
   SOURCES robot_params.cc drive_model.cc physics_world.cc laser_params.cc laser_scanner.cc
+          localization_params.cc wheel_odometry.cc imu.cc ekf_localizer.cc
   DEPENDS barn_worlds Eigen3::Eigen box2d::box2d)
-# Planning: costmap, global planner, TEB and its solver, controllers.
+# Planning: costmap and footprint, global planner, TEB (its solver, homotopy classes and
+# failure handling), controllers, move_base and its recoveries.
 barn_add_library(barn_planning envs/planning
-  SOURCES costmap_params.cc costmap.cc global_planner_params.cc global_planner.cc teb_params.cc banded_cholesky.cc timed_elastic_band.cc
-          teb_optimizer.cc teb_planner.cc controller.cc
+  SOURCES costmap_params.cc costmap.cc footprint.cc global_planner_params.cc global_planner.cc
+          teb_params.cc banded_cholesky.cc timed_elastic_band.cc teb_optimizer.cc
+          h_signature.cc roadmap_graph.cc failure_detector.cc homotopy_class_planner.cc
+          teb_local_planner.cc controller.cc move_base_params.cc move_base.cc
+          recovery_behaviors.cc
   DEPENDS barn_robot Eigen3::Eigen)
 # One navigation episode: its configuration and parameters, the three-rate pipeline,
 # rendering, the BARN evaluation.
 barn_add_library(barn_episode envs/episode
-  SOURCES navigation_config.cc parameter_registry.cc navigation_episode.cc episode_render.cc evaluation.cc
+  SOURCES fidelity_params.cc navigation_config.cc parameter_registry.cc navigation_episode.cc
+          episode_render.cc evaluation.cc
   DEPENDS barn_planning nlohmann_json::nlohmann_json)
 # The env faces: specs, faces, observations, frozen policies, the face registry.
 barn_add_library(barn_faces envs/faces

@@ -15,7 +15,8 @@ for tool in ruff mypy; do
   fi
 done
 python_paths=(client_py tests/python benchmarks proto scripts)
-mapfile -t files < <(git ls-files '*.cc' '*.h')
+# Untracked sources count too: they are the ones about to be committed.
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cc' '*.h')
 if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   .venv/bin/ruff check --fix "${python_paths[@]}"

@@ -6,7 +6,8 @@ clock (summary.wall_seconds). Prints the first differences; exit status 0 when t
   scripts/same_report.py NEW.json COMMITTED.json [--digits N]
 
 --digits N compares numbers at N significant digits (for reports written with different
-number formatting); by default numbers must be equal exactly as parsed."""
+number formatting); by default numbers must be equal exactly as parsed. --results compares
+the results only (worlds and summary), not the configuration the report records."""
 import argparse
 import json
 import sys
@@ -40,11 +41,15 @@ def main():
     parser.add_argument("first")
     parser.add_argument("second")
     parser.add_argument("--digits", type=int, default=None)
+    parser.add_argument("--results", action="store_true", help="compare worlds and summary only")
     args = parser.parse_args()
     with open(args.first) as f:
         first = json.load(f)
     with open(args.second) as f:
         second = json.load(f)
+    if args.results:
+        first = {k: first.get(k) for k in ("worlds", "summary")}
+        second = {k: second.get(k) for k in ("worlds", "summary")}
     found = list(differences(first, second, digits=args.digits))
     for line in found[:20]:
         print(line)

@@ -18,13 +18,16 @@
 namespace barn {
 namespace {
 
+// Every parameter with its default in both profiles, its range and where it lands.
 void ListParams() {
-  std::printf("%-34s %-8s %10s %10s %10s  %s\n", "name", "unit", "default", "min", "max",
-              "meaning");
-  const NavigationConfig defaults = DefaultNavigationConfig();
+  std::printf("%-36s %-8s %9s %9s %9s %9s %-15s %s\n", "name", "unit", "gazebo", "ideal", "min",
+              "max", "applies to", "meaning");
+  const NavigationConfig gazebo = ProfileConfig(Profile::kGazebo);
+  const NavigationConfig ideal = ProfileConfig(Profile::kIdeal);
   for (const ParameterInfo& p : NavigationParameters()) {
-    std::printf("%-34s %-8s %10.4g %10.4g %10.4g  %s\n", p.name.c_str(), p.unit.c_str(),
-                GetNavigationParameter(defaults, p.name), p.min, p.max, p.help.c_str());
+    std::printf("%-36s %-8s %9.4g %9.4g %9.4g %9.4g %-15s %s\n", p.name.c_str(), p.unit.c_str(),
+                GetNavigationParameter(gazebo, p.name), GetNavigationParameter(ideal, p.name),
+                p.min, p.max, ParameterTargetName(p.target), p.help.c_str());
   }
 }
 
@@ -66,9 +69,10 @@ int Run(EvaluationOptions options, const std::string& out, const std::string& da
   file << ReportToJson(report, options);
   if (!file) throw std::runtime_error(out + ": write failed");
   const EvaluationSummary& s = report.summary;
-  std::printf("worlds %s, controller %s, %d episodes (%zu worlds x %d runs)\n",
-              options.world_set.c_str(), ControllerName(options.config.controller), s.episodes,
-              report.worlds.size(), options.runs);
+  std::printf("worlds %s, profile %s, controller %s, %d episodes (%zu worlds x %d runs)\n",
+              options.world_set.c_str(), ProfileName(options.config.profile),
+              ControllerName(options.config.controller), s.episodes, report.worlds.size(),
+              options.runs);
   std::printf("%-16s %8s\n", "metric", "value");
   std::printf("%-16s %8.3f\n", "success", s.success);
   std::printf("%-16s %8.3f\n", "collision", s.collision);
@@ -93,7 +97,7 @@ int main(int argc, char** argv) {
       "barn-eval"};
   EvaluationOptions options;
   options.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
-  std::string out, data_dir, controller = "fc10", drive = "skid";
+  std::string out, data_dir, controller = "fc10", drive = "skid", profile = "gazebo";
   std::vector<std::string> assignments;
   bool quiet = false, list_params = false, no_noise = false;
   app.add_option("--out", out, "the JSON report to write (required)")
@@ -104,6 +108,10 @@ int main(int argc, char** argv) {
                  "world set: default (embedded generated worlds), barn:test, barn:all, "
                  "barn:train, barn:N[,M...], gen:SEED:COUNT")
       ->capture_default_str();
+  app.add_option("--profile", profile,
+                 "gazebo (BARN in Gazebo: every mechanism on) or ideal (the clean loop)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"gazebo", "ideal"}));
   app.add_option("--controller", controller, "fc10 or fc50")
       ->capture_default_str()
       ->check(CLI::IsMember({"fc10", "fc50", "rc50"}));
@@ -121,11 +129,13 @@ int main(int argc, char** argv) {
   app.add_option("--drive", drive, "skid (the Jackal's traction) or ideal (a unicycle)")
       ->capture_default_str()
       ->check(CLI::IsMember({"skid", "ideal"}));
-  app.add_option("--latency", options.config.planner_latency,
-                 "seconds from a plan's state to its command")
+  double latency = 0;
+  app.add_option("--latency", latency, "seconds from a plan's state to its command")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--render", options.render_dir, "one PNG per world into this folder");
   app.add_flag("--quiet", quiet, "no progress lines");
+  app.add_flag("--diagnostics", options.diagnostics,
+               "each run also records what the stack did (planner failures, recoveries, ...)");
   app.add_flag("--list-params", list_params,
                "list every settable parameter with unit, default and range");
   return RunCommandLine(app, argc, argv, [&] {
@@ -133,8 +143,10 @@ int main(int argc, char** argv) {
       ListParams();
       return 0;
     }
+    options.config = ProfileConfig(ParseProfile(profile));
     options.config.controller = ParseController(controller);
     options.config.laser_noise = !no_noise;
+    options.config.planner_latency = latency;
     options.config.robot.drive =
         drive == "ideal" ? DriveKind::kIdealUnicycle : DriveKind::kSkidSteer;
     return Run(options, out, data_dir, assignments, quiet);

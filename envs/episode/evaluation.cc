@@ -56,6 +56,14 @@ double ReportNumber(double value) {
   return std::strtod(buffer, nullptr);
 }
 
+Json DiagnosticsToJson(const RunDiagnostics& d) {
+  return {{"local_planner_failures", d.local_planner_failures},
+          {"failed_global_plans", d.failed_global_plans},
+          {"recoveries", d.recoveries},
+          {"aborted", d.aborted},
+          {"mean_bands", d.mean_bands}};
+}
+
 Json RunToJson(const RunRecord& r) {
   return {{"success", r.success},
           {"collision", r.collision},
@@ -63,7 +71,8 @@ Json RunToJson(const RunRecord& r) {
           {"time", r.time},
           {"score", r.score},
           {"tracking_error", r.tracking_error},
-          {"sim_seconds", r.sim_seconds}};
+          {"sim_seconds", r.sim_seconds},
+          {"diagnostics", DiagnosticsToJson(r.diagnostics)}};
 }
 
 // One line per world on the pipe from a worker: {"position": p, "runs": [...]} (numbers
@@ -81,10 +90,18 @@ bool DecodeRecord(const std::string& line, int* position, WorldRecord* record) {
     *position = json.at("position").get<int>();
     record->runs.clear();
     for (const Json& r : json.at("runs")) {
-      record->runs.push_back({r.at("success").get<bool>(), r.at("collision").get<bool>(),
-                              r.at("timeout").get<bool>(), r.at("time").get<double>(),
-                              r.at("score").get<double>(), r.at("tracking_error").get<double>(),
-                              r.at("sim_seconds").get<double>()});
+      const Json& d = r.at("diagnostics");
+      record->runs.push_back(
+          {r.at("success").get<bool>(),
+           r.at("collision").get<bool>(),
+           r.at("timeout").get<bool>(),
+           r.at("time").get<double>(),
+           r.at("score").get<double>(),
+           r.at("tracking_error").get<double>(),
+           r.at("sim_seconds").get<double>(),
+           {d.at("local_planner_failures").get<long>(), d.at("failed_global_plans").get<long>(),
+            d.at("recoveries").get<long>(), d.at("aborted").get<bool>(),
+            d.at("mean_bands").get<double>()}});
     }
   } catch (const Json::exception&) {
     return false;
@@ -121,8 +138,13 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
     NavigationEpisode episode(world, config, EpisodeSeed(options.seed, position, run));
     episode.RunToEnd();
     const EpisodeResult& result = episode.result();
+    const PipelineCounters& c = episode.counters();
+    const RunDiagnostics diagnostics{
+        c.infeasible_plans, c.failed_global_plans, c.recoveries, c.aborted,
+        c.planner_calls > 0 ? static_cast<double>(c.bands) / static_cast<double>(c.planner_calls)
+                            : 0.0};
     record.runs.push_back({result.success, result.collision, result.timeout, result.time,
-                           result.score, result.tracking_error, result.sim_seconds});
+                           result.score, result.tracking_error, result.sim_seconds, diagnostics});
     if (!options.render_dir.empty()) {
       trajectories.push_back(episode.trajectory());
       if (!episode.collisions().empty()) collisions.push_back(episode.collisions().front());
@@ -293,12 +315,16 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
   for (const WorldRecord& world : report.worlds) {
     Json runs = Json::array();
     for (const RunRecord& r : world.runs) {
-      runs.push_back({{"success", r.success},
-                      {"collision", r.collision},
-                      {"timeout", r.timeout},
-                      {"time", ReportNumber(r.time)},
-                      {"score", ReportNumber(r.score)},
-                      {"tracking_error", ReportNumber(r.tracking_error)}});
+      Json run = {
+          {"success", r.success},           {"collision", r.collision},
+          {"timeout", r.timeout},           {"time", ReportNumber(r.time)},
+          {"score", ReportNumber(r.score)}, {"tracking_error", ReportNumber(r.tracking_error)}};
+      if (options.diagnostics) {
+        Json d = DiagnosticsToJson(r.diagnostics);
+        d["mean_bands"] = ReportNumber(r.diagnostics.mean_bands);
+        run["diagnostics"] = std::move(d);
+      }
+      runs.push_back(std::move(run));
     }
     worlds.push_back({{"world", world.world}, {"runs", std::move(runs)}});
   }
@@ -319,6 +345,7 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
     params[p.name] = ReportNumber(GetNavigationParameter(config, p.name));
   const Json settings = {
       {"worlds", options.world_set},
+      {"profile", ProfileName(options.config.profile)},
       {"controller", ControllerName(options.config.controller)},
       {"runs", options.runs},
       {"seed", options.seed},

@@ -24,12 +24,23 @@ struct EvaluationOptions {
   int runs = 1;
   int jobs = 1;
   uint64_t seed = 0;
-  std::string render_dir;  // one PNG per world when non-empty
+  std::string render_dir;    // one PNG per world when non-empty
+  bool diagnostics = false;  // the report carries each run's RunDiagnostics
+};
+
+// What the stack did in a run (barn-eval --diagnostics).
+struct RunDiagnostics {
+  long local_planner_failures = 0;  // TEB cycles without a valid command
+  long failed_global_plans = 0;
+  long recoveries = 0;    // move_base recovery behaviours started
+  bool aborted = false;   // move_base gave up on the goal
+  double mean_bands = 0;  // TEB bands (homotopy classes) per cycle
 };
 
 struct RunRecord {
   bool success = false, collision = false, timeout = false;
   double time = 0, score = 0, tracking_error = 0, sim_seconds = 0;
+  RunDiagnostics diagnostics;
 };
 
 struct WorldRecord {

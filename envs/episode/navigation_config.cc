@@ -25,7 +25,10 @@ ControllerKind ParseController(const std::string& name) {
 }
 
 void NavigationConfig::Validate() const {
+  fidelity.Validate();
   robot.Validate();
+  localization.Validate();
+  move_base.Validate();
   laser.Validate();
   costmap.Validate();
   global_planner.Validate();
@@ -34,6 +37,7 @@ void NavigationConfig::Validate() const {
   for (auto [rate, name] : {std::pair{laser_rate, "laser_rate"},
                             {controller_rate, "controller_rate"},
                             {planner_rate, "planner_rate"},
+                            {costmap_update_rate, "costmap_update_rate"},
                             {tuner_rate, "tuner_rate"}}) {
     const double ratio = physics_rate / rate;
     if (!(rate > 0) || std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1) {
@@ -49,6 +53,19 @@ void NavigationConfig::Validate() const {
   if (!(local_costmap_size > 0)) throw std::invalid_argument("local_costmap_size must be > 0 m");
 }
 
-NavigationConfig DefaultNavigationConfig() { return NavigationConfig{}; }
+NavigationConfig ProfileConfig(Profile profile) {
+  NavigationConfig config;
+  if (profile == Profile::kIdeal) {
+    config.profile = Profile::kIdeal;
+    config.fidelity = {0, 0, 0, 0, 0};
+    config.robot = IdealJackalParams();
+    config.costmap = IdealCostmapParams();
+    config.teb = IdealTebParams();
+    config.local_costmap_size = 10;
+  }
+  return config;
+}
+
+NavigationConfig DefaultNavigationConfig() { return ProfileConfig(Profile::kGazebo); }
 
 }  // namespace barn

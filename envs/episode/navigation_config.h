@@ -1,14 +1,18 @@
-// Everything that configures one navigation episode: robot, laser, costmaps, planners,
-// controller and the rates of the three-rate pipeline.
+// Everything that configures one navigation episode: robot, laser, localisation, costmaps,
+// planners, move_base, controller, the rates of the three-rate pipeline and the Gazebo
+// mechanisms that are on (the profile).
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "envs/episode/fidelity_params.h"
 #include "envs/planning/costmap_params.h"
 #include "envs/planning/global_planner_params.h"
+#include "envs/planning/move_base_params.h"
 #include "envs/planning/teb_params.h"
 #include "envs/robot/laser_params.h"
+#include "envs/robot/localization_params.h"
 #include "envs/robot/robot_params.h"
 
 namespace barn {
@@ -24,19 +28,25 @@ const char* ControllerName(ControllerKind kind);
 ControllerKind ParseController(const std::string& name);
 
 struct NavigationConfig {
+  Profile profile = Profile::kGazebo;  // what ForProfile built (reports name it)
+  FidelityParams fidelity;
   JackalParams robot;
   LaserParams laser;
+  LocalizationParams localization;
   CostmapParams costmap;
   GlobalPlannerParams global_planner;
   TebParams teb;
+  MoveBaseParams move_base;
   ControllerKind controller = ControllerKind::kFc10;
 
   // Rates; each must divide the physics rate (1 / robot.physics_step) exactly.
-  double laser_rate = 50;       // Hz
-  double controller_rate = 50;  // Hz
-  double planner_rate = 10;     // Hz
-  double tuner_rate = 1;        // Hz
-  bool laser_noise = true;      // Gaussian range noise (laser.noise_stddev) from the episode seed
+  double laser_rate = 50;           // Hz
+  double controller_rate = 50;      // Hz
+  double planner_rate = 10;         // Hz, the local planner (move_base's controller_frequency:
+                                    // the seed paper's 10 Hz, applr's runtime setting)
+  double costmap_update_rate = 10;  // Hz (applr: the global costmap's and, at runtime, the local)
+  double tuner_rate = 1;            // Hz
+  bool laser_noise = true;  // Gaussian range noise (laser.noise_stddev) from the episode seed
   // Time from the state a plan is computed from to the moment its command takes effect,
   // as ROS's asynchronous planning and message passing add; 0 = the exact synchronous loop.
   // Must be shorter than the planner period.
@@ -47,12 +57,15 @@ struct NavigationConfig {
   double clock_start_motion = 0.1;  // m from the start before the clock starts
   double tracking_horizon =
       0.1;  // s: tracking error = executed vs planned pose this long after a plan
-  double local_costmap_size = 10;  // m, rolling window whose lethal cells become TEB obstacles
+  double local_costmap_size = 8;  // m, rolling window whose lethal cells become TEB obstacles
 
   // Throws std::invalid_argument naming the first invalid field.
   void Validate() const;
 };
 
+// The configuration of a profile (see fidelity_params.h).
+NavigationConfig ProfileConfig(Profile profile);
+// The gazebo profile.
 NavigationConfig DefaultNavigationConfig();
 
 }  // namespace barn

@@ -42,11 +42,31 @@ double BarnScore(bool success, double time, double optimal_time) {
   return optimal_time / std::clamp(time, 2 * optimal_time, 8 * optimal_time);
 }
 
+namespace {
+
+// The robot the physics runs: without the Gazebo drive, the ideal profile's lumped mass and
+// mu = 1 (the loop before the Gazebo mechanisms).
+JackalParams DrivenRobot(const NavigationConfig& config) {
+  JackalParams robot = config.robot;
+  if (!config.fidelity.gazebo_drive) {
+    const JackalParams ideal = IdealJackalParams();
+    robot.mass_model = ideal.mass_model;
+    robot.longitudinal_friction = ideal.longitudinal_friction;
+    robot.lateral_friction = ideal.lateral_friction;
+  }
+  return robot;
+}
+
+// Fixed streams of an episode's seed for the generators that only some profiles draw from.
+constexpr uint64_t kImuStream = 0x494d55, kRoadmapStream = 0x524f4144;
+
+}  // namespace
+
 NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig& config,
                                      uint64_t seed)
     : world_(world), config_(config), random_(seed) {
   config_.Validate();
-  physics_ = std::make_unique<PhysicsWorld>(world_, config_.robot, world_.start);
+  physics_ = std::make_unique<PhysicsWorld>(world_, DrivenRobot(config_), world_.start);
   laser_ = std::make_unique<LaserScanner>(world_, config_.laser);
   // The global costmap covers start and goal with 5 m to spare on every side.
   CostmapParams costmap = config_.costmap;
@@ -56,12 +76,30 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   costmap.height = std::max(costmap.height, span_y);
   costmap_ = std::make_unique<Costmap>(
       costmap, Point2{(world_.start.x + world_.goal.x) / 2, (world_.start.y + world_.goal.y) / 2});
-  teb_ = std::make_unique<TebPlanner>(config_.teb);
+  teb_ = std::make_unique<TebLocalPlanner>(config_.teb, MixSeed(seed, kRoadmapStream));
+  footprint_ = Footprint::PaddedRectangle(config_.costmap.footprint_half_length,
+                                          config_.costmap.footprint_half_width,
+                                          config_.costmap.footprint_padding);
   const double step = config_.robot.physics_step;
   laser_every_ = Divisor(step, config_.laser_rate);
   controller_every_ = Divisor(step, config_.controller_rate);
   planner_every_ = Divisor(step, config_.planner_rate);
   tuner_every_ = Divisor(step, config_.tuner_rate);
+  // The ideal loop updates the costmap at its planning cycles.
+  costmap_every_ = config_.profile == Profile::kIdeal && !config_.fidelity.ros_rates
+                       ? planner_every_
+                       : Divisor(step, config_.costmap_update_rate);
+  global_every_ = Divisor(step, config_.move_base.planner_frequency);
+  rotate_every_ = Divisor(step, config_.move_base.rotate_frequency);
+  if (config_.fidelity.odometry_frame) {
+    localization_every_ = Divisor(step, config_.localization.ekf.frequency);
+    odometry_ = std::make_unique<WheelOdometry>(physics_->params(), config_.localization.odometry,
+                                                world_.start);
+    imu_ = std::make_unique<Imu>(config_.localization.imu, MixSeed(seed, kImuStream),
+                                 world_.start.yaw);
+    ekf_ = std::make_unique<EkfLocalizer>(config_.localization, world_.start);
+  }
+  if (config_.fidelity.move_base) move_base_ = std::make_unique<MoveBase>(config_.move_base, 0.0);
   // Replanning happens on planner ticks: the period is rounded to whole planner periods.
   latency_steps_ = std::lround(config_.planner_latency / step);
   replan_every_ = ReplanEvery();
@@ -77,6 +115,11 @@ long NavigationEpisode::ReplanEvery() const {
 NavigationEpisode::~NavigationEpisode() = default;
 
 void NavigationEpisode::SetParameter(const std::string& name, double value) {
+  const ParameterInfo* info = FindNavigationParameter(name);
+  if (info && info->target == ParameterTarget::kEpisode) {
+    throw std::invalid_argument("parameter " + name +
+                                " is fixed for an episode: set it in the configuration");
+  }
   NavigationConfig changed = config_;
   const ParameterTarget target = SetNavigationParameter(changed, name, value);
   changed.Validate();  // cross-field rules (e.g. dt_hysteresis < dt_ref)
@@ -108,7 +151,26 @@ void NavigationEpisode::BeginStep() {
     else
       laser_->Scan(physics_->robot_pose(), scan_);
   }
-  if (k % planner_every_ == 0) RunPlanner();
+  if (ekf_ && k % localization_every_ == 0) UpdateLocalization();
+  if (move_base_) {
+    // move_base: the costmap at its rate, the planner thread when due, the control cycle
+    // (blocked while a recovery runs), the rotate recovery at its rate.
+    ApplyChangedParameters();
+    if (k % costmap_every_ == 0 && !scan_.empty()) UpdateCostmap();
+    if (move_base_->state() != MoveBaseState::kAborted && move_base_->PlannerDue(time())) {
+      const bool got_plan = PlanGlobally();
+      if (move_base_->PlannerFinished(got_plan, time())) PublishZero();
+    }
+    if (rotate_) {
+      if ((k - rotate_start_step_) % rotate_every_ == 0) TickRecovery();
+    } else if (k % planner_every_ == 0) {
+      RunMoveBaseCycle();
+    }
+  } else if (k % planner_every_ == 0) {
+    RunPlanner();
+  } else if (config_.fidelity.ros_rates && k % global_every_ == 0) {
+    PlanGlobally();  // the global planner between the planning cycles
+  }
   new_plan_ = ActivatePendingPlan();
 }
 
@@ -117,8 +179,15 @@ void NavigationEpisode::FinishStep() {
   if (!begun_) BeginStep();
   begun_ = false;
   const long k = counters_.physics_steps;
-  if (k % controller_every_ == 0 || new_plan_) RunController(new_plan_);
+  // The controller owns the command except while a recovery turns the robot and after
+  // move_base aborted.
+  const bool commanding = !rotate_ && !counters_.aborted;
+  if (commanding && (k % controller_every_ == 0 || new_plan_)) RunController(new_plan_);
   physics_->Step();
+  if (odometry_) {
+    odometry_->Update(physics_->left_wheel_speed(), physics_->right_wheel_speed(),
+                      config_.robot.physics_step);
+  }
   ++counters_.physics_steps;
   CheckTermination();
 }
@@ -138,7 +207,7 @@ void NavigationEpisode::RunToEnd() {
 
 bool NavigationEpisode::PathBlocked() const {
   if (global_plan_.empty()) return true;
-  const Pose2 robot = physics_->robot_pose();
+  const Pose2 robot = estimated_pose();
   size_t closest = 0;
   double best = 1e300;
   for (size_t i = 0; i < global_plan_.size(); ++i) {
@@ -158,11 +227,7 @@ bool NavigationEpisode::PathBlocked() const {
   return false;
 }
 
-void NavigationEpisode::RunPlanner() {
-  ++counters_.planner_calls;
-  const Pose2 robot = physics_->robot_pose();
-  const BodyTwist twist = physics_->robot_twist();
-  trajectory_.push_back({robot.x, robot.y});
+void NavigationEpisode::ApplyChangedParameters() {
   // Changed parameters take effect here, each in the part of the stack it belongs to.
   for (const ParameterTarget target : changed_targets_) {
     switch (target) {
@@ -176,42 +241,180 @@ void NavigationEpisode::RunPlanner() {
       case ParameterTarget::kGlobalPlanner:
         replan_every_ = ReplanEvery();
         break;
+      case ParameterTarget::kMoveBase:
+        if (move_base_) move_base_->SetParams(config_.move_base);
+        global_every_ =
+            std::lround(1.0 / (config_.robot.physics_step * config_.move_base.planner_frequency));
+        global_every_ = std::max(1L, global_every_);
+        break;
+      case ParameterTarget::kEpisode:  // refused by SetParameter
+        break;
     }
   }
   changed_targets_.clear();
-  // Costmaps from the latest scan.
-  if (!scan_.empty())
-    costmap_->UpdateFromScan(config_.laser.SensorPose(robot), config_.laser, scan_);
+}
 
-  // Global plan: once per replan period, and whenever the path ahead is blocked.
-  const long k = counters_.physics_steps;
-  if (last_global_plan_step_ < 0 || k - last_global_plan_step_ >= replan_every_ || PathBlocked()) {
-    ++counters_.global_plans;
-    last_global_plan_step_ = k;
-    std::optional<std::vector<Point2>> plan =
-        PlanGlobalPath(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
-    global_plan_ = plan ? std::move(*plan) : std::vector<Point2>{};
+void NavigationEpisode::UpdateCostmap() {
+  costmap_->UpdateFromScan(config_.laser.SensorPose(estimated_pose()), config_.laser, scan_);
+}
+
+void NavigationEpisode::UpdateLocalization() {
+  const double dt = counters_.physics_steps == 0
+                        ? 0.0
+                        : static_cast<double>(localization_every_) * config_.robot.physics_step;
+  const ImuSample imu = imu_->Sample(physics_->robot_pose().yaw, dt);
+  ekf_->Update(dt, odometry_->twist(), imu);
+}
+
+Pose2 NavigationEpisode::estimated_pose() const {
+  return ekf_ ? ekf_->pose() : physics_->robot_pose();
+}
+
+BodyTwist NavigationEpisode::estimated_twist() const {
+  if (!ekf_) return physics_->robot_twist();
+  return {ekf_->forward_velocity(), ekf_->lateral_velocity(), ekf_->yaw_rate()};
+}
+
+MoveBaseState NavigationEpisode::move_base_state() const {
+  return move_base_ ? move_base_->state() : MoveBaseState::kControlling;
+}
+
+bool NavigationEpisode::PlanGlobally() {
+  ++counters_.global_plans;
+  last_global_plan_step_ = counters_.physics_steps;
+  const Pose2 robot = estimated_pose();
+  std::optional<std::vector<Point2>> plan =
+      global_planner_.Plan(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
+  if (!plan) {
+    ++counters_.failed_global_plans;
+    // move_base keeps its last plan; the ideal loop drops it.
+    if (!move_base_) global_plan_.clear();
+    return false;
   }
+  global_plan_ = std::move(*plan);
+  return true;
+}
 
-  // TEB on the rolling local costmap's lethal cells near the band.
+TebPlanResult NavigationEpisode::PlanLocally() {
+  const Pose2 robot = estimated_pose();
+  const BodyTwist twist = estimated_twist();
+  // TEB's obstacles: the rolling local costmap's lethal cells (the ideal loop keeps only
+  // those within reach of the band).
   const double half = config_.local_costmap_size / 2;
-  const double reach = config_.teb.max_global_plan_lookahead_dist + 1.5;
-  std::vector<Point2> obstacles;
-  for (const Point2& p : costmap_->LethalCellsIn({robot.x - half, robot.y - half},
-                                                 {robot.x + half, robot.y + half})) {
-    if (std::hypot(p.x - robot.x, p.y - robot.y) <= reach) obstacles.push_back(p);
+  std::vector<Point2> obstacles =
+      costmap_->LethalCellsIn({robot.x - half, robot.y - half}, {robot.x + half, robot.y + half});
+  if (!config_.fidelity.teb_failure_handling) {
+    const double reach = config_.teb.max_global_plan_lookahead_dist + 1.5;
+    std::vector<Point2> near;
+    for (const Point2& p : obstacles) {
+      if (std::hypot(p.x - robot.x, p.y - robot.y) <= reach) near.push_back(p);
+    }
+    obstacles = std::move(near);
   }
   const auto wall_start = std::chrono::steady_clock::now();
-  TebPlanResult result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles);
+  TebPlanResult result;
+  if (config_.fidelity.teb_failure_handling) {
+    TebPlanInput input;
+    input.robot = robot;
+    input.linear = twist.forward;
+    input.angular = twist.yaw_rate;
+    input.global_plan = &global_plan_;
+    input.obstacles = &obstacles;
+    input.costmap = costmap_.get();
+    input.footprint = &footprint_;
+    input.local_costmap_size = config_.local_costmap_size;
+    input.time = time();
+    result = teb_->Plan(input);
+  } else {
+    result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles);
+  }
   if (record_planning_times_) {
     planning_times_.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
   }
   counters_.lm_iterations += result.stats.lm_iterations;
   counters_.lm_rejected_steps += result.stats.rejected_steps;
+  counters_.bands += result.bands;
+  return result;
+}
+
+void NavigationEpisode::RunPlanner() {
+  ++counters_.planner_calls;
+  const Pose2 robot = estimated_pose();
+  trajectory_.push_back({physics_->robot_pose().x, physics_->robot_pose().y});
+  ApplyChangedParameters();
+  // Costmaps from the latest scan.
+  const long k = counters_.physics_steps;
+  if (k % costmap_every_ == 0 && !scan_.empty()) UpdateCostmap();
+  // Global plan: at the planner frequency, or (the ideal loop) once per replan period and
+  // whenever the path ahead is blocked.
+  if (config_.fidelity.ros_rates) {
+    if (k % global_every_ == 0) PlanGlobally();
+  } else if (last_global_plan_step_ < 0 || k - last_global_plan_step_ >= replan_every_ ||
+             PathBlocked()) {
+    PlanGlobally();
+  }
+  TebPlanResult result = PlanLocally();
   // The result takes effect planner_latency after the state it was planned from.
   pending_plan_ = PendingPlan{std::move(result), physics_->time(), robot,
                               counters_.physics_steps + latency_steps_};
+}
+
+void NavigationEpisode::RunMoveBaseCycle() {
+  ++counters_.planner_calls;
+  trajectory_.push_back({physics_->robot_pose().x, physics_->robot_pose().y});
+  move_base_->TakeNewPlan();  // TEB reads the newest global plan at every cycle
+  const MoveBaseCommand command = move_base_->ControlCycle(time());
+  if (command.run_local_planner) {
+    const Pose2 robot = estimated_pose();
+    TebPlanResult result = PlanLocally();
+    move_base_->LocalPlannerResult(result.feasible, time());
+    // A failed plan publishes zero (and drops the band) when it takes effect.
+    pending_plan_ = PendingPlan{std::move(result), physics_->time(), robot,
+                                counters_.physics_steps + latency_steps_};
+  }
+  if (command.start_recovery) StartRecovery(command.recovery);
+  if (command.aborted) {
+    counters_.aborted = true;
+    PublishZero();
+  }
+}
+
+void NavigationEpisode::PublishZero() {
+  physics_->SetCommand(0, 0);
+  has_band_ = false;
+  plan_linear_ = plan_angular_ = 0;
+  pending_tracking_target_.reset();
+}
+
+void NavigationEpisode::StartRecovery(RecoveryKind kind) {
+  ++counters_.recoveries;
+  switch (kind) {
+    case RecoveryKind::kConservativeReset:
+    case RecoveryKind::kAggressiveReset:
+      ClearCostmapRecovery(*costmap_, estimated_pose(),
+                           kind == RecoveryKind::kConservativeReset
+                               ? config_.move_base.conservative_reset_dist
+                               : config_.move_base.aggressive_reset_dist,
+                           config_.move_base.clearing_layer_matches != 0);
+      move_base_->RecoveryFinished(time());
+      return;
+    case RecoveryKind::kRotate:
+      rotate_.emplace(config_.move_base, footprint_, estimated_pose().yaw);
+      rotate_start_step_ = counters_.physics_steps;
+      TickRecovery();
+      return;
+  }
+}
+
+void NavigationEpisode::TickRecovery() {
+  double angular = 0;
+  if (rotate_->Tick(estimated_pose(), *costmap_, &angular)) {
+    physics_->SetCommand(0, angular);
+    return;
+  }
+  rotate_.reset();
+  move_base_->RecoveryFinished(time());
 }
 
 bool NavigationEpisode::ActivatePendingPlan() {
@@ -253,8 +456,8 @@ void NavigationEpisode::RunController(bool new_plan) {
         context.time_since_plan = physics_->time() - plan_time_;
         context.band = has_band_ ? &band_ : nullptr;
         context.plan_start_pose = plan_pose_;
-        context.robot_pose = physics_->robot_pose();
-        context.twist = physics_->robot_twist();
+        context.robot_pose = estimated_pose();
+        context.twist = estimated_twist();
         context.feedforward_linear = v;
         context.feedforward_angular = w;
         context.scan = &scan_;
@@ -274,10 +477,12 @@ void NavigationEpisode::RunController(bool new_plan) {
 void NavigationEpisode::CheckTermination() {
   const double t = physics_->time();
   const Pose2 pose = physics_->robot_pose();
-  // Tracking error: the executed pose against the plan's pose tracking_horizon after it.
+  // Tracking error: the executed pose against the plan's pose tracking_horizon after it,
+  // both in the frame the stack plans in.
   if (pending_tracking_target_ && t >= plan_time_ + config_.tracking_horizon - 1e-9) {
-    tracking_sum_ +=
-        std::hypot(pose.x - pending_tracking_target_->x, pose.y - pending_tracking_target_->y);
+    const Pose2 executed = estimated_pose();
+    tracking_sum_ += std::hypot(executed.x - pending_tracking_target_->x,
+                                executed.y - pending_tracking_target_->y);
     ++result_.tracking_samples;
     pending_tracking_target_.reset();
   }
@@ -285,10 +490,20 @@ void NavigationEpisode::CheckTermination() {
       std::hypot(pose.x - world_.start.x, pose.y - world_.start.y) >= config_.clock_start_motion) {
     clock_start_ = t;
   }
-  const double elapsed = clock_start_ ? t - *clock_start_ : t;
-  const EpisodeStatus status =
+  double elapsed = clock_start_ ? t - *clock_start_ : t;
+  EpisodeStatus status =
       JudgeEpisode(physics_->collided(), elapsed, config_.timeout,
                    std::hypot(pose.x - world_.goal.x, pose.y - world_.goal.y), world_.goal_radius);
+  if (status == EpisodeStatus::kRunning && counters_.aborted) {
+    // move_base gave up and the robot has come to rest: nothing will move it again, so the
+    // run is the timeout BARN's harness records at 100 s (not simulated to the end).
+    const BodyTwist twist = physics_->robot_twist();
+    if (std::abs(twist.forward) < 1e-3 && std::abs(twist.lateral) < 1e-3 &&
+        std::abs(twist.yaw_rate) < 1e-3) {
+      status = EpisodeStatus::kTimeout;
+      elapsed = config_.timeout;
+    }
+  }
   if (status == EpisodeStatus::kRunning) return;
   result_.status = status;
   result_.success = status == EpisodeStatus::kSuccess;

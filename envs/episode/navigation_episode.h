@@ -1,10 +1,15 @@
 // One BARN episode of the three-rate pipeline, owned by one object that advances it by any
 // amount of simulated time:
 //    1 Hz  tuner        (fixed parameters, or a policy through the tuner hook)
-//   10 Hz  planner      costmap update from the latest scan, global replan (1 Hz or when
-//                       the path is blocked), TEB band -> trajectory + feedforward command
-//   50 Hz  laser, controller (fc10 / fc50 / rc50)
+//   10 Hz  planner      TEB band -> trajectory + feedforward command; with move_base (the
+//                       gazebo profile) its control cycle around TEB
+//   10 Hz  costmap      update from the latest scan
+//   20 Hz  global plan  at move_base's planner_frequency (the ideal loop: once a second and
+//                       when the path ahead is blocked)
+//   50 Hz  laser, EKF (wheel odometry + IMU), controller (fc10 / fc50 / rc50)
 //  200 Hz  physics
+// The stack plans in the frame it estimates (the EKF's odom frame in the gazebo profile, the
+// true pose in the ideal one); the judge uses the true pose.
 // and the challenge protocol: clock from the first 0.1 m of motion, success within 1 m of
 // the goal, a collision ends the run, 100 s timeout, score = T_opt / clip(T, 2 T_opt, 8 T_opt).
 #pragma once
@@ -22,9 +27,16 @@
 #include "envs/episode/parameter_registry.h"
 #include "envs/planning/controller.h"
 #include "envs/planning/costmap.h"
-#include "envs/planning/teb_planner.h"
+#include "envs/planning/footprint.h"
+#include "envs/planning/global_planner.h"
+#include "envs/planning/move_base.h"
+#include "envs/planning/recovery_behaviors.h"
+#include "envs/planning/teb_local_planner.h"
+#include "envs/robot/ekf_localizer.h"
+#include "envs/robot/imu.h"
 #include "envs/robot/laser_scanner.h"
 #include "envs/robot/physics_world.h"
+#include "envs/robot/wheel_odometry.h"
 #include "worlds/world.h"
 
 namespace barn {
@@ -45,7 +57,9 @@ struct EpisodeResult {
 struct PipelineCounters {
   long physics_steps = 0, laser_scans = 0, controller_calls = 0, planner_calls = 0, tuner_calls = 0;
   long global_plans = 0, infeasible_plans = 0;
-  long lm_iterations = 0, lm_rejected_steps = 0;  // TEB optimiser totals
+  long lm_iterations = 0, lm_rejected_steps = 0;            // TEB optimiser totals
+  long failed_global_plans = 0, recoveries = 0, bands = 0;  // bands: summed over TEB cycles
+  bool aborted = false;                                     // move_base gave up on the goal
 };
 
 class NavigationEpisode;
@@ -95,8 +109,14 @@ class NavigationEpisode {
   double time() const { return physics_->time(); }
   const World& world() const { return world_; }
   const NavigationConfig& config() const { return config_; }
-  Pose2 robot_pose() const { return physics_->robot_pose(); }
+  Pose2 robot_pose() const { return physics_->robot_pose(); }  // the true pose
   BodyTwist robot_twist() const { return physics_->robot_twist(); }
+  // What the stack believes: the EKF's pose and twist in the odom frame (the truth when
+  // odometry_frame is off). Controllers, faces' observations and the tracking error use it.
+  Pose2 estimated_pose() const;
+  BodyTwist estimated_twist() const;
+  // move_base's state (kControlling when move_base is off).
+  MoveBaseState move_base_state() const;
   const std::vector<float>& scan() const { return scan_; }
   const std::vector<Point2>& global_plan() const { return global_plan_; }
   const TimedElasticBand* band() const { return has_band_ ? &band_ : nullptr; }
@@ -111,6 +131,19 @@ class NavigationEpisode {
 
  private:
   void RunPlanner();
+  void ApplyChangedParameters();
+  void UpdateCostmap();
+  void UpdateLocalization();
+  // The global plan from the estimated pose; false when there is none.
+  bool PlanGlobally();
+  // One TEB cycle (the ideal loop's or teb_local_planner_ros's).
+  TebPlanResult PlanLocally();
+  // move_base's control cycle around TEB, and the recoveries it runs.
+  void RunMoveBaseCycle();
+  void StartRecovery(RecoveryKind kind);
+  void TickRecovery();
+  // The zero velocity move_base publishes.
+  void PublishZero();
   // Makes the pending plan current once its latency has passed; true when it did.
   bool ActivatePendingPlan();
   // fc10 sends the planner's command when a new plan becomes current; fc50 and rc50
@@ -127,12 +160,21 @@ class NavigationEpisode {
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<LaserScanner> laser_;
   std::unique_ptr<Costmap> costmap_;
-  std::unique_ptr<TebPlanner> teb_;
+  GlobalPlanner global_planner_;  // remembers its last search (see global_planner.h)
+  std::unique_ptr<TebLocalPlanner> teb_;
+  std::unique_ptr<WheelOdometry> odometry_;
+  std::unique_ptr<Imu> imu_;
+  std::unique_ptr<EkfLocalizer> ekf_;
+  std::unique_ptr<MoveBase> move_base_;
+  std::optional<RotateRecovery> rotate_;
+  Footprint footprint_;  // the costmap's padded footprint
   TunerHook tuner_;
   FeedbackPolicy* feedback_ = nullptr;
 
   long laser_every_ = 0, controller_every_ = 0, planner_every_ = 0, tuner_every_ = 0,
-       replan_every_ = 0;
+       replan_every_ = 0, costmap_every_ = 0, localization_every_ = 0, global_every_ = 0,
+       rotate_every_ = 0;
+  long rotate_start_step_ = 0;
   std::vector<float> scan_;
   std::vector<Point2> global_plan_;
   long last_global_plan_step_ = -1;

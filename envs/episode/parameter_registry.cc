@@ -35,6 +35,8 @@ const std::vector<Entry>& Entries() {
     AddFields(e, CostmapParamFields(), &NavigationConfig::costmap, ParameterTarget::kCostmap);
     AddFields(e, GlobalPlannerParamFields(), &NavigationConfig::global_planner,
               ParameterTarget::kGlobalPlanner);
+    AddFields(e, MoveBaseParamFields(), &NavigationConfig::move_base, ParameterTarget::kMoveBase);
+    AddFields(e, FidelityParamFields(), &NavigationConfig::fidelity, ParameterTarget::kEpisode);
     return e;
   }();
   return entries;
@@ -57,6 +59,10 @@ const char* ParameterTargetName(ParameterTarget target) {
       return "costmap";
     case ParameterTarget::kGlobalPlanner:
       return "global_planner";
+    case ParameterTarget::kMoveBase:
+      return "move_base";
+    case ParameterTarget::kEpisode:
+      return "episode";
   }
   return "?";
 }

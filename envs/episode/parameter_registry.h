@@ -13,11 +13,14 @@ namespace barn {
 
 // Where a parameter takes effect.
 enum class ParameterTarget {
-  kTeb,            // the local planner (TebPlanner::SetParams)
+  kTeb,            // the local planner (TebLocalPlanner::SetParams)
   kCostmap,        // the costmap's inflation (Costmap::SetInflation)
   kGlobalPlanner,  // the global planner's replanning period
+  kMoveBase,       // move_base's patience, rates and recoveries (at once)
+  kEpisode,        // the profile's mechanisms: fixed for an episode, set before it starts
 };
-const char* ParameterTargetName(ParameterTarget target);  // "teb", "costmap", "global_planner"
+// "teb", "costmap", "global_planner", "move_base", "episode"
+const char* ParameterTargetName(ParameterTarget target);
 
 struct ParameterInfo {
   std::string name;

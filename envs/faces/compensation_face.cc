@@ -14,6 +14,7 @@ CompensationFace::CompensationFace(const ConfigMap& config) : spec_(Compensation
   max_dw_ = read.Float("max_feedback_angular");
   w_tracking_ = read.Float("w_tracking");
   r_collision_ = read.Float("r_collision");
+  nav_ = ProfileConfig(ParseProfile(read.String("profile")));
   nav_.controller = ControllerKind::kRc50;
   nav_.laser_noise = read.Bool("laser_noise");
   nav_.planner_latency = read.Float("planner_latency");

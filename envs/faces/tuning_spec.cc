@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "envs/episode/fidelity_params.h"
 #include "envs/episode/parameter_registry.h"
 
 namespace barn {
@@ -9,6 +10,8 @@ namespace {
 
 std::vector<ConfigFieldSpec> TuningConfigFields() {
   return {
+      {"profile", std::string("gazebo"), "",
+       "gazebo (BARN in Gazebo, every mechanism on) or ideal (the clean loop)"},
       {"world_set", std::string("default"), "",
        "worlds sampled at each navigation reset (see barn-worlds)"},
       {"data_dir", std::string(""), "", "the BARN dataset on the server (default $BARN_DATA_DIR)"},
@@ -36,6 +39,7 @@ std::vector<ConfigFieldSpec> TuningConfigFields() {
 FaceSpec TuningSpec(const ConfigMap& config) {
   const std::vector<ConfigFieldSpec> fields = TuningConfigFields();
   const ConfigReader read(fields, config);
+  ParseProfile(read.String("profile"));  // names a bad profile before any env is made
   FaceSpec spec;
   spec.name = "tuning";
   spec.step_seconds = 1.0;

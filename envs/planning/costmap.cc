@@ -62,6 +62,7 @@ void Costmap::BuildKernel() {
 }
 
 void Costmap::MarkDirty(int cx, int cy) {
+  ++revision_;
   if (!dirty_) {
     dirty_ = true;
     dirty_min_x_ = dirty_max_x_ = cx;
@@ -94,6 +95,21 @@ void Costmap::UpdateInflation() const {
     }
   }
   dirty_ = false;
+}
+
+void Costmap::MarkLethalAt(double x, double y) {
+  int cx, cy;
+  if (WorldToCell(x, y, &cx, &cy)) MarkLethal(Index(cx, cy));
+}
+
+int Costmap::ClearLethalOutside(Point2 min, Point2 max) {
+  std::vector<int> outside;
+  for (int index : lethal_cells_) {
+    const Point2 p = CellCenter(index % size_x_, index / size_x_);
+    if (p.x < min.x || p.x > max.x || p.y < min.y || p.y > max.y) outside.push_back(index);
+  }
+  for (int index : outside) ClearLethal(index);
+  return static_cast<int>(outside.size());
 }
 
 void Costmap::MarkLethal(int index) {

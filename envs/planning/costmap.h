@@ -37,6 +37,14 @@ class Costmap {
   void UpdateFromScan(const Pose2& sensor, const LaserParams& laser,
                       const std::vector<float>& ranges);
 
+  // Marks the cell holding the world point (x, y) lethal, as a hit would (ignored off the
+  // grid): obstacles placed by hand in tests.
+  void MarkLethalAt(double x, double y);
+
+  // Frees every lethal cell outside the axis-aligned box [min, max] (a clearing
+  // recovery); returns how many it freed.
+  int ClearLethalOutside(Point2 min, Point2 max);
+
   // Inflated cost of a cell. Inflation is brought up to date lazily, over the region that
   // changed since the last query (the global planner asks once a second; TEB needs only
   // the lethal cells), which keeps scan updates cheap.
@@ -52,6 +60,9 @@ class Costmap {
   // Centres of the lethal cells within the axis-aligned box [min, max], in marking order.
   std::vector<Point2> LethalCellsIn(Point2 min, Point2 max) const;
   int lethal_count() const { return static_cast<int>(lethal_cells_.size()); }
+  // Counts the changes to any cost (a cell marked or cleared, the inflation changed): equal
+  // revisions of one costmap mean equal costs everywhere.
+  uint64_t revision() const { return revision_; }
   // Changes the inflation (radius in m, cost scaling factor in 1/m) and, if either differs,
   // recomputes every inflated cost. Throws std::invalid_argument for invalid values.
   void SetInflation(double radius, double cost_scaling_factor);
@@ -70,6 +81,7 @@ class Costmap {
   std::vector<uint8_t> obstacle_;      // 1 = lethal
   mutable std::vector<uint8_t> cost_;  // inflated cost, valid outside the dirty box
   mutable bool dirty_ = false;
+  uint64_t revision_ = 0;
   mutable int dirty_min_x_ = 0, dirty_min_y_ = 0, dirty_max_x_ = -1, dirty_max_y_ = -1;
   std::vector<int> lethal_cells_;  // indices of lethal cells; position kept in lethal_slot_
   std::vector<int> lethal_slot_;   // index -> position in lethal_cells_, or -1

@@ -16,6 +16,13 @@ const std::vector<ParamField<CostmapParams>>& CostmapParamFields() {
   return fields;
 }
 
+CostmapParams IdealCostmapParams() {
+  CostmapParams params;
+  params.resolution = 0.05;
+  params.cost_scaling_factor = 10;
+  return params;
+}
+
 void CostmapParams::Validate() const {
   auto positive = [](double v, const char* name) {
     if (!(v > 0) || !std::isfinite(v)) {

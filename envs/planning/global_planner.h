@@ -22,4 +22,31 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
 std::optional<std::vector<Point2>> PlanGlobalPath(const Costmap& costmap, Point2 start, Point2 goal,
                                                   const GlobalPlannerParams& params);
 
+// PlanGlobalPath that remembers its last search: asked again on the same costmap at the same
+// revision, from the same start cell to the same goal cell with the same costs, it returns
+// what the search would find again without searching (move_base replans at 20 Hz while its
+// costmap changes at 10 Hz, and the robot often stays in its cell between two plans).
+class GlobalPlanner {
+ public:
+  std::optional<std::vector<Point2>> Plan(const Costmap& costmap, Point2 start, Point2 goal,
+                                          const GlobalPlannerParams& params);
+  long searches() const { return searches_; }  // how many plans searched the costmap
+
+ private:
+  struct Query {
+    const Costmap* costmap = nullptr;
+    uint64_t revision = 0;
+    int start_x = 0, start_y = 0, goal_x = 0, goal_y = 0;
+    double neutral_cost = 0, cost_factor = 0;
+    bool operator==(const Query& other) const {
+      return costmap == other.costmap && revision == other.revision && start_x == other.start_x &&
+             start_y == other.start_y && goal_x == other.goal_x && goal_y == other.goal_y &&
+             neutral_cost == other.neutral_cost && cost_factor == other.cost_factor;
+    }
+  };
+  std::optional<Query> last_query_;
+  std::optional<std::vector<std::pair<int, int>>> last_cells_;
+  long searches_ = 0;
+};
+
 }  // namespace barn

@@ -31,7 +31,8 @@ enum class EdgeKind {
   kShortestPath,
   kKinematics,
   kObstacle,
-  kViaPoint
+  kViaPoint,
+  kPreferRotDir
 };
 
 struct Edge {
@@ -409,6 +410,20 @@ int EvaluateEdge(const Edge& e, const Variables& vars, const EdgeContext& contex
       }
       return 1;
     }
+    case EdgeKind::kPreferRotDir: {
+      // max(0, -s * (theta_{i+1} - theta_i)): turning against the preferred way costs.
+      const double s = context.problem.preferred_rotation;
+      const double turn = Wrap(vars.PoseAt(e.i + 1).yaw - vars.PoseAt(e.i).yaw);
+      r[0] = std::max(0.0, -s * turn);
+      if constexpr (kJacobian) {
+        if (r[0] > 0) {
+          grad[0].pose[1][2] = -s;
+          grad[0].pose[0][2] = s;
+        }
+      }
+      w[0] = p.weight_prefer_rotdir;
+      return 1;
+    }
     case EdgeKind::kViaPoint: {
       const Pose2 a = vars.PoseAt(e.i);
       const Point2 via = context.problem.via_points[e.other];
@@ -443,6 +458,7 @@ inline void EdgeSpan(EdgeKind kind, int* poses, int* dts) {
       return;
     case EdgeKind::kShortestPath:
     case EdgeKind::kKinematics:
+    case EdgeKind::kPreferRotDir:
       *poses = 2, *dts = 0;
       return;
     case EdgeKind::kObstacle:

@@ -40,6 +40,10 @@ class TebGraph {
     edges_.push_back({EdgeKind::kAccelerationStart, 0, 0});
     for (int i = 0; i + 2 < n; ++i) edges_.push_back({EdgeKind::kAcceleration, i, 0});
     if (!params_.free_goal_vel) edges_.push_back({EdgeKind::kAccelerationGoal, n - 2, 0});
+    if (problem_.preferred_rotation != 0 && params_.weight_prefer_rotdir != 0) {
+      for (int i = 0; i <= std::min(2, n - 2); ++i)
+        edges_.push_back({EdgeKind::kPreferRotDir, i, 0});
+    }
     AssociateObstacles(vars);
     AssociateViaPoints(vars);
   }
@@ -58,6 +62,27 @@ class TebGraph {
     for (const Edge& e : edges_) {
       const int dim = Residual(e, vars, r, w);
       for (int d = 0; d < dim; ++d) total += w[d] * r[d] * r[d];
+    }
+    return total;
+  }
+
+  // teb_local_planner's computeCurrentCost: the chi-squared of every term with the
+  // obstacle and via-point terms scaled (and the time-optimal terms replaced by the plain
+  // sum of the time steps when asked).
+  double SelectionCost(const Variables& vars, const TebSelectionCost& selection) const {
+    double total = 0;
+    if (selection.alternative_time_cost) {
+      for (int k = 0; k + 1 < vars.n(); ++k) total += vars.Dt(k);
+    }
+    double r[2], w[2];
+    for (const Edge& e : edges_) {
+      if (selection.alternative_time_cost && e.kind == EdgeKind::kTimeOptimal) continue;
+      const int dim = Residual(e, vars, r, w);
+      double chi2 = 0;
+      for (int d = 0; d < dim; ++d) chi2 += w[d] * r[d] * r[d];
+      if (e.kind == EdgeKind::kObstacle) chi2 *= selection.obstacle_scale;
+      if (e.kind == EdgeKind::kViaPoint) chi2 *= selection.viapoint_scale;
+      total += chi2;
     }
     return total;
   }
@@ -188,7 +213,8 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 poin
 }
 
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
-                              const TebParams& params, double* damping) {
+                              const TebParams& params, double* damping,
+                              const TebSelectionCost* selection) {
   TebOptimizerStats stats;
   double multiplier = 1.0;
   double lambda = damping && *damping > 0 ? *damping : -1;
@@ -255,6 +281,9 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
       if (!accepted) break;  // no step reduces the cost: converged as far as LM can tell
     }
     vars.WriteBack(band);
+    stats.optimized = true;
+    if (selection && outer + 1 == params.no_outer_iterations)
+      stats.selection_cost = graph.SelectionCost(vars, *selection);
     multiplier *= params.weight_adapt_factor;
   }
   if (damping) *damping = lambda;

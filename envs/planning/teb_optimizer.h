@@ -18,6 +18,18 @@ struct TebProblem {
   double start_angular_velocity = 0;  // rad/s
   std::vector<Point2> obstacles;      // point obstacles (world frame)
   std::vector<Point2> via_points;     // attracted to the closest pose
+  // teb_local_planner's oscillation recovery: +1 prefer turning left, -1 right, 0 none (an
+  // edge on the first three pose pairs penalises turning the other way).
+  int preferred_rotation = 0;
+};
+
+// How the cost a band is selected by (computeCurrentCost) is weighed: every term's
+// chi-squared, the obstacle terms times obstacle_scale, the via points times viapoint_scale
+// (the homotopy planner's selection_* parameters).
+struct TebSelectionCost {
+  double obstacle_scale = 1;
+  double viapoint_scale = 1;
+  bool alternative_time_cost = false;  // the time-optimal terms replaced by the plain sum of dT
 };
 
 struct TebOptimizerStats {
@@ -25,6 +37,9 @@ struct TebOptimizerStats {
   int rejected_steps = 0;
   int obstacle_edges = 0;
   double final_cost = 0;
+  // The selection cost after the last outer iteration (when asked for), else infinity.
+  double selection_cost = 1e300;
+  bool optimized = false;  // at least one outer iteration ran
 };
 
 // Signed distance from the robot footprint at `pose` to `point` (negative inside).
@@ -40,7 +55,8 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_
 // restarts every call from 1e-5 max diag(H) and spends rejected steps finding the scale
 // again), and the outer iterations share it too.
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
-                              const TebParams& params, double* damping = nullptr);
+                              const TebParams& params, double* damping = nullptr,
+                              const TebSelectionCost* selection = nullptr);
 
 // The largest difference between the analytic Jacobians the optimiser uses and forward
 // differences, relative to max(1, |numeric|), over all edges of the band (for tests).

@@ -46,6 +46,15 @@ void DriveModel::Step(double time, double dt, double yaw, PlanarBodyVelocity& bo
     body.vx = limited_linear_ * std::cos(yaw);
     body.vy = limited_linear_ * std::sin(yaw);
     body.omega = limited_angular_;
+    // The base follows the command; the centre of mass, off the base, moves with
+    // omega x (centre of mass - base) on top.
+    const Point2 com = params_.CenterOfMass();
+    if (com.x != 0 || com.y != 0) {
+      const double rx = std::cos(yaw) * com.x - std::sin(yaw) * com.y;
+      const double ry = std::sin(yaw) * com.x + std::cos(yaw) * com.y;
+      body.vx -= body.omega * ry;
+      body.vy += body.omega * rx;
+    }
     return;
   }
   ApplyTraction(dt, yaw, body);
@@ -67,20 +76,30 @@ void DriveModel::Step(double time, double dt, double yaw, PlanarBodyVelocity& bo
 // at any step (the stiff low-slip region is damped implicitly), treats all wheels at once
 // so left and right stay exactly symmetric, and is Coulomb friction while the wheels slide.
 void DriveModel::ApplyTraction(double dt, double yaw, PlanarBodyVelocity& body) const {
-  const double normal_load = params_.mass * params_.gravity / 4.0;  // N per wheel
+  const double mass = params_.Mass();
   const double c = std::cos(yaw), s = std::sin(yaw);
   // Body-frame velocity of the centre of mass: forward, left, yaw rate.
   const Eigen::Vector3d x(c * body.vx + s * body.vy, -s * body.vx + c * body.vy, body.omega);
 
   const double half_base = params_.wheelbase / 2, half_track = params_.track / 2;
-  const double wheel_x[4] = {half_base, -half_base, half_base, -half_base};
-  const double wheel_y[4] = {half_track, half_track, -half_track, -half_track};
+  // Wheel contact points relative to the centre of mass.
+  const Point2 com = params_.CenterOfMass();
+  const double wheel_x[4] = {half_base - com.x, -half_base - com.x, half_base - com.x,
+                             -half_base - com.x};
+  const double wheel_y[4] = {half_track - com.y, half_track - com.y, -half_track - com.y,
+                             -half_track - com.y};
   const double wheel_speed[4] = {left_speed_, left_speed_, right_speed_, right_speed_};
+  // Normal loads of four equally stiff wheels carrying the weight at the centre of mass:
+  // m g / 4 (1 + x_c x_k / a^2 + y_c y_k / b^2), which balances force and both moments.
+  const double corner_x[4] = {half_base, -half_base, half_base, -half_base};
+  const double corner_y[4] = {half_track, half_track, -half_track, -half_track};
 
-  Eigen::Matrix3d lhs =
-      Eigen::Vector3d(params_.mass, params_.mass, params_.YawInertia()).asDiagonal();
+  Eigen::Matrix3d lhs = Eigen::Vector3d(mass, mass, params_.YawInertia()).asDiagonal();
   Eigen::Vector3d rhs = lhs * x;
   for (int k = 0; k < 4; ++k) {
+    const double normal_load = mass * params_.gravity / 4.0 *
+                               (1.0 + com.x * corner_x[k] / (half_base * half_base) +
+                                com.y * corner_y[k] / (half_track * half_track));  // N
     Eigen::Matrix<double, 2, 3> a;
     a << 1, 0, -wheel_y[k],  // patch velocity along the wheel: u - omega * y
         0, 1, wheel_x[k];    // across the wheel: v + omega * x

@@ -82,9 +82,12 @@ PhysicsWorld::PhysicsWorld(const World& world, const JackalParams& params, Pose2
     }
   }
   b2MassData mass;
-  mass.mass = static_cast<float>(params_.mass);
-  mass.center.SetZero();
-  mass.I = static_cast<float>(params_.YawInertia());
+  mass.mass = static_cast<float>(params_.Mass());
+  const Point2 com = params_.CenterOfMass();
+  mass.center.Set(static_cast<float>(com.x), static_cast<float>(com.y));
+  // Box2D takes the inertia about the body origin.
+  mass.I =
+      static_cast<float>(params_.YawInertia() + params_.Mass() * (com.x * com.x + com.y * com.y));
   robot_->SetMassData(&mass);
 }
 
@@ -119,10 +122,18 @@ Pose2 PhysicsWorld::robot_pose() const {
 }
 
 BodyTwist PhysicsWorld::robot_twist() const {
-  const b2Vec2 v = robot_->GetLinearVelocity();
+  const b2Vec2 v = robot_->GetLinearVelocity();  // of the centre of mass
   const double yaw = robot_->GetAngle();
+  const double omega = robot_->GetAngularVelocity();
   const double c = std::cos(yaw), s = std::sin(yaw);
-  return {c * v.x + s * v.y, -s * v.x + c * v.y, robot_->GetAngularVelocity()};
+  // The base origin's velocity: the centre of mass's minus omega x (centre of mass - origin).
+  BodyTwist twist{c * v.x + s * v.y, -s * v.x + c * v.y, omega};
+  const Point2 com = params_.CenterOfMass();
+  if (com.x != 0 || com.y != 0) {  // (no -0.0 + 0.0 for a centred mass)
+    twist.forward += omega * com.y;
+    twist.lateral -= omega * com.x;
+  }
+  return twist;
 }
 
 }  // namespace barn

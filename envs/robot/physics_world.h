@@ -48,6 +48,9 @@ class PhysicsWorld {
   Pose2 robot_pose() const;
   BodyTwist robot_twist() const;
   const JackalParams& params() const { return params_; }
+  // The wheel surface speeds the controller drives (the wheel encoders' view), m/s.
+  double left_wheel_speed() const { return drive_.left_wheel_speed(); }
+  double right_wheel_speed() const { return drive_.right_wheel_speed(); }
   const std::vector<CollisionEvent>& collisions() const { return collisions_; }
   bool collided() const { return !collisions_.empty(); }
 

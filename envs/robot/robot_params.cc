@@ -15,8 +15,37 @@ void RequirePositive(double value, const char* name) {
 
 }  // namespace
 
+double JackalParams::Mass() const {
+  if (mass_model == MassModel::kLumped) return mass;
+  return chassis_mass + 4 * wheel_mass + laser_mass;
+}
+
+Point2 JackalParams::CenterOfMass() const {
+  if (mass_model == MassModel::kLumped) return {0, 0};
+  // The wheels sit symmetrically about the base origin.
+  return {(chassis_mass * chassis_com_x + laser_mass * laser_mass_x) / Mass(),
+          chassis_mass * chassis_com_y / Mass()};
+}
+
 double JackalParams::YawInertia() const {
-  return mass * (chassis_length * chassis_length + chassis_width * chassis_width) / 12.0;
+  if (mass_model == MassModel::kLumped)
+    return mass * (chassis_length * chassis_length + chassis_width * chassis_width) / 12.0;
+  // Each link's own inertia about its centre plus the parallel-axis term to the whole centre.
+  const Point2 c = CenterOfMass();
+  auto offset2 = [&](double x, double y) { return (x - c.x) * (x - c.x) + (y - c.y) * (y - c.y); };
+  double inertia =
+      chassis_mass * (chassis_length * chassis_length + chassis_width * chassis_width) / 12.0 +
+      chassis_mass * offset2(chassis_com_x, chassis_com_y);
+  for (double x : {wheelbase / 2, -wheelbase / 2}) {
+    for (double y : {track / 2, -track / 2}) {
+      // A cylinder about an axis across its own (the wheel spins about y).
+      inertia += wheel_mass * (3 * wheel_radius * wheel_radius + wheel_width * wheel_width) / 12.0 +
+                 wheel_mass * offset2(x, y);
+    }
+  }
+  inertia += laser_mass * (laser_size_x * laser_size_x + laser_size_y * laser_size_y) / 12.0 +
+             laser_mass * offset2(laser_mass_x, 0);
+  return inertia;
 }
 
 void JackalParams::Validate() const {
@@ -27,6 +56,13 @@ void JackalParams::Validate() const {
   RequirePositive(wheelbase, "wheelbase");
   RequirePositive(track, "track");
   RequirePositive(mass, "mass");
+  RequirePositive(chassis_mass, "chassis_mass");
+  RequirePositive(wheel_mass, "wheel_mass");
+  if (!(laser_mass >= 0) || !std::isfinite(laser_mass))
+    throw std::invalid_argument("robot parameter laser_mass must be >= 0 kg");
+  const Point2 com = CenterOfMass();
+  if (!(std::abs(com.x) < wheelbase / 2) || !(std::abs(com.y) < track / 2))
+    throw std::invalid_argument("robot parameter: the centre of mass must lie inside the wheels");
   RequirePositive(wheel_separation_multiplier, "wheel_separation_multiplier");
   RequirePositive(max_linear_velocity, "max_linear_velocity");
   RequirePositive(max_linear_acceleration, "max_linear_acceleration");
@@ -45,5 +81,13 @@ void JackalParams::Validate() const {
 }
 
 JackalParams DefaultJackalParams() { return JackalParams{}; }
+
+JackalParams IdealJackalParams() {
+  JackalParams params;
+  params.mass_model = MassModel::kLumped;
+  params.longitudinal_friction = 1.0;
+  params.lateral_friction = 1.0;
+  return params;
+}
 
 }  // namespace barn

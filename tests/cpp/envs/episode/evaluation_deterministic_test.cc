@@ -35,8 +35,9 @@ TEST(EvaluationDeterministicTest, SameSeedSameReportWhateverTheJobs) {
 
 TEST(EvaluationDeterministicTest, SummaryAveragesPerWorldThenOverWorlds) {
   std::vector<WorldRecord> worlds(2);
-  worlds[0].runs = {{true, false, false, 10, 0.3, 0.01, 12}, {false, true, false, 4, 0, 0.03, 5}};
-  worlds[1].runs = {{false, false, true, 100, 0, 0.02, 101}};
+  worlds[0].runs = {{true, false, false, 10, 0.3, 0.01, 12, {}},
+                    {false, true, false, 4, 0, 0.03, 5, {}}};
+  worlds[1].runs = {{false, false, true, 100, 0, 0.02, 101, {}}};
   const EvaluationSummary s = Summarize(worlds);
   EXPECT_DOUBLE_EQ(s.success, 0.25);  // (1/2 + 0) / 2
   EXPECT_DOUBLE_EQ(s.collision, 0.25);

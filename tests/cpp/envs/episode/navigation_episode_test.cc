@@ -2,22 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cpp/envs/episode/test_worlds.h"
 #include "worlds/world_set.h"
 
 namespace barn {
 namespace {
 
-World OpenWorld(Point2 goal) {
-  World world;
-  world.id = "open";
-  world.start = {0, 0, M_PI / 2};
-  world.goal = goal;
-  world.path = MakeReferencePath({}, {0, 0}, goal);
-  return world;
-}
+using test::OpenWorld;
 
 TEST(NavigationEpisodeTest, CallsPerSimulatedSecondAreExact) {
-  NavigationEpisode episode(OpenWorld({0, 50}), DefaultNavigationConfig(), 1);
+  NavigationEpisode episode(OpenWorld({0, 50}), ProfileConfig(Profile::kIdeal), 1);
   int tuner_calls = 0;
   episode.SetTuner([&](NavigationEpisode&) { ++tuner_calls; });
   episode.Advance(1.0);
@@ -38,7 +32,7 @@ TEST(NavigationEpisodeTest, CallsPerSimulatedSecondAreExact) {
 }
 
 TEST(NavigationEpisodeTest, OtherRatesAreHonouredAndBadRatesRejected) {
-  NavigationConfig config;
+  NavigationConfig config = ProfileConfig(Profile::kIdeal);
   config.planner_rate = 20;
   config.controller_rate = 100;
   NavigationEpisode episode(OpenWorld({0, 50}), config, 1);
@@ -70,7 +64,7 @@ TEST(NavigationEpisodeTest, ScoreIsClippedBetweenTwoAndEightOptimalTimes) {
 TEST(NavigationEpisodeTest, ReachesAGoalInOpenSpaceWithTheClockFromFirstMotion) {
   const Point2 goal{0, 6};
   World world = OpenWorld(goal);
-  NavigationEpisode episode(world, DefaultNavigationConfig(), 3);
+  NavigationEpisode episode(world, ProfileConfig(Profile::kIdeal), 3);
   episode.RunToEnd();
   const EpisodeResult& r = episode.result();
   ASSERT_TRUE(r.success) << EpisodeStatusName(r.status);
@@ -86,7 +80,7 @@ TEST(NavigationEpisodeTest, ReachesAGoalInOpenSpaceWithTheClockFromFirstMotion) 
 }
 
 TEST(NavigationEpisodeTest, TimeoutEndsTheRunAtTheLimit) {
-  NavigationConfig config;
+  NavigationConfig config = ProfileConfig(Profile::kIdeal);
   config.timeout = 2.0;
   NavigationEpisode episode(OpenWorld({0, 50}), config, 1);
   episode.RunToEnd();
@@ -99,7 +93,7 @@ TEST(NavigationEpisodeTest, CollisionOnTheLastStepEndsTheRun) {
   // A wall across the way that the planner cannot see in time: the laser sees it, but it
   // starts 0.3 m ahead of the robot, beyond which no plan avoids it at the initial speed.
   World world = OpenWorld({0, 10});
-  NavigationConfig config;
+  NavigationConfig config = ProfileConfig(Profile::kIdeal);
   config.robot.drive = DriveKind::kIdealUnicycle;
   config.teb.max_vel_x = 2.0;
   config.costmap.obstacle_range = 0.01;  // the costmap never marks: the robot is blind
@@ -119,7 +113,7 @@ TEST(NavigationEpisodeTest, CollisionOnTheLastStepEndsTheRun) {
 }
 
 TEST(NavigationEpisodeTest, ParametersChangeBetweenCyclesAndBadOnesAreRejected) {
-  NavigationEpisode episode(OpenWorld({0, 50}), DefaultNavigationConfig(), 1);
+  NavigationEpisode episode(OpenWorld({0, 50}), ProfileConfig(Profile::kIdeal), 1);
   episode.SetParameter("max_vel_x", 1.5);
   episode.SetParameter("inflation_radius", 0.3);
   EXPECT_DOUBLE_EQ(episode.GetParameter("max_vel_x"), 1.5);
@@ -134,7 +128,7 @@ TEST(NavigationEpisodeTest, ParametersChangeBetweenCyclesAndBadOnesAreRejected) 
 // Every registered parameter reaching the stack: parameter_registry_test.cc.
 
 TEST(NavigationEpisodeTest, Rc50WithoutAPolicyIsAnError) {
-  NavigationConfig config;
+  NavigationConfig config = ProfileConfig(Profile::kIdeal);
   config.controller = ControllerKind::kRc50;
   NavigationEpisode episode(OpenWorld({0, 50}), config, 1);
   EXPECT_THROW(episode.Step(), std::logic_error);
@@ -152,7 +146,7 @@ class ConstantFeedback : public FeedbackPolicy {
 };
 
 TEST(NavigationEpisodeTest, Rc50AddsTheFeedbackAtFiftyHertz) {
-  NavigationConfig config;
+  NavigationConfig config = ProfileConfig(Profile::kIdeal);
   config.controller = ControllerKind::kRc50;
   NavigationEpisode episode(OpenWorld({0, 50}), config, 1);
   ConstantFeedback feedback;
@@ -172,7 +166,7 @@ TEST(NavigationEpisodeTest, Rc50AddsTheFeedbackAtFiftyHertz) {
 TEST(NavigationEpisodeTest, Fc50AndFc10BothNavigateABarnLikeWorld) {
   const World world = WorldSet::Parse("gen:1:1", std::nullopt).Load(0);
   for (ControllerKind controller : {ControllerKind::kFc10, ControllerKind::kFc50}) {
-    NavigationConfig config;
+    NavigationConfig config = ProfileConfig(Profile::kIdeal);
     config.controller = controller;
     NavigationEpisode episode(world, config, 9);
     episode.RunToEnd();

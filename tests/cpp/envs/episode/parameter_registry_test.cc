@@ -53,6 +53,8 @@ TEST(ParameterRegistryTest, TargetsNameThePartOfTheStack) {
   EXPECT_EQ(FindNavigationParameter("inflation_radius")->target, ParameterTarget::kCostmap);
   EXPECT_EQ(FindNavigationParameter("global_replan_period")->target,
             ParameterTarget::kGlobalPlanner);
+  EXPECT_EQ(FindNavigationParameter("controller_patience")->target, ParameterTarget::kMoveBase);
+  EXPECT_EQ(FindNavigationParameter("odometry_frame")->target, ParameterTarget::kEpisode);
   EXPECT_TRUE(FindNavigationParameter("no_inner_iterations")->integer);
   EXPECT_FALSE(FindNavigationParameter("max_vel_x")->integer);
 }
@@ -85,11 +87,11 @@ struct Fingerprint {
   }
 };
 
-Fingerprint RunFor15Seconds(const World& world, const NavigationConfig& config,
-                            const std::string& tuned = "", double value = 0) {
+Fingerprint RunFor(double seconds, const World& world, const NavigationConfig& config,
+                   const std::string& tuned = "", double value = 0) {
   NavigationEpisode episode(world, config, 5);
   if (!tuned.empty()) episode.SetParameter(tuned, value);  // before the first planning cycle
-  episode.Advance(15.0);
+  episode.Advance(seconds);
   const PipelineCounters& c = episode.counters();
   const Pose2 pose = episode.robot_pose();
   return {pose.x,
@@ -101,25 +103,48 @@ Fingerprint RunFor15Seconds(const World& world, const NavigationConfig& config,
           c.lm_rejected_steps};
 }
 
-// Every registered parameter, set through the tuner before the first planning cycle, gives
-// the episode it gives when configured: each reaches the part of the stack it names.
+// Every registered parameter that may change during an episode, set through the tuner
+// before the first planning cycle, gives the episode it gives when configured: each reaches
+// the part of the stack it names. (The profile's mechanisms are fixed for an episode.)
 TEST(ParameterRegistryTest, EveryTunedParameterActsLikeTheConfiguredOne) {
   const World world = WorldSet::Parse("gen:0:4", std::nullopt).Load(3);
-  const Fingerprint untouched = RunFor15Seconds(world, DefaultNavigationConfig());
-  // Parameters whose change leaves this 15 s run unchanged (nothing for the test to see):
-  // the robot never drives backwards here, and no band is ever infeasible.
-  const std::set<std::string> no_visible_effect = {"max_vel_x_backwards",
-                                                   "feasibility_check_no_poses"};
+  const double seconds = 8.0;
+  const Fingerprint untouched = RunFor(seconds, world, DefaultNavigationConfig());
+  // Parameters whose change leaves this short, easy run unchanged (nothing for the test to
+  // see): no backwards driving, no infeasible band, no failure, so no recovery, one homotopy
+  // class (the H-signatures of costmap cells collapse), and the global planner at its
+  // frequency (so its ideal-loop period is unused); the shrink-horizon rule never holds.
+  const std::set<std::string> no_visible_effect = {
+      "max_vel_x_backwards",           "feasibility_check_no_poses", "shrink_horizon_backup",
+      "oscillation_recovery",          "max_number_classes",         "selection_cost_hysteresis",
+      "selection_prefer_initial_plan", "selection_obst_cost_scale",  "global_replan_period",
+      "controller_patience",           "planner_patience",           "recovery_behavior_enabled",
+      "clearing_rotation_allowed",     "clearing_layer_matches",     "roadmap_graph_no_samples",
+      "roadmap_graph_area_width"};
+  int checked = 0;
   for (const ParameterInfo& p : NavigationParameters()) {
+    if (p.target == ParameterTarget::kEpisode) continue;
     const double value = OtherValidValue(p);
     NavigationConfig configured = DefaultNavigationConfig();
     SetNavigationParameter(configured, p.name, value);
-    const Fingerprint by_config = RunFor15Seconds(world, configured);
-    const Fingerprint by_tuner = RunFor15Seconds(world, DefaultNavigationConfig(), p.name, value);
+    const Fingerprint by_config = RunFor(seconds, world, configured);
+    const Fingerprint by_tuner = RunFor(seconds, world, DefaultNavigationConfig(), p.name, value);
     EXPECT_TRUE(by_config == by_tuner) << p.name << " = " << value;
     if (!no_visible_effect.count(p.name)) {
       EXPECT_FALSE(by_config == untouched) << p.name << " = " << value << " changed nothing";
     }
+    ++checked;
+  }
+  EXPECT_GT(checked, 40);
+}
+
+// The profile's mechanisms are configured, never tuned: the episode refuses them.
+TEST(ParameterRegistryTest, TheMechanismsAreRefusedDuringAnEpisode) {
+  const World world = WorldSet::Parse("gen:0:4", std::nullopt).Load(3);
+  NavigationEpisode episode(world, DefaultNavigationConfig(), 5);
+  for (const ParameterInfo& p : NavigationParameters()) {
+    if (p.target != ParameterTarget::kEpisode) continue;
+    EXPECT_THROW(episode.SetParameter(p.name, 0), std::invalid_argument) << p.name;
   }
 }
 

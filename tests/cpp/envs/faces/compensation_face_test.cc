@@ -99,7 +99,9 @@ TEST(CompensationFaceTest, ZeroFeedbackIsTheFeedforwardController) {
 
 TEST(CompensationFaceTest, FeedbackChangesTheMotionAndIsScaled) {
   auto final_yaw = [](float dw) {
-    CompensationFace face({{"world_set", std::string("gen:2:3")}, {"laser_noise", false}});
+    CompensationFace face({{"world_set", std::string("gen:2:3")},
+                           {"profile", std::string("ideal")},
+                           {"laser_noise", false}});
     Observation obs;
     Info info;
     face.Reset(2, {ResetOptions{0}}, &obs, &info);

@@ -22,6 +22,7 @@ TEST(FrozenPoliciesTest, CompensationPolicyDrivesRc50UnderTheTuningFace) {
       BuildPolicy("compensation", {{"obs:feedforward", 2}, {"obs:step", 1}}, 2, {}, {0.0f, 0.5f}));
   auto yaw_after = [&](const std::string& controller) {
     TuningFace face({{"world_set", std::string("gen:2:3")},
+                     {"profile", std::string("ideal")},
                      {"controller", controller},
                      {"laser_noise", false}});
     if (controller == "rc50") face.LoadPolicy("compensation", policy);

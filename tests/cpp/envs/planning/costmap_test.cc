@@ -10,7 +10,7 @@ namespace barn {
 namespace {
 
 CostmapParams SmallMap() {
-  CostmapParams params;
+  CostmapParams params = IdealCostmapParams();  // 0.05 m cells
   params.width = 8;
   params.height = 8;
   return params;
@@ -145,10 +145,10 @@ TEST(CostmapTest, LethalWithinAndWindows) {
 }
 
 TEST(CostmapTest, BadParametersAreRejected) {
-  CostmapParams params;
+  CostmapParams params = IdealCostmapParams();
   params.resolution = 0;
   EXPECT_THROW(Costmap(params, {0, 0}), std::invalid_argument);
-  params = CostmapParams{};
+  params = IdealCostmapParams();
   params.width = 1e6;
   EXPECT_THROW(Costmap(params, {0, 0}), std::invalid_argument);
 }

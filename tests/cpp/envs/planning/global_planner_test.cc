@@ -54,7 +54,7 @@ double PathCost(const Costmap& map, const std::vector<std::pair<int, int>>& path
 }
 
 TEST(GlobalPlannerTest, AStarMatchesBruteForceDijkstra) {
-  CostmapParams params;
+  CostmapParams params = IdealCostmapParams();  // 0.05 m cells
   params.width = 1.5;
   params.height = 1.5;  // 30 x 30 cells
   params.inflation_radius = 0.3;
@@ -88,7 +88,7 @@ TEST(GlobalPlannerTest, AStarMatchesBruteForceDijkstra) {
 }
 
 TEST(GlobalPlannerTest, UnknownSpaceIsFreeAndEndsAreExact) {
-  CostmapParams params;
+  CostmapParams params = IdealCostmapParams();  // 0.05 m cells
   Costmap map(params, {0, 0});
   const auto path = PlanGlobalPath(map, {-3, -3}, {4, 2}, GlobalPlannerParams{});
   ASSERT_TRUE(path.has_value());
@@ -102,7 +102,7 @@ TEST(GlobalPlannerTest, UnknownSpaceIsFreeAndEndsAreExact) {
 }
 
 TEST(GlobalPlannerTest, GoalOutsideOrBlockedFindsNothing) {
-  CostmapParams params;
+  CostmapParams params = IdealCostmapParams();  // 0.05 m cells
   params.width = 4;
   params.height = 4;
   Costmap map(params, {0, 0});

@@ -91,8 +91,8 @@ TEST(TebOptimizerTest, EveryEdgeHasOneValueWithOrWithoutItsJacobian) {
 }
 
 TEST(TebOptimizerTest, FootprintDistanceOfEachModel) {
-  TebParams params;                  // rectangle +-0.21 x +-0.165
-  const Pose2 pose{1, 2, M_PI / 2};  // facing +y: the long side lies along y
+  TebParams params = IdealTebParams();  // rectangle +-0.21 x +-0.165
+  const Pose2 pose{1, 2, M_PI / 2};     // facing +y: the long side lies along y
   EXPECT_NEAR(FootprintDistance(params, pose, {1, 2.5}), 0.5 - 0.21, 1e-12);
   EXPECT_NEAR(FootprintDistance(params, pose, {1.5, 2}), 0.5 - 0.165, 1e-12);
   EXPECT_NEAR(FootprintDistance(params, pose, {1.165 + 0.3, 2.21 + 0.4}), 0.5, 1e-12);

@@ -41,14 +41,14 @@ TEST(DriveModelTest, StraightDrivingReachesTheCommandedSpeed) {
 }
 
 TEST(DriveModelTest, VelocityLimitsClampTheCommand) {
-  JackalParams params;
+  JackalParams params = IdealJackalParams();
   params.drive = DriveKind::kIdealUnicycle;
   EXPECT_NEAR(Drive(params, 5.0, 0.0, 1.0).forward, params.max_linear_velocity, 1e-12);
   EXPECT_NEAR(Drive(params, 0.0, -9.0, 1.0).yaw_rate, -params.max_angular_velocity, 1e-12);
 }
 
 TEST(DriveModelTest, AccelerationLimitsRateLimitTheController) {
-  JackalParams params;
+  JackalParams params = IdealJackalParams();
   DriveModel drive(params);
   PlanarBodyVelocity body;
   drive.SetCommand(2.0, 4.0, 0.0);
@@ -58,7 +58,7 @@ TEST(DriveModelTest, AccelerationLimitsRateLimitTheController) {
 }
 
 TEST(DriveModelTest, WheelTargetsUseTheSeparationMultiplier) {
-  JackalParams params;
+  JackalParams params = IdealJackalParams();
   params.drive = DriveKind::kIdealUnicycle;
   DriveModel drive(params);
   PlanarBodyVelocity body;
@@ -70,7 +70,7 @@ TEST(DriveModelTest, WheelTargetsUseTheSeparationMultiplier) {
 }
 
 TEST(DriveModelTest, StaleCommandBrakesAfterTheTimeout) {
-  JackalParams params;
+  JackalParams params = IdealJackalParams();
   params.drive = DriveKind::kIdealUnicycle;
   DriveModel drive(params);
   PlanarBodyVelocity body;
@@ -85,7 +85,7 @@ TEST(DriveModelTest, StaleCommandBrakesAfterTheTimeout) {
 }
 
 TEST(DriveModelTest, IdealUnicycleFollowsTheCommandExactly) {
-  JackalParams params;
+  JackalParams params = IdealJackalParams();
   params.drive = DriveKind::kIdealUnicycle;
   const Motion m = Drive(params, 0.7, 1.3, 1.0);
   EXPECT_DOUBLE_EQ(m.forward, 0.7);
@@ -95,11 +95,11 @@ TEST(DriveModelTest, IdealUnicycleFollowsTheCommandExactly) {
 // The skid-steer base under-turns by b^2 / (a^2 + b^2) with the true track, and the
 // default 1.5 multiplier compensates, as on the real Jackal.
 TEST(DriveModelTest, SkidSteerTurnSlipsAndTheMultiplierCompensates) {
-  JackalParams plain;
+  JackalParams plain = IdealJackalParams();
   plain.wheel_separation_multiplier = 1.0;
   const double a = plain.wheelbase / 2, b = plain.track / 2;
   EXPECT_NEAR(Drive(plain, 0.0, 1.0, 3.0).yaw_rate, b * b / (a * a + b * b), 0.01);
-  const JackalParams jackal = DefaultJackalParams();
+  const JackalParams jackal = IdealJackalParams();
   EXPECT_NEAR(Drive(jackal, 0.0, 1.0, 3.0).yaw_rate, 1.0, 0.05);
   const Motion arc = Drive(jackal, 0.5, 2.0, 3.0);
   EXPECT_NEAR(arc.yaw_rate, 2.0, 0.15);
@@ -108,17 +108,41 @@ TEST(DriveModelTest, SkidSteerTurnSlipsAndTheMultiplierCompensates) {
 
 TEST(DriveModelTest, AccelerationIsBoundedByTraction) {
   // Friction (mu g = 9.81 m/s^2) limits the body below the controller's 20 m/s^2.
-  JackalParams params;
+  JackalParams params = IdealJackalParams();
   const Motion m = Drive(params, 2.0, 0.0, 0.1);
   EXPECT_LT(m.forward, 0.1 * params.longitudinal_friction * params.gravity + 0.01);
   EXPECT_GT(m.forward, 0.5);
+}
+
+// The Gazebo Jackal: mu = 0.5 halves the traction, so the same 2 m/s command takes at least
+// 2 / (0.5 g) = 0.41 s to reach, and in-place turns still slip about as the multiplier
+// assumes (the ratio does not depend on mu, only the time to reach it does).
+TEST(DriveModelTest, TheGazeboJackalIsFrictionLimited) {
+  const JackalParams gazebo = DefaultJackalParams();
+  EXPECT_EQ(gazebo.longitudinal_friction, 0.5);
+  EXPECT_NEAR(gazebo.Mass(), 16.523 + 4 * 0.477 + 1.1, 1e-12);
+  EXPECT_GT(gazebo.CenterOfMass().x, 0.01);  // the laser shifts it forward
+  EXPECT_LT(gazebo.CenterOfMass().x, 0.02);
+  const Motion early = Drive(gazebo, 2.0, 0.0, 0.1);
+  EXPECT_LT(early.forward, 0.1 * 0.5 * gazebo.gravity + 0.01);
+  EXPECT_GT(early.forward, 0.3);
+  EXPECT_NEAR(Drive(gazebo, 2.0, 0.0, 1.0).forward, 2.0, 1e-3);
+  JackalParams plain = gazebo;
+  plain.wheel_separation_multiplier = 1.0;
+  const double a = plain.wheelbase / 2, b = plain.track / 2;
+  // Turning in place with the true track under-turns (the 1.5 multiplier exists for it).
+  EXPECT_NEAR(Drive(plain, 0.0, 1.0, 3.0).yaw_rate, b * b / (a * a + b * b), 0.03);
+  EXPECT_NEAR(Drive(gazebo, 0.0, 1.0, 3.0).yaw_rate, 1.0, 0.06);
+  // Half the friction: the turn builds up more slowly than with mu = 1.
+  EXPECT_LT(Drive(gazebo, 0.0, 1.0, 0.05).yaw_rate,
+            Drive(IdealJackalParams(), 0.0, 1.0, 0.05).yaw_rate);
 }
 
 TEST(DriveModelTest, NonFiniteCommandsAndBadParametersAreRejected) {
   DriveModel drive(DefaultJackalParams());
   EXPECT_THROW(drive.SetCommand(NAN, 0, 0), std::invalid_argument);
   EXPECT_THROW(drive.SetCommand(0, INFINITY, 0), std::invalid_argument);
-  JackalParams bad;
+  JackalParams bad = IdealJackalParams();
   bad.mass = -1;
   try {
     DriveModel model(bad);

@@ -21,7 +21,7 @@ TEST(PhysicsWorldTest, TimeIsAWholeNumberOfFixedSteps) {
 }
 
 TEST(PhysicsWorldTest, DrivesStraightAtTheCommandedSpeed) {
-  JackalParams params;
+  JackalParams params = IdealJackalParams();  // mu 1: at speed within 0.2 s
   PhysicsWorld physics(EmptyWorld(), params, {1.0, 2.0, M_PI / 2});
   for (int i = 0; i < 100; ++i) {  // 2 s of 50 Hz commands
     physics.SetCommand(1.0, 0.0);

@@ -1,10 +1,11 @@
-#include "envs/planning/teb_planner.h"
+#include "envs/planning/teb_local_planner.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "common/random.h"
+#include "envs/planning/costmap.h"
 #include "envs/planning/teb_penalties.h"
 
 namespace barn {
@@ -17,7 +18,7 @@ std::vector<Point2> StraightPlan(double length, double y = 0.0) {
 }
 
 // Drives an ideal robot along the command for `cycles` planning cycles of 0.1 s.
-TebPlanResult DriveCycles(TebPlanner& planner, Pose2& robot, double& v, double& w,
+TebPlanResult DriveCycles(TebLocalPlanner& planner, Pose2& robot, double& v, double& w,
                           const std::vector<Point2>& plan, const std::vector<Point2>& obstacles,
                           int cycles) {
   TebPlanResult result;
@@ -34,9 +35,9 @@ TebPlanResult DriveCycles(TebPlanner& planner, Pose2& robot, double& v, double& 
   return result;
 }
 
-TEST(TebPlannerTest, StraightCorridorIsDrivenAtMaxVelX) {
-  TebParams params;
-  TebPlanner planner(params);
+TEST(TebLocalPlannerTest, StraightCorridorIsDrivenAtMaxVelX) {
+  TebParams params = IdealTebParams();
+  TebLocalPlanner planner(params);
   Pose2 robot{0, 0, 0};
   double v = 0, w = 0;
   const std::vector<Point2> corridor = [] {
@@ -52,10 +53,10 @@ TEST(TebPlannerTest, StraightCorridorIsDrivenAtMaxVelX) {
   EXPECT_GT(robot.x, 1.2);  // 3 s, mostly at 0.5 m/s
 }
 
-TEST(TebPlannerTest, FasterLimitIsReachedToo) {
-  TebParams params;
+TEST(TebLocalPlannerTest, FasterLimitIsReachedToo) {
+  TebParams params = IdealTebParams();
   params.max_vel_x = 1.5;
-  TebPlanner planner(params);
+  TebLocalPlanner planner(params);
   Pose2 robot{0, 0, 0};
   double v = 0, w = 0;
   const TebPlanResult result = DriveCycles(planner, robot, v, w, StraightPlan(20), {}, 30);
@@ -73,9 +74,9 @@ double MinClearance(const TebParams& params, const TimedElasticBand& band,
   return best;
 }
 
-TEST(TebPlannerTest, WallOfObstaclesIsPassedKeepingMinObstacleDist) {
-  TebParams params;
-  TebPlanner planner(params);
+TEST(TebLocalPlannerTest, WallOfObstaclesIsPassedKeepingMinObstacleDist) {
+  TebParams params = IdealTebParams();
+  TebLocalPlanner planner(params);
   // A wall across the left half of the straight path at x = 1.5; the plan goes around it
   // on the right, as a global planner would, and TEB must keep its distance.
   std::vector<Point2> wall;
@@ -103,11 +104,11 @@ TEST(TebPlannerTest, WallOfObstaclesIsPassedKeepingMinObstacleDist) {
   EXPECT_GT(closest, params.min_obstacle_dist - 0.05);
 }
 
-TEST(TebPlannerTest, VelocityAndAccelerationLimitsHoldAlongTheBand) {
-  TebParams params;
+TEST(TebLocalPlannerTest, VelocityAndAccelerationLimitsHoldAlongTheBand) {
+  TebParams params = IdealTebParams();
   params.max_vel_x = 0.8;
   params.max_vel_theta = 1.0;
-  TebPlanner planner(params);
+  TebLocalPlanner planner(params);
   // A plan with a 90 degree turn.
   std::vector<Point2> plan;
   for (double x = 0; x <= 1.5; x += 0.05) plan.push_back({x, 0});
@@ -147,9 +148,9 @@ TEST(TebPlannerTest, VelocityAndAccelerationLimitsHoldAlongTheBand) {
   }
 }
 
-TEST(TebPlannerTest, WarmStartKeepsTheBand) {
-  TebParams params;
-  TebPlanner planner(params);
+TEST(TebLocalPlannerTest, WarmStartKeepsTheBand) {
+  TebParams params = IdealTebParams();
+  TebLocalPlanner planner(params);
   const std::vector<Point2> plan = StraightPlan(10, 0.0);
   std::vector<Point2> obstacles{{1.2, 0.25}};
   const TebPlanResult first = planner.Plan({0, 0, 0}, 0.3, 0, plan, obstacles);
@@ -168,8 +169,8 @@ TEST(TebPlannerTest, WarmStartKeepsTheBand) {
   EXPECT_GE(matched, (second.band.size() - 2) * 3 / 4);
 }
 
-TEST(TebPlannerTest, AutoResizeKeepsDtNearDtRef) {
-  TebParams params;
+TEST(TebLocalPlannerTest, AutoResizeKeepsDtNearDtRef) {
+  TebParams params = IdealTebParams();
   TimedElasticBand band;
   band.InitFromPlan({0, 0, 0}, StraightPlan(3), {3, 0, 0}, params);
   band.AutoResize(params);
@@ -181,19 +182,19 @@ TEST(TebPlannerTest, AutoResizeKeepsDtNearDtRef) {
   EXPECT_NEAR(band.TotalTime(), 3.0 / params.max_vel_x, 1e-9);  // resizing keeps total time
 }
 
-TEST(TebPlannerTest, ObstacleOnTheRobotMakesThePlanInfeasible) {
-  TebPlanner planner{TebParams{}};
+TEST(TebLocalPlannerTest, ObstacleOnTheRobotMakesThePlanInfeasible) {
+  TebLocalPlanner planner{TebParams{}};
   const TebPlanResult result = planner.Plan({0, 0, 0}, 0, 0, StraightPlan(5), {{0.1, 0.0}});
   EXPECT_FALSE(result.feasible);
   EXPECT_EQ(result.linear, 0.0);
   EXPECT_NE(result.failure.find("not feasible"), std::string::npos);
 }
 
-TEST(TebPlannerTest, InvalidParametersAreRejected) {
-  TebParams params;
+TEST(TebLocalPlannerTest, InvalidParametersAreRejected) {
+  TebParams params = IdealTebParams();
   params.max_vel_x = -1;
-  EXPECT_THROW(TebPlanner{params}, std::invalid_argument);
-  TebPlanner planner{TebParams{}};
+  EXPECT_THROW(TebLocalPlanner{params}, std::invalid_argument);
+  TebLocalPlanner planner{TebParams{}};
   params = TebParams{};
   params.weight_obstacle = NAN;
   try {
@@ -202,6 +203,65 @@ TEST(TebPlannerTest, InvalidParametersAreRejected) {
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("weight_obstacle"), std::string::npos);
   }
+}
+
+// teb_local_planner_ros checks the first poses with the costmap's padded footprint
+// (+-0.31 x +-0.265 m), larger than TEB's own model (+-0.254 x +-0.215): an obstacle between
+// the two outlines is fine for the optimiser and infeasible for the check.
+class TebRosTest : public ::testing::Test {
+ protected:
+  TebRosTest() : costmap_(CostmapParams{}, {0, 0}) {
+    params_.enable_homotopy_class_planning = 0;
+    plan_ = StraightPlan(4);
+  }
+  TebPlanResult Cycle(TebLocalPlanner& planner, double time) {
+    std::vector<Point2> obstacles = costmap_.LethalCellsIn({-5, -5}, {5, 5});
+    TebPlanInput input;
+    input.robot = {0, 0, 0};
+    input.global_plan = &plan_;
+    input.obstacles = &obstacles;
+    input.costmap = &costmap_;
+    input.footprint = &footprint_;
+    input.time = time;
+    return planner.Plan(input);
+  }
+  TebParams params_;
+  Costmap costmap_;
+  Footprint footprint_ = BarnCostmapFootprint();
+  std::vector<Point2> plan_;
+};
+
+TEST_F(TebRosTest, ThePaddedFootprintRejectsWhatTebsModelAccepts) {
+  costmap_.MarkLethalAt(0.05, 0.27);  // beside the robot, on the padded outline
+  const Point2 cell = costmap_.LethalCellsIn({-5, -5}, {5, 5}).front();
+  ASSERT_GT(FootprintDistance(params_, {0, 0, 0}, cell), 0.0);  // clear of TEB's model
+  TebLocalPlanner ros(params_);
+  const TebPlanResult checked = Cycle(ros, 0.0);
+  EXPECT_FALSE(checked.feasible);
+  EXPECT_EQ(checked.linear, 0.0);
+  EXPECT_EQ(checked.angular, 0.0);
+  EXPECT_EQ(ros.infeasible_plans(), 1);
+  // The ideal loop's cycle, which checks with TEB's own model, accepts the same situation.
+  TebLocalPlanner ideal(params_);
+  EXPECT_TRUE(ideal.Plan({0, 0, 0}, 0, 0, plan_, {cell}).feasible);
+}
+
+TEST_F(TebRosTest, AnInfeasiblePlanClearsThePlannerWhichStartsAgainFromThePlan) {
+  TebLocalPlanner planner(params_);
+  const TebPlanResult first = Cycle(planner, 0.0);
+  ASSERT_TRUE(first.feasible);
+  EXPECT_GT(first.linear, 0.0);
+  costmap_.MarkLethalAt(0.05, 0.27);
+  EXPECT_FALSE(Cycle(planner, 0.1).feasible);
+  EXPECT_EQ(planner.infeasible_plans(), 1);
+  EXPECT_FALSE(Cycle(planner, 0.2).feasible);
+  EXPECT_EQ(planner.infeasible_plans(), 2);     // in a row
+  costmap_.ClearLethalOutside({1, 1}, {2, 2});  // the obstacle goes
+  const TebPlanResult again = Cycle(planner, 0.3);
+  ASSERT_TRUE(again.feasible);
+  EXPECT_EQ(planner.infeasible_plans(), 0);
+  // A band made afresh from the plan (its poses on the plan's line), not a warm start.
+  for (const Pose2& p : again.band.poses) EXPECT_NEAR(p.y, 0.0, 0.05);
 }
 
 }  // namespace

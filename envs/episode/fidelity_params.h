@@ -1,0 +1,45 @@
+// The profiles of the simulated stack and the Gazebo mechanisms they switch.
+//   gazebo  BARN in Gazebo as the seed paper's authors ran TEB there: every mechanism on,
+//           the applr TEB and costmap configuration, the Gazebo Jackal (the default)
+//   ideal   the clean synchronous loop the project began with, bit for bit (tests, ablations)
+// Each mechanism can be switched off alone in the gazebo profile (barn-eval --param NAME=0,
+// a face's config), which is what the ablations do. Facts: reference/move_base.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/param_field.h"
+
+namespace barn {
+
+enum class Profile { kGazebo, kIdeal };
+const char* ProfileName(Profile profile);  // "gazebo", "ideal"
+// Throws std::invalid_argument naming the value and the profiles there are.
+Profile ParseProfile(const std::string& name);
+
+struct FidelityParams {
+  // move_base's state machine: zero velocity and replanning on every local-planner failure,
+  // controller and planner patience, the recovery sequence, abort.
+  int move_base = 1;  // 0/1
+  // teb_local_planner_ros around the optimiser: feasibility of the first poses checked with
+  // the costmap's padded footprint, a failed or infeasible plan clears the planner and is a
+  // failure to move_base, the backup modes.
+  int teb_failure_handling = 1;  // 0/1
+  // The stack navigates in the odom frame of robot_localization's EKF over wheel odometry
+  // and the IMU; the BARN judge keeps the true pose.
+  int odometry_frame = 1;  // 0/1
+  // The Gazebo Jackal's drive: link masses (laser included), wheel-ground mu 0.5.
+  int gazebo_drive = 1;  // 0/1
+  // The configured rates: the global planner at move_base's planner_frequency (otherwise
+  // once a second and when the path ahead is blocked, as the ideal loop).
+  int ros_rates = 1;  // 0/1
+  // (Homotopy-class planning is TEB's own enable_homotopy_class_planning.)
+
+  void Validate() const;
+};
+
+// The switches with their ranges (registry: they take effect at the next episode).
+const std::vector<ParamField<FidelityParams>>& FidelityParamFields();
+
+}  // namespace barn
