@@ -26,8 +26,8 @@ const std::vector<ParamField<FidelityParams>>& FidelityParamFields() {
        &P::odometry_frame},
       {"gazebo_drive", "0/1", 0, 1, "the Gazebo Jackal's masses and wheel friction (mu 0.5)",
        &P::gazebo_drive},
-      {"ros_rates", "0/1", 0, 1, "the global planner at move_base's planner_frequency",
-       &P::ros_rates},
+      {"ros_rates", "0/1", 0, 1,
+       "the global planner at planner_frequency (else every global_replan_period)", &P::ros_rates},
   };
   return fields;
 }

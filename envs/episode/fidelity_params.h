@@ -31,8 +31,9 @@ struct FidelityParams {
   int odometry_frame = 1;  // 0/1
   // The Gazebo Jackal's drive: link masses (laser included), wheel-ground mu 0.5.
   int gazebo_drive = 1;  // 0/1
-  // The configured rates: the global planner at move_base's planner_frequency (otherwise
-  // once a second and when the path ahead is blocked, as the ideal loop).
+  // The configured rates: the global planner at move_base's planner_frequency (otherwise at
+  // the ideal loop's global_replan_period, and without move_base also whenever the path
+  // ahead is blocked, as the ideal loop replans).
   int ros_rates = 1;  // 0/1
   // (Homotopy-class planning is TEB's own enable_homotopy_class_planning.)
 

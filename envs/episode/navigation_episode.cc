@@ -99,10 +99,19 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
                                  world_.start.yaw);
     ekf_ = std::make_unique<EkfLocalizer>(config_.localization, world_.start);
   }
-  if (config_.fidelity.move_base) move_base_ = std::make_unique<MoveBase>(config_.move_base, 0.0);
+  if (config_.fidelity.move_base)
+    move_base_ = std::make_unique<MoveBase>(MoveBaseParamsAtRates(), 0.0);
   // Replanning happens on planner ticks: the period is rounded to whole planner periods.
   latency_steps_ = std::lround(config_.planner_latency / step);
   replan_every_ = ReplanEvery();
+}
+
+MoveBaseParams NavigationEpisode::MoveBaseParamsAtRates() const {
+  MoveBaseParams params = config_.move_base;
+  // Without the ROS rates move_base's planner runs at the ideal loop's replanning rate.
+  if (!config_.fidelity.ros_rates)
+    params.planner_frequency = 1.0 / config_.global_planner.replan_period;
+  return params;
 }
 
 long NavigationEpisode::ReplanEvery() const {
@@ -240,9 +249,10 @@ void NavigationEpisode::ApplyChangedParameters() {
         break;
       case ParameterTarget::kGlobalPlanner:
         replan_every_ = ReplanEvery();
+        if (move_base_) move_base_->SetParams(MoveBaseParamsAtRates());
         break;
       case ParameterTarget::kMoveBase:
-        if (move_base_) move_base_->SetParams(config_.move_base);
+        if (move_base_) move_base_->SetParams(MoveBaseParamsAtRates());
         global_every_ =
             std::lround(1.0 / (config_.robot.physics_step * config_.move_base.planner_frequency));
         global_every_ = std::max(1L, global_every_);

@@ -153,6 +153,8 @@ class NavigationEpisode {
   bool PathBlocked() const;
   // Physics steps between global plans: the replan period rounded to whole planner periods.
   long ReplanEvery() const;
+  // config_.move_base with the planner frequency the rates switch gives.
+  MoveBaseParams MoveBaseParamsAtRates() const;
 
   World world_;
   NavigationConfig config_;

@@ -93,5 +93,22 @@ TEST(GazeboProfileTest, FixedMechanismsCannotChangeMidEpisode) {
   EXPECT_EQ(without.move_base_state(), MoveBaseState::kControlling);
 }
 
+// move_base's global planner runs at planner_frequency (20 Hz); with ros_rates off it runs
+// at the ideal loop's global_replan_period instead, also when that is tuned mid-episode.
+TEST(GazeboProfileTest, TheRatesSwitchSetsTheGlobalPlannersRate) {
+  NavigationEpisode ros(OpenWorld({0, 50}), DefaultNavigationConfig(), 1);
+  ros.Advance(2.0);
+  EXPECT_NEAR(ros.counters().global_plans, 40, 1);
+  NavigationConfig config = DefaultNavigationConfig();
+  SetNavigationParameter(config, "ros_rates", 0);
+  NavigationEpisode slow(OpenWorld({0, 50}), config, 1);
+  slow.Advance(2.0);
+  EXPECT_NEAR(slow.counters().global_plans, 2, 1);
+  slow.SetParameter("global_replan_period", 0.5);
+  const long before = slow.counters().global_plans;
+  slow.Advance(2.0);
+  EXPECT_NEAR(slow.counters().global_plans - before, 4, 1);
+}
+
 }  // namespace
 }  // namespace barn
