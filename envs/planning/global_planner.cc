@@ -3,10 +3,61 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
-#include <tuple>
 
 namespace barn {
+namespace {
+
+// The open list: a 4-ary min-heap ordered by (f, insertion order). The order makes every key
+// unique, so the cells come out in one sequence whatever the heap's shape; four children
+// per node make it shallower, and its entries smaller, than std::priority_queue's tuples.
+class OpenList {
+ public:
+  struct Entry {
+    double f;        // cost so far plus heuristic
+    uint64_t order;  // insertion order: ties go to the earlier entry
+    int cell;
+    double g;  // the cost so far it was pushed with
+  };
+  bool empty() const { return heap_.empty(); }
+  void Push(double f, int cell, double g) {
+    heap_.push_back({f, next_order_++, cell, g});
+    size_t at = heap_.size() - 1;
+    while (at > 0) {
+      const size_t parent = (at - 1) / 4;
+      if (!Less(heap_[at], heap_[parent])) break;
+      std::swap(heap_[at], heap_[parent]);
+      at = parent;
+    }
+  }
+  Entry Pop() {
+    const Entry top = heap_.front();
+    heap_.front() = heap_.back();
+    heap_.pop_back();
+    const size_t n = heap_.size();
+    size_t at = 0;
+    while (true) {
+      const size_t first = 4 * at + 1;
+      if (first >= n) break;
+      size_t best = first;
+      for (size_t c = first + 1; c < std::min(first + 4, n); ++c) {
+        if (Less(heap_[c], heap_[best])) best = c;
+      }
+      if (!Less(heap_[best], heap_[at])) break;
+      std::swap(heap_[at], heap_[best]);
+      at = best;
+    }
+    return top;
+  }
+
+ private:
+  static bool Less(const Entry& a, const Entry& b) {
+    return a.f < b.f || (a.f == b.f && a.order < b.order);
+  }
+  std::vector<Entry> heap_;
+  uint64_t next_order_ = 0;
+};
+
+}  // namespace
 
 std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& costmap, int start_x,
                                                               int start_y, int goal_x, int goal_y,
@@ -44,15 +95,12 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
   auto heuristic = [&](int x, int y) {
     return distance[static_cast<size_t>(std::abs(y - goal_y)) * nx + std::abs(x - goal_x)];
   };
-  // f, insertion order (deterministic ties), cell, and the cost g it was pushed with.
-  using Entry = std::tuple<double, long, int, double>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  long order = 0;
+  OpenList open;
   const int start = index(start_x, start_y), goal = index(goal_x, goal_y);
   visit[start] = search;
   cost[start] = 0;
   parent[start] = -1;
-  open.emplace(heuristic(start_x, start_y), order++, start, 0.0);
+  open.Push(heuristic(start_x, start_y), start, 0.0);
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   // Costs in units of neutral_cost: a free straight step costs 1, so Euclidean distance in
@@ -60,10 +108,9 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
   const double factor = params.cost_factor / params.neutral_cost;
   bool found = false;
   while (!open.empty()) {
-    const auto [unused_f, unused_order, current, pushed_cost] = open.top();
-    open.pop();
-    (void)unused_f, (void)unused_order;
-    if (pushed_cost > cost[current] + 1e-9) continue;  // stale: a cheaper way was found since
+    const OpenList::Entry entry = open.Pop();
+    const int current = entry.cell;
+    if (entry.g > cost[current] + 1e-9) continue;  // stale: a cheaper way was found since
     const int x = current % nx, y = current / nx;
     if (current == goal) {
       found = true;
@@ -82,7 +129,7 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
         visit[next] = search;
         cost[next] = candidate;
         parent[next] = current;
-        open.emplace(candidate + heuristic(tx, ty), order++, next, candidate);
+        open.Push(candidate + heuristic(tx, ty), next, candidate);
       }
     }
   }

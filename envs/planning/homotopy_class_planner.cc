@@ -181,7 +181,8 @@ void HomotopyClassPlanner::RemoveBestAndReselect(const TebParams& params, double
 
 void HomotopyClassPlanner::Plan(const Pose2& start, const std::vector<Point2>& initial_plan,
                                 const Pose2& goal, const TebProblem& problem,
-                                const TebParams& params, double time, TebOptimizerStats* stats) {
+                                const TebParams& params, double time, TebOptimizerStats* stats,
+                                bool optimize) {
   // 1. Warm start, or drop every band when the local goal jumped.
   if (!candidates_.empty() && has_last_goal_ &&
       (std::hypot(goal.x - last_goal_.x, goal.y - last_goal_.y) >=
@@ -264,6 +265,7 @@ void HomotopyClassPlanner::Plan(const Pose2& start, const std::vector<Point2>& i
         full);
   }
 
+  if (!optimize) return;
   // 5. Optimise every band (via points for all of them) with its selection cost.
   const TebSelectionCost selection{params.selection_obst_cost_scale,
                                    params.selection_viapoint_cost_scale,

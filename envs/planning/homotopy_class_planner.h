@@ -38,10 +38,11 @@ class HomotopyClassPlanner {
 
   // One planning cycle (HomotopyClassPlanner::plan). `initial_plan` runs from the start to
   // the local goal through the global plan's points; `problem` holds the start velocity,
-  // the obstacles and the via points.
+  // the obstacles and the via points. With `optimize` false the bands are explored (and the
+  // roadmap drawn) but neither optimised nor selected: for a cycle known to fail.
   void Plan(const Pose2& start, const std::vector<Point2>& initial_plan, const Pose2& goal,
             const TebProblem& problem, const TebParams& params, double time,
-            TebOptimizerStats* stats);
+            TebOptimizerStats* stats, bool optimize = true);
 
   const BandCandidate* best() const;
   bool best_is_last_best() const { return best_id_ >= 0 && best_id_ == last_best_id_; }

@@ -391,12 +391,19 @@ TebPlanResult TebLocalPlanner::Plan(const TebPlanInput& input) {
     problem.obstacles.push_back(o);
   }
 
-  // 6. Plan and check: one band, or the homotopy classes with their fall-back.
+  // 6. Plan and check: one band, or the homotopy classes with their fall-back. Every band
+  // starts at the robot's pose, and the check begins there: when the padded footprint at
+  // the robot already covers a lethal cell, every band is infeasible whatever the optimiser
+  // makes of it, and the cycle fails as TEB's would without optimising (the homotopy
+  // exploration still runs: its roadmap draws and band count are the cycle's).
+  const bool start_lethal =
+      FootprintCost(*input.costmap, robot, *input.footprint) == kFootprintLethal;
   const TimedElasticBand* chosen = nullptr;
   if (params_.enable_homotopy_class_planning) {
-    homotopy_.Plan(robot, local_plan, goal, problem, params_, input.time, &result.stats);
+    homotopy_.Plan(robot, local_plan, goal, problem, params_, input.time, &result.stats,
+                   /*optimize=*/!start_lethal);
     result.bands = homotopy_.size();
-    while (const BandCandidate* candidate = homotopy_.best()) {
+    while (const BandCandidate* candidate = start_lethal ? nullptr : homotopy_.best()) {
       if (FeasibleOnCostmap(candidate->band, input)) {
         chosen = &candidate->band;
         break;
@@ -405,10 +412,12 @@ TebPlanResult TebLocalPlanner::Plan(const TebPlanInput& input) {
       homotopy_.RemoveBestAndReselect(params_, input.time);
       if (was_followed) break;
     }
-  } else {
+  } else if (!start_lethal) {
     result.stats = OptimizeSingleBand(robot, local_plan, goal, problem);
     result.bands = 1;
     if (FeasibleOnCostmap(band_, input)) chosen = &band_;
+  } else {
+    result.bands = 1;
   }
   if (!chosen)
     return Fail(result, "trajectory not feasible (footprint on the costmap)", input.time);

@@ -264,5 +264,29 @@ TEST_F(TebRosTest, AnInfeasiblePlanClearsThePlannerWhichStartsAgainFromThePlan) 
   for (const Pose2& p : again.band.poses) EXPECT_NEAR(p.y, 0.0, 0.05);
 }
 
+// A lethal cell under the padded footprint at the robot itself: every band fails the check
+// at its first pose, so the cycle fails without running the optimiser, with or without
+// homotopy classes (which still explore their bands).
+TEST_F(TebRosTest, AStartInCollisionFailsWithoutOptimising) {
+  costmap_.MarkLethalAt(0.05, 0.27);
+  for (int homotopy : {0, 1}) {
+    params_.enable_homotopy_class_planning = homotopy;
+    TebLocalPlanner planner(params_);
+    const TebPlanResult result = Cycle(planner, 0.0);
+    EXPECT_FALSE(result.feasible) << homotopy;
+    EXPECT_EQ(result.linear, 0.0);
+    EXPECT_EQ(result.stats.lm_iterations, 0) << homotopy;
+    EXPECT_GE(result.bands, 1) << homotopy;
+    EXPECT_EQ(planner.infeasible_plans(), 1);
+  }
+  // Off the robot's own footprint the optimiser runs as usual.
+  costmap_.ClearLethalOutside({1, 1}, {2, 2});
+  costmap_.MarkLethalAt(1.5, 0.6);
+  TebLocalPlanner planner(params_);
+  const TebPlanResult result = Cycle(planner, 0.0);
+  EXPECT_TRUE(result.feasible);
+  EXPECT_GT(result.stats.lm_iterations, 0);
+}
+
 }  // namespace
 }  // namespace barn
