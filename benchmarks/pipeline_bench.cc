@@ -1,5 +1,6 @@
 // The closed loop: whole BARN episodes of the fc10 pipeline (TEB + costmaps + laser +
-// physics) on one core, and the TEB planning cycle on its own.
+// physics, move_base and localisation in the gazebo profile) on one core, for both profiles,
+// and the TEB planning cycle on its own.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -11,29 +12,36 @@
 namespace barn::bench {
 namespace {
 
-// One full episode of world `position` (every 5th world of the bench set) per iteration.
-// realtime_factor = simulated seconds per wall second.
+// One full episode of world `position` (every 5th world of the bench set) per iteration, in
+// the profile `profile` (0 gazebo, 1 ideal). realtime_factor = simulated seconds per wall
+// second. An episode that move_base aborts ends once the robot is at rest (scored as BARN's
+// 100 s timeout), so its simulated seconds count only up to there.
 void BM_PipelineFc10Episode(benchmark::State& state) {
   const std::vector<World>& worlds = BenchWorlds();
   const World& world = worlds[static_cast<size_t>(state.range(0)) % worlds.size()];
+  const Profile profile = state.range(1) == 0 ? Profile::kGazebo : Profile::kIdeal;
   double sim_seconds = 0;
   for (auto _ : state) {
-    NavigationEpisode episode(world, DefaultNavigationConfig(), 1);
+    NavigationEpisode episode(world, ProfileConfig(profile), 1);
     episode.RunToEnd();
     sim_seconds += episode.result().sim_seconds;
   }
   state.counters["realtime_factor"] = benchmark::Counter(sim_seconds, benchmark::Counter::kIsRate);
-  state.SetLabel(world.id);
+  state.SetLabel(world.id + " " + ProfileName(profile));
 }
-BENCHMARK(BM_PipelineFc10Episode)->DenseRange(0, 45, 5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PipelineFc10Episode)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 45, 5), {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 
-// Wall time of one TEB planning cycle inside real episodes (10 worlds), median and p99.
+// Wall time of one local-planning cycle inside real episodes (10 worlds), median and p99, in
+// the profile `profile` (0 gazebo: all homotopy classes; 1 ideal).
 void BM_TebPlanningCycle(benchmark::State& state) {
   const std::vector<World>& worlds = BenchWorlds();
+  const Profile profile = state.range(0) == 0 ? Profile::kGazebo : Profile::kIdeal;
   std::vector<double> times;
   for (auto _ : state) {
     for (size_t w = 0; w < worlds.size(); w += 5) {
-      NavigationEpisode episode(worlds[w], DefaultNavigationConfig(), 1);
+      NavigationEpisode episode(worlds[w], ProfileConfig(profile), 1);
       episode.set_record_planning_times(true);
       episode.RunToEnd();
       times.insert(times.end(), episode.planning_times().begin(), episode.planning_times().end());
@@ -43,9 +51,9 @@ void BM_TebPlanningCycle(benchmark::State& state) {
   state.counters["cycles"] = static_cast<double>(times.size());
   state.counters["median_us"] = times[times.size() / 2] * 1e6;
   state.counters["p99_us"] = times[std::min(times.size() - 1, times.size() * 99 / 100)] * 1e6;
-  state.SetLabel(BenchWorldSetName());
+  state.SetLabel(BenchWorldSetName() + " " + ProfileName(profile));
 }
-BENCHMARK(BM_TebPlanningCycle)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TebPlanningCycle)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace barn::bench

@@ -18,14 +18,18 @@ mkdir -p "$out"
 "$build/bin/barn-bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out="$out/barn-bench.json" --benchmark_out_format=json "${@:2}" 2>&1 | tee "$out/barn-bench.txt"
 echo "bench: results in $out"
-# The closed-loop speed as the issue asks for it: the median over worlds of each world's
-# median realtime factor (simulated seconds per wall second, one core).
+# The closed-loop speed as the issue asks for it, per profile: the median over worlds of each
+# world's median realtime factor (simulated seconds per wall second, one core).
 python3 - "$out/barn-bench.json" <<'PY' | tee -a "$out/barn-bench.txt"
 import json, statistics, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
-factors = [b["realtime_factor"] for b in runs
-           if b["name"].startswith("BM_PipelineFc10Episode/") and b.get("aggregate_name") == "median"]
-if factors:
-    print(f"pipeline fc10 realtime factor, median over {len(factors)} worlds: "
-          f"{statistics.median(factors):.0f}x (min {min(factors):.0f}x, max {max(factors):.0f}x)")
+for profile, arg in (("gazebo", "0"), ("ideal", "1")):
+    factors = [b["realtime_factor"] for b in runs
+               if b["name"].startswith("BM_PipelineFc10Episode/")
+               and b["name"].split("/")[2].split("_")[0] == arg
+               and b.get("aggregate_name") == "median"]
+    if factors:
+        print(f"pipeline fc10 realtime factor, {profile} profile, median over {len(factors)} "
+              f"worlds: {statistics.median(factors):.0f}x "
+              f"(min {min(factors):.0f}x, max {max(factors):.0f}x)")
 PY

@@ -1,7 +1,8 @@
 // barn-eval: headless BARN evaluation of the navigation stack over a world set.
-//   barn-eval --out FILE [--worlds SET] [--controller fc10|fc50] [--param NAME=VALUE ...]
-//             [--runs N] [--jobs J] [--seed S] [--data DIR] [--no-noise] [--drive skid|ideal]
-//             [--latency SECONDS] [--render DIR] [--quiet]
+//   barn-eval --out FILE [--worlds SET] [--profile gazebo|ideal] [--teb profile|teb-defaults]
+//             [--controller fc10|fc50] [--param NAME=VALUE ...] [--runs N] [--jobs J]
+//             [--seed S] [--data DIR] [--no-noise] [--drive skid|ideal] [--latency SECONDS]
+//             [--render DIR] [--quiet] [--diagnostics]
 //   barn-eval --list-params
 #include <unistd.h>
 
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
   EvaluationOptions options;
   options.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   std::string out, data_dir, controller = "fc10", drive = "skid", profile = "gazebo";
+  std::string teb = "profile";
   std::vector<std::string> assignments;
   bool quiet = false, list_params = false, no_noise = false;
   app.add_option("--out", out, "the JSON report to write (required)")
@@ -112,6 +114,11 @@ int main(int argc, char** argv) {
                  "gazebo (BARN in Gazebo: every mechanism on) or ideal (the clean loop)")
       ->capture_default_str()
       ->check(CLI::IsMember({"gazebo", "ideal"}));
+  app.add_option("--teb", teb,
+                 "profile (the profile's TEB configuration: applr's) or teb-defaults (TEB's own "
+                 "defaults, what BARN's dyna_barn launch loads)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"profile", "teb-defaults"}));
   app.add_option("--controller", controller, "fc10 or fc50")
       ->capture_default_str()
       ->check(CLI::IsMember({"fc10", "fc50", "rc50"}));
@@ -144,6 +151,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     options.config = ProfileConfig(ParseProfile(profile));
+    if (teb == "teb-defaults") options.config.teb = TebDefaultParams();
+    options.teb = teb;
     options.config.controller = ParseController(controller);
     options.config.laser_noise = !no_noise;
     options.config.planner_latency = latency;

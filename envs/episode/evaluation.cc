@@ -346,6 +346,7 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
   const Json settings = {
       {"worlds", options.world_set},
       {"profile", ProfileName(options.config.profile)},
+      {"teb", options.teb},
       {"controller", ControllerName(options.config.controller)},
       {"runs", options.runs},
       {"seed", options.seed},

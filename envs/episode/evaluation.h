@@ -20,6 +20,9 @@ struct EvaluationOptions {
   std::string world_set = "default";
   std::optional<std::string> data_dir;
   NavigationConfig config;
+  // Which TEB configuration config.teb holds, for the report: "profile" (the profile's own)
+  // or "teb-defaults" (TebDefaultParams).
+  std::string teb = "profile";
   std::vector<std::pair<std::string, double>> params;  // applied with SetNavigationParameter
   int runs = 1;
   int jobs = 1;

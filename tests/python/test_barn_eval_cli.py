@@ -53,6 +53,7 @@ def test_report_has_the_documented_schema_and_averages(barn_eval, tmp_path):
         assert summary["time"] == pytest.approx(sum(times) / len(times))
     assert report["config"]["params"]["max_vel_x"] == 1.2
     assert report["config"]["controller"] == "fc10"
+    assert report["config"]["profile"] == "gazebo" and report["config"]["teb"] == "profile"
     pictures = sorted(p.name for p in (tmp_path / "pictures").iterdir())
     assert pictures == ["gen_3_0.png", "gen_3_1.png", "gen_3_2.png"]
     assert "success" in result.stdout and "real time" in result.stdout
@@ -77,6 +78,15 @@ def test_real_barn_worlds_are_evaluated(barn_eval, barn_data_dir, tmp_path):
     assert report["summary"]["sim_seconds"] > 10
 
 
+def test_teb_defaults_replace_the_profiles_teb(barn_eval, tmp_path):
+    # TEB's own defaults (max_vel_x 0.4 m/s, dt_ref 0.3 s) instead of applr's, in the report.
+    out = tmp_path / "report.json"
+    run(barn_eval, "--worlds", "gen:3:1", "--teb", "teb-defaults", "--out", out)
+    config = json.loads(out.read_text())["config"]
+    assert config["teb"] == "teb-defaults"
+    assert config["params"]["max_vel_x"] == 0.4 and config["params"]["dt_ref"] == 0.3
+
+
 def test_list_params_names_ranges(barn_eval):
     listing = run(barn_eval, "--list-params").stdout
     assert "max_vel_x" in listing and "inflation_radius" in listing and "weight_obstacle" in listing
@@ -94,6 +104,8 @@ def test_list_params_names_ranges(barn_eval):
     (["--out", "x.json", "--jobs", "x"], "--jobs: must be an integer"),
     (["--out", "x.json", "--worlds", "barn:all"], "BARN_DATA_DIR"),
     (["--out", "x.json", "--drive", "tank"], "--drive: tank not in"),
+    (["--out", "x.json", "--profile", "real"], "--profile: real not in"),
+    (["--out", "x.json", "--teb", "fast"], "--teb: fast not in"),
     (["--bogus"], "not expected: --bogus"),
     (["--out", "--quiet"], "a file name, not an option"),
 ])
