@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on the embedded default worlds (no dataset needed):
-#  1. a headless evaluation of the default TEB navigation stack (fc10 controller) over the
+#  1. a headless evaluation of the default navigation stack (gazebo profile, TEB, fc10) over the
 #     50 default worlds: summary table, JSON report and one picture per world;
 #  2. a short train-and-evaluate run through the Python client: TD3 (stable-baselines3)
 #     tunes the TEB parameters at 1 Hz on barn_gym/Tuning-v0 (auto-started barn-server),
@@ -15,7 +15,7 @@ mkdir -p "$out"
 echo "== the default world set: the first 5 of its 50 worlds =="
 "$build/bin/barn-worlds" --worlds gen:0:5 list
 echo
-echo "== headless evaluation: default TEB, fc10, 50 default worlds =="
+echo "== headless evaluation: default stack (gazebo profile, TEB, fc10), 50 default worlds =="
 "$build/bin/barn-eval" --worlds default --controller fc10 --out "$out/eval_default.json" \
   --render "$out/render" --quiet
 echo
