@@ -10,7 +10,10 @@
 namespace barn {
 namespace {
 
-long Divisor(double physics_step, double rate) { return std::lround(1.0 / (physics_step * rate)); }
+// Physics steps per period of `rate` (at least one).
+long Divisor(double physics_step, double rate) {
+  return std::max(1L, std::lround(1.0 / (physics_step * rate)));
+}
 
 }  // namespace
 
@@ -77,18 +80,13 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   costmap_ = std::make_unique<Costmap>(
       costmap, Point2{(world_.start.x + world_.goal.x) / 2, (world_.start.y + world_.goal.y) / 2});
   teb_ = std::make_unique<TebLocalPlanner>(config_.teb, MixSeed(seed, kRoadmapStream));
-  footprint_ = Footprint::PaddedRectangle(config_.costmap.footprint_half_length,
-                                          config_.costmap.footprint_half_width,
-                                          config_.costmap.footprint_padding);
+  footprint_ = CostmapFootprint(config_.costmap);
   const double step = config_.robot.physics_step;
   laser_every_ = Divisor(step, config_.laser_rate);
   controller_every_ = Divisor(step, config_.controller_rate);
   planner_every_ = Divisor(step, config_.planner_rate);
   tuner_every_ = Divisor(step, config_.tuner_rate);
-  // The ideal loop updates the costmap at its planning cycles.
-  costmap_every_ = config_.profile == Profile::kIdeal && !config_.fidelity.ros_rates
-                       ? planner_every_
-                       : Divisor(step, config_.costmap_update_rate);
+  costmap_every_ = Divisor(step, config_.costmap_update_rate);
   global_every_ = Divisor(step, config_.move_base.planner_frequency);
   rotate_every_ = Divisor(step, config_.move_base.rotate_frequency);
   if (config_.fidelity.odometry_frame) {
@@ -225,7 +223,7 @@ bool NavigationEpisode::PathBlocked() const {
   }
   // Points next to the robot are skipped: the robot itself may be closer than the
   // inscribed radius to an obstacle, which does not make the path ahead blocked.
-  const double inscribed = config_.costmap.inscribed_radius;
+  const double inscribed = config_.costmap.InscribedRadius();
   const double window = config_.local_costmap_size / 2;
   for (size_t i = closest; i < global_plan_.size(); ++i) {
     const double d = std::hypot(global_plan_[i].x - robot.x, global_plan_[i].y - robot.y);
@@ -253,9 +251,7 @@ void NavigationEpisode::ApplyChangedParameters() {
         break;
       case ParameterTarget::kMoveBase:
         if (move_base_) move_base_->SetParams(MoveBaseParamsAtRates());
-        global_every_ =
-            std::lround(1.0 / (config_.robot.physics_step * config_.move_base.planner_frequency));
-        global_every_ = std::max(1L, global_every_);
+        global_every_ = Divisor(config_.robot.physics_step, config_.move_base.planner_frequency);
         break;
       case ParameterTarget::kEpisode:  // refused by SetParameter
         break;
@@ -336,7 +332,7 @@ TebPlanResult NavigationEpisode::PlanLocally() {
     input.time = time();
     result = teb_->Plan(input);
   } else {
-    result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles);
+    result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles, time());
   }
   if (record_planning_times_) {
     planning_times_.push_back(
@@ -364,9 +360,13 @@ void NavigationEpisode::RunPlanner() {
              PathBlocked()) {
     PlanGlobally();
   }
-  TebPlanResult result = PlanLocally();
-  // The result takes effect planner_latency after the state it was planned from.
-  pending_plan_ = PendingPlan{std::move(result), physics_->time(), robot,
+  QueuePlan(PlanLocally(), robot);
+}
+
+void NavigationEpisode::QueuePlan(TebPlanResult result, const Pose2& planned_from) {
+  // The result takes effect planner_latency after the state it was planned from (a failed
+  // plan then publishes zero and drops the band).
+  pending_plan_ = PendingPlan{std::move(result), physics_->time(), planned_from,
                               counters_.physics_steps + latency_steps_};
 }
 
@@ -374,14 +374,12 @@ void NavigationEpisode::RunMoveBaseCycle() {
   ++counters_.planner_calls;
   trajectory_.push_back({physics_->robot_pose().x, physics_->robot_pose().y});
   move_base_->TakeNewPlan();  // TEB reads the newest global plan at every cycle
-  const MoveBaseCommand command = move_base_->ControlCycle(time());
+  const MoveBaseCommand command = move_base_->ControlCycle();
   if (command.run_local_planner) {
     const Pose2 robot = estimated_pose();
     TebPlanResult result = PlanLocally();
     move_base_->LocalPlannerResult(result.feasible, time());
-    // A failed plan publishes zero (and drops the band) when it takes effect.
-    pending_plan_ = PendingPlan{std::move(result), physics_->time(), robot,
-                                counters_.physics_steps + latency_steps_};
+    QueuePlan(std::move(result), robot);
   }
   if (command.start_recovery) StartRecovery(command.recovery);
   if (command.aborted) {

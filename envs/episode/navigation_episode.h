@@ -155,6 +155,7 @@ class NavigationEpisode {
   long ReplanEvery() const;
   // config_.move_base with the planner frequency the rates switch gives.
   MoveBaseParams MoveBaseParamsAtRates() const;
+  void QueuePlan(TebPlanResult result, const Pose2& planned_from);
 
   World world_;
   NavigationConfig config_;

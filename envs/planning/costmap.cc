@@ -40,19 +40,19 @@ void Costmap::BuildKernel() {
   kernel_.clear();
   const double res = params_.resolution;
   kernel_radius_cells_ = static_cast<int>(std::ceil(params_.inflation_radius / res));
+  const double inscribed = params_.InscribedRadius();
   for (int dy = -kernel_radius_cells_; dy <= kernel_radius_cells_; ++dy) {
     for (int dx = -kernel_radius_cells_; dx <= kernel_radius_cells_; ++dx) {
       const double distance = std::hypot(dx, dy) * res;
       uint8_t cost;
       if (dx == 0 && dy == 0)
         cost = kCostLethal;
-      else if (distance <= params_.inscribed_radius)
+      else if (distance <= inscribed)
         cost = kCostInscribed;
       else if (distance <= params_.inflation_radius) {
         // costmap_2d's InflationLayer: 252 e^(-k (d - r_inscribed)).
         cost = static_cast<uint8_t>(
-            (kCostInscribed - 1) *
-            std::exp(-params_.cost_scaling_factor * (distance - params_.inscribed_radius)));
+            (kCostInscribed - 1) * std::exp(-params_.cost_scaling_factor * (distance - inscribed)));
       } else {
         continue;
       }

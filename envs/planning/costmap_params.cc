@@ -36,8 +36,11 @@ void CostmapParams::Validate() const {
   positive(height, "height");
   positive(obstacle_range, "obstacle_range");
   positive(raytrace_range, "raytrace_range");
-  if (!(inscribed_radius >= 0) || !std::isfinite(inscribed_radius)) {
-    throw std::invalid_argument("costmap parameter inscribed_radius must be >= 0");
+  positive(footprint_half_length, "footprint_half_length");
+  positive(footprint_half_width, "footprint_half_width");
+  if (!(footprint_padding >= 0) || !std::isfinite(footprint_padding)) {
+    throw std::invalid_argument("costmap parameter footprint_padding must be >= 0, got " +
+                                std::to_string(footprint_padding));
   }
   if (width / resolution * height / resolution > 16e6) {
     throw std::invalid_argument("costmap is larger than 16 million cells");

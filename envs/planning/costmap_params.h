@@ -6,6 +6,7 @@
 // Jackal (0.42 x 0.33 m) padded by 0.1 m.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "common/param_field.h"
@@ -20,12 +21,16 @@ struct CostmapParams {
   double raytrace_range = 3.0;      // m, beams clear cells up to this distance
   double inflation_radius = 0.5;    // m, cost is spread this far from lethal cells
   double cost_scaling_factor = 15;  // 1/m, exponential decay of the inflated cost
-  double inscribed_radius = 0.265;  // m, footprint 0.42 x 0.33 padded by 0.1 m: min half-extent
   // The robot's footprint (costmap_common_params.yaml) and its padding.
   double footprint_half_length = 0.21;  // m
   double footprint_half_width = 0.165;  // m
   double footprint_padding = 0.1;       // m
 
+  // m, the padded footprint's inscribed radius (the smaller padded half-extent: 0.265 m),
+  // within which inflation marks a cell inscribed.
+  double InscribedRadius() const {
+    return std::min(footprint_half_length, footprint_half_width) + footprint_padding;
+  }
   void Validate() const;  // throws std::invalid_argument naming the bad field
 };
 

@@ -40,7 +40,12 @@ std::vector<Point2> Footprint::At(const Pose2& pose) const {
   return out;
 }
 
-Footprint BarnCostmapFootprint() { return Footprint::PaddedRectangle(0.21, 0.165, 0.1); }
+Footprint CostmapFootprint(const CostmapParams& params) {
+  return Footprint::PaddedRectangle(params.footprint_half_length, params.footprint_half_width,
+                                    params.footprint_padding);
+}
+
+Footprint BarnCostmapFootprint() { return CostmapFootprint(CostmapParams{}); }
 
 namespace {
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/geometry.h"
+#include "envs/planning/costmap_params.h"
 
 namespace barn {
 
@@ -24,7 +25,10 @@ struct Footprint {
   std::vector<Point2> At(const Pose2& pose) const;
 };
 
-// BARN's costmap footprint (costmap_common_params.yaml): +-0.21 x +-0.165 m padded by 0.1 m.
+// The costmap's padded footprint as `params` configure it.
+Footprint CostmapFootprint(const CostmapParams& params);
+// BARN's (CostmapParams' defaults, costmap_common_params.yaml): +-0.21 x +-0.165 m padded by
+// 0.1 m.
 Footprint BarnCostmapFootprint();
 
 // base_local_planner::CostmapModel::footprintCost (return codes as since navigation #833).

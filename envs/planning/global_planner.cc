@@ -155,14 +155,7 @@ std::vector<Point2> PathThroughCells(const Costmap& costmap, Point2 start, Point
 
 std::optional<std::vector<Point2>> PlanGlobalPath(const Costmap& costmap, Point2 start, Point2 goal,
                                                   const GlobalPlannerParams& params) {
-  int sx, sy, gx, gy;
-  if (!costmap.WorldToCell(start.x, start.y, &sx, &sy) ||
-      !costmap.WorldToCell(goal.x, goal.y, &gx, &gy)) {
-    return std::nullopt;
-  }
-  const auto cells = PlanOnCostmap(costmap, sx, sy, gx, gy, params);
-  if (!cells) return std::nullopt;
-  return PathThroughCells(costmap, start, goal, *cells);
+  return GlobalPlanner().Plan(costmap, start, goal, params);
 }
 
 std::optional<std::vector<Point2>> GlobalPlanner::Plan(const Costmap& costmap, Point2 start,

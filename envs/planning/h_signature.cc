@@ -14,7 +14,7 @@ HSignatureContext::HSignatureContext(const std::vector<Point2>& obstacles, Point
                                      Point2 goal, double prescaler) {
   const int n = static_cast<int>(obstacles.size());
   if (n == 0) return;
-  for (const Point2& o : obstacles) obstacles_.emplace_back(o.x, o.y);
+  obstacles_ = obstacles;
   // The polynomial's degree and the corners of the map it is normalised by.
   const int m = std::max(n - 1, 5);
   const int a = (m + 1) / 2, b = m - a;  // a = ceil(m / 2)
@@ -31,7 +31,7 @@ HSignatureContext::HSignatureContext(const std::vector<Point2>& obstacles, Point
   }
   weights_.resize(static_cast<size_t>(n));
   for (int l = 0; l < n; ++l) {
-    const Complex z = obstacles_[static_cast<size_t>(l)];
+    const Complex z(obstacles_[static_cast<size_t>(l)].x, obstacles_[static_cast<size_t>(l)].y);
     const Complex f0 = static_cast<long double>(prescaler) * static_cast<long double>(a) *
                        (z - bottom_left) * static_cast<long double>(b) * (z - top_right);
     // The product of the differences to every other obstacle, which over- or underflows a
@@ -72,8 +72,7 @@ HSignatureContext::PointTerms HSignatureContext::TermsOf(Point2 point) const {
     // TEB rounds the distance and the angle to double before it uses them; they are taken
     // in double here too. A point on an obstacle has log-distance -inf: its segments skip
     // that obstacle, as TEB skips a zero distance.
-    const double dx = point.x - static_cast<double>(obstacles_[l].real()),
-                 dy = point.y - static_cast<double>(obstacles_[l].imag());
+    const double dx = point.x - obstacles_[l].x, dy = point.y - obstacles_[l].y;
     terms.log_distance[l] = std::log(std::sqrt(dx * dx + dy * dy));
     terms.angle[l] = std::atan2(dy, dx);
   }

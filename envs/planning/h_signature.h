@@ -38,7 +38,7 @@ class HSignatureContext {
   HSignature Segment(const PointTerms& from, const PointTerms& to) const;
 
  private:
-  std::vector<std::complex<long double>> obstacles_;
+  std::vector<Point2> obstacles_;
   std::vector<std::complex<long double>> weights_;  // A_l
 };
 

@@ -223,7 +223,7 @@ void HomotopyClassPlanner::Plan(const Pose2& start, const std::vector<Point2>& i
 
   // 4. Bands along the roadmap's paths while there is room.
   auto full = [&] { return size() >= params.max_number_classes; };
-  if (std::hypot(goal.x - start.x, goal.y - start.y) < 0.2) {  // xy_goal_tolerance
+  if (std::hypot(goal.x - start.x, goal.y - start.y) < params.xy_goal_tolerance) {
     if (candidates_.empty()) {
       BandCandidate c = NewCandidate();
       c.band = BandAlongPath(start, {{start.x, start.y}, {goal.x, goal.y}}, goal, params);

@@ -69,7 +69,7 @@ bool MoveBase::TakeNewPlan() {
   return true;
 }
 
-MoveBaseCommand MoveBase::ControlCycle(double now) {
+MoveBaseCommand MoveBase::ControlCycle() {
   MoveBaseCommand command;
   switch (state_) {
     case MoveBaseState::kPlanning:
@@ -95,7 +95,6 @@ MoveBaseCommand MoveBase::ControlCycle(double now) {
     case MoveBaseState::kAborted:
       break;
   }
-  (void)now;
   return command;
 }
 

@@ -53,8 +53,8 @@ class MoveBase {
   // (cleared by the call).
   bool TakeNewPlan();
 
-  // executeCycle at `now`.
-  MoveBaseCommand ControlCycle(double now);
+  // executeCycle (its timers are read where a result is reported).
+  MoveBaseCommand ControlCycle();
   // The local planner's answer to a control cycle that ran it.
   MoveBaseCommand LocalPlannerResult(bool valid_command, double now);
   // The recovery the last cycle started has finished at `now`.

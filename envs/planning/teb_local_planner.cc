@@ -100,7 +100,7 @@ bool TebLocalPlanner::FeasibleForTebModel(const TimedElasticBand& band,
 
 TebPlanResult TebLocalPlanner::Plan(const Pose2& robot, double linear, double angular,
                                     const std::vector<Point2>& global_plan,
-                                    const std::vector<Point2>& obstacles) {
+                                    const std::vector<Point2>& obstacles, double time) {
   TebPlanResult result;
   if (global_plan.size() < 2) {
     Clear();
@@ -160,7 +160,7 @@ TebPlanResult TebLocalPlanner::Plan(const Pose2& robot, double linear, double an
   // 4-5. Warm start (or re-initialise) and optimise: one band, or one per homotopy class.
   const TimedElasticBand* chosen = &band_;
   if (params_.enable_homotopy_class_planning) {
-    homotopy_.Plan(robot, local_plan, goal, problem, params_, 0.0, &result.stats);
+    homotopy_.Plan(robot, local_plan, goal, problem, params_, time, &result.stats);
     result.bands = homotopy_.size();
     // 6. The selected band must pass the footprint check, else the next one is tried.
     chosen = nullptr;
@@ -172,7 +172,7 @@ TebPlanResult TebLocalPlanner::Plan(const Pose2& robot, double linear, double an
       }
       result.failure = failure;
       const bool was_followed = homotopy_.best_is_last_best();
-      homotopy_.RemoveBestAndReselect(params_, 0.0);
+      homotopy_.RemoveBestAndReselect(params_, time);
       if (was_followed) break;
     }
     if (!chosen) {

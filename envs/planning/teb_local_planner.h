@@ -62,9 +62,11 @@ class TebLocalPlanner {
   void SetParams(const TebParams& params);
 
   // The ideal loop's cycle. `global_plan` in the world frame (start to goal), `obstacles`
-  // the local costmap's lethal cells, `linear`/`angular` the robot's measured velocity.
+  // the local costmap's lethal cells, `linear`/`angular` the robot's measured velocity,
+  // `time` the episode's clock (s: the homotopy classes' switching rule reads it).
   TebPlanResult Plan(const Pose2& robot, double linear, double angular,
-                     const std::vector<Point2>& global_plan, const std::vector<Point2>& obstacles);
+                     const std::vector<Point2>& global_plan, const std::vector<Point2>& obstacles,
+                     double time);
   // teb_local_planner_ros's cycle (input.costmap and input.footprint must be set).
   TebPlanResult Plan(const TebPlanInput& input);
 

@@ -136,6 +136,7 @@ void TebParams::Validate() const {
           "force_reinit_new_goal_dist must be >= 0 m");
   Require(Finite(force_reinit_new_goal_angular) && force_reinit_new_goal_angular >= 0,
           "force_reinit_new_goal_angular must be >= 0 rad");
+  Require(Finite(xy_goal_tolerance) && xy_goal_tolerance >= 0, "xy_goal_tolerance must be >= 0 m");
   Require(Finite(footprint_radius) && footprint_radius >= 0, "footprint_radius must be >= 0");
   Require(Finite(footprint_half_length) && footprint_half_length > 0,
           "footprint_half_length must be > 0");

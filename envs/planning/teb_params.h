@@ -26,8 +26,9 @@ struct TebParams {
   double global_plan_viapoint_sep = 0.6;        // m, <= 0 disables via points
   double force_reinit_new_goal_dist = 1.0;      // m
   double force_reinit_new_goal_angular = 0.78;  // rad
-  int feasibility_check_no_poses = 2;           // poses after the first (applr)
-  bool free_goal_vel = false;                   // false: plan to stop at the local goal
+  double xy_goal_tolerance = 0.2;      // m: a local goal this close is reached (the .cfg default)
+  int feasibility_check_no_poses = 2;  // poses after the first (applr)
+  bool free_goal_vel = false;          // false: plan to stop at the local goal
   // Robot.
   double max_vel_x = 0.5;             // m/s
   double max_vel_x_backwards = 0.25;  // m/s

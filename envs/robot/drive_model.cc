@@ -17,7 +17,12 @@ double RateLimit(double current, double target, double max_change) {
 
 }  // namespace
 
-DriveModel::DriveModel(const JackalParams& params) : params_(params) { params_.Validate(); }
+DriveModel::DriveModel(const JackalParams& params) : params_(params) {
+  params_.Validate();
+  mass_ = params_.Mass();
+  com_ = params_.CenterOfMass();
+  yaw_inertia_ = params_.YawInertia();
+}
 
 void DriveModel::SetCommand(double linear, double angular, double time) {
   if (!std::isfinite(linear) || !std::isfinite(angular)) {
@@ -48,7 +53,7 @@ void DriveModel::Step(double time, double dt, double yaw, PlanarBodyVelocity& bo
     body.omega = limited_angular_;
     // The base follows the command; the centre of mass, off the base, moves with
     // omega x (centre of mass - base) on top.
-    const Point2 com = params_.CenterOfMass();
+    const Point2 com = com_;
     if (com.x != 0 || com.y != 0) {
       const double rx = std::cos(yaw) * com.x - std::sin(yaw) * com.y;
       const double ry = std::sin(yaw) * com.x + std::cos(yaw) * com.y;
@@ -76,14 +81,14 @@ void DriveModel::Step(double time, double dt, double yaw, PlanarBodyVelocity& bo
 // at any step (the stiff low-slip region is damped implicitly), treats all wheels at once
 // so left and right stay exactly symmetric, and is Coulomb friction while the wheels slide.
 void DriveModel::ApplyTraction(double dt, double yaw, PlanarBodyVelocity& body) const {
-  const double mass = params_.Mass();
+  const double mass = mass_;
   const double c = std::cos(yaw), s = std::sin(yaw);
   // Body-frame velocity of the centre of mass: forward, left, yaw rate.
   const Eigen::Vector3d x(c * body.vx + s * body.vy, -s * body.vx + c * body.vy, body.omega);
 
   const double half_base = params_.wheelbase / 2, half_track = params_.track / 2;
   // Wheel contact points relative to the centre of mass.
-  const Point2 com = params_.CenterOfMass();
+  const Point2 com = com_;
   const double wheel_x[4] = {half_base - com.x, -half_base - com.x, half_base - com.x,
                              -half_base - com.x};
   const double wheel_y[4] = {half_track - com.y, half_track - com.y, -half_track - com.y,
@@ -94,7 +99,7 @@ void DriveModel::ApplyTraction(double dt, double yaw, PlanarBodyVelocity& body) 
   const double corner_x[4] = {half_base, -half_base, half_base, -half_base};
   const double corner_y[4] = {half_track, half_track, -half_track, -half_track};
 
-  Eigen::Matrix3d lhs = Eigen::Vector3d(mass, mass, params_.YawInertia()).asDiagonal();
+  Eigen::Matrix3d lhs = Eigen::Vector3d(mass, mass, yaw_inertia_).asDiagonal();
   Eigen::Vector3d rhs = lhs * x;
   for (int k = 0; k < 4; ++k) {
     const double normal_load = mass * params_.gravity / 4.0 *

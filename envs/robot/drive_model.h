@@ -38,6 +38,10 @@ class DriveModel {
   void ApplyTraction(double dt, double yaw, PlanarBodyVelocity& body) const;
 
   JackalParams params_;
+  // Derived from params_ once: the traction solve needs them every step.
+  double mass_;         // kg
+  Point2 com_;          // m, centre of mass in the base frame
+  double yaw_inertia_;  // kg m^2 about the centre of mass
   double command_linear_ = 0, command_angular_ = 0;
   double command_time_ = -1e9;  // s; no command yet means the timeout has passed
   double limited_linear_ = 0, limited_angular_ = 0;

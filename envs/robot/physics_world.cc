@@ -47,7 +47,7 @@ class PhysicsWorld::ContactRecorder : public b2ContactListener {
 };
 
 PhysicsWorld::PhysicsWorld(const World& world, const JackalParams& params, Pose2 start)
-    : params_(params), drive_(params) {
+    : params_(params), center_of_mass_(params.CenterOfMass()), drive_(params) {
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   recorder_ = std::make_unique<ContactRecorder>(this);
   world_->SetContactListener(recorder_.get());
@@ -83,7 +83,7 @@ PhysicsWorld::PhysicsWorld(const World& world, const JackalParams& params, Pose2
   }
   b2MassData mass;
   mass.mass = static_cast<float>(params_.Mass());
-  const Point2 com = params_.CenterOfMass();
+  const Point2 com = center_of_mass_;
   mass.center.Set(static_cast<float>(com.x), static_cast<float>(com.y));
   // Box2D takes the inertia about the body origin.
   mass.I =
@@ -128,7 +128,7 @@ BodyTwist PhysicsWorld::robot_twist() const {
   const double c = std::cos(yaw), s = std::sin(yaw);
   // The base origin's velocity: the centre of mass's minus omega x (centre of mass - origin).
   BodyTwist twist{c * v.x + s * v.y, -s * v.x + c * v.y, omega};
-  const Point2 com = params_.CenterOfMass();
+  const Point2 com = center_of_mass_;
   if (com.x != 0 || com.y != 0) {  // (no -0.0 + 0.0 for a centred mass)
     twist.forward += omega * com.y;
     twist.lateral -= omega * com.x;

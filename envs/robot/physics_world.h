@@ -58,6 +58,7 @@ class PhysicsWorld {
   class ContactRecorder;
 
   JackalParams params_;
+  Point2 center_of_mass_;  // m, base frame (params_.CenterOfMass(), read every twist)
   DriveModel drive_;
   std::unique_ptr<b2World> world_;
   std::unique_ptr<ContactRecorder> recorder_;

@@ -39,7 +39,7 @@ TEST(CostmapTest, HitsWithinObstacleRangeMarkAndInflate) {
   const double d = 0.4;
   const uint8_t expected = static_cast<uint8_t>(
       252 * std::exp(-p.cost_scaling_factor *
-                     (std::round(d / p.resolution) * p.resolution - p.inscribed_radius)));
+                     (std::round(d / p.resolution) * p.resolution - p.InscribedRadius())));
   EXPECT_NEAR(costmap.CostAt(1.0 + d + 0.01, 0.0), expected, 1);
   EXPECT_EQ(costmap.CostAt(1.0 + 0.6, 0.0), kCostFree);
   // Beyond obstacle_range (2.5 m) nothing is marked.

@@ -21,10 +21,25 @@ TEST(FootprintTest, BarnsPaddedFootprintAndItsRadii) {
   EXPECT_DOUBLE_EQ(footprint.vertices[2].x, 0.31);
   EXPECT_DOUBLE_EQ(footprint.vertices[2].y, 0.265);
   EXPECT_NEAR(footprint.InscribedRadius(), 0.265, 1e-12);  // the costmap's inscribed radius
+  EXPECT_NEAR(footprint.InscribedRadius(), CostmapParams{}.InscribedRadius(), 1e-12);
   EXPECT_NEAR(footprint.CircumscribedRadius(), std::hypot(0.31, 0.265), 1e-12);
   const std::vector<Point2> turned = footprint.At({1, 2, M_PI / 2});
   EXPECT_NEAR(turned[2].x, 1 - 0.265, 1e-12);  // (0.31, 0.265) turned by 90 degrees
   EXPECT_NEAR(turned[2].y, 2 + 0.31, 1e-12);
+}
+
+// The footprint and the inflation's inscribed radius come from the same costmap fields.
+TEST(FootprintTest, TheCostmapsFootprintFollowsItsParameters) {
+  CostmapParams params;
+  params.footprint_half_length = 0.3;
+  params.footprint_half_width = 0.2;
+  params.footprint_padding = 0.05;
+  const Footprint footprint = CostmapFootprint(params);
+  EXPECT_DOUBLE_EQ(footprint.vertices[2].x, 0.35);
+  EXPECT_DOUBLE_EQ(footprint.vertices[2].y, 0.25);
+  EXPECT_NEAR(footprint.InscribedRadius(), params.InscribedRadius(), 1e-12);
+  params.footprint_padding = -0.1;
+  EXPECT_THROW(params.Validate(), std::invalid_argument);
 }
 
 TEST(FootprintTest, ALethalCellOnTheOutlineMakesThePoseLethal) {

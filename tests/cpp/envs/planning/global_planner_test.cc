@@ -58,7 +58,8 @@ TEST(GlobalPlannerTest, AStarMatchesBruteForceDijkstra) {
   params.width = 1.5;
   params.height = 1.5;  // 30 x 30 cells
   params.inflation_radius = 0.3;
-  params.inscribed_radius = 0.06;
+  params.footprint_half_width = 0.06;  // inscribed radius 0.06 m
+  params.footprint_padding = 0;
   LaserParams laser;
   Random random(11);
   GlobalPlannerParams planner;
@@ -113,6 +114,43 @@ TEST(GlobalPlannerTest, GoalOutsideOrBlockedFindsNothing) {
   ranges[360] = 1.0f;
   map.UpdateFromScan({0, 0, 0}, laser, ranges);
   EXPECT_FALSE(PlanGlobalPath(map, {0, 0}, {1.0, 0.0}, GlobalPlannerParams{}).has_value());
+}
+
+// The planner remembers its last search: asked again on the same costmap revision from the
+// same cell with the same costs it gives what a search would (the exact start first)
+// without searching; any change of cells, start cell, goal or costs searches again.
+TEST(GlobalPlannerTest, AnUnchangedQueryIsNotSearchedAgain) {
+  CostmapParams params = IdealCostmapParams();
+  Costmap map(params, {0, 0});
+  map.MarkLethalAt(1.0, 0.0);
+  GlobalPlanner planner;
+  const GlobalPlannerParams costs;
+  const auto first = planner.Plan(map, {-2, 0.01}, {3, 0}, costs);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(planner.searches(), 1);
+  const auto same_cell = planner.Plan(map, {-2, 0.02}, {3, 0}, costs);  // one 0.05 m cell
+  EXPECT_EQ(planner.searches(), 1);
+  ASSERT_TRUE(same_cell.has_value());
+  EXPECT_DOUBLE_EQ(same_cell->front().y, 0.02);
+  const auto fresh = PlanGlobalPath(map, {-2, 0.02}, {3, 0}, costs);
+  ASSERT_TRUE(fresh.has_value());
+  ASSERT_EQ(same_cell->size(), fresh->size());
+  for (size_t i = 0; i < fresh->size(); ++i) {
+    EXPECT_EQ((*same_cell)[i].x, (*fresh)[i].x);
+    EXPECT_EQ((*same_cell)[i].y, (*fresh)[i].y);
+  }
+  planner.Plan(map, {-1, 0.5}, {3, 0}, costs);  // another start cell
+  EXPECT_EQ(planner.searches(), 2);
+  map.MarkLethalAt(2.0, 0.5);  // the costmap changed
+  planner.Plan(map, {-1, 0.5}, {3, 0}, costs);
+  EXPECT_EQ(planner.searches(), 3);
+  GlobalPlannerParams dearer = costs;
+  dearer.cost_factor = 3.0;
+  planner.Plan(map, {-1, 0.5}, {3, 0}, dearer);
+  EXPECT_EQ(planner.searches(), 4);
+  map.MarkLethalAt(2.0, 0.5);  // already lethal: no change, no new search
+  planner.Plan(map, {-1, 0.5}, {3, 0}, dearer);
+  EXPECT_EQ(planner.searches(), 4);
 }
 
 }  // namespace

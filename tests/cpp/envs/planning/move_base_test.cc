@@ -14,12 +14,12 @@ void Plan(MoveBase& mb, bool ok, double now) {
 TEST(MoveBaseTest, AGoalStartsInPlanningAndAPlanHandsOverToControlling) {
   MoveBase mb(MoveBaseParams{}, 0.0);
   EXPECT_EQ(mb.state(), MoveBaseState::kPlanning);
-  EXPECT_FALSE(mb.ControlCycle(0.0).run_local_planner);
+  EXPECT_FALSE(mb.ControlCycle().run_local_planner);
   Plan(mb, true, 0.0);
   EXPECT_EQ(mb.state(), MoveBaseState::kControlling);
   EXPECT_TRUE(mb.TakeNewPlan());
   EXPECT_FALSE(mb.TakeNewPlan());
-  EXPECT_TRUE(mb.ControlCycle(0.1).run_local_planner);
+  EXPECT_TRUE(mb.ControlCycle().run_local_planner);
   // Replanning at planner_frequency (20 Hz) while controlling.
   EXPECT_FALSE(mb.PlannerDue(0.02));
   EXPECT_TRUE(mb.PlannerDue(0.05));
@@ -28,7 +28,7 @@ TEST(MoveBaseTest, AGoalStartsInPlanningAndAPlanHandsOverToControlling) {
 TEST(MoveBaseTest, ALocalPlannerFailureStopsAndReplans) {
   MoveBase mb(MoveBaseParams{}, 0.0);
   Plan(mb, true, 0.0);
-  ASSERT_TRUE(mb.ControlCycle(0.1).run_local_planner);
+  ASSERT_TRUE(mb.ControlCycle().run_local_planner);
   const MoveBaseCommand failed = mb.LocalPlannerResult(false, 0.1);
   EXPECT_TRUE(failed.publish_zero);
   EXPECT_EQ(mb.state(), MoveBaseState::kPlanning);
@@ -44,24 +44,24 @@ TEST(MoveBaseTest, ControllerPatienceLeadsToClearing) {
   MoveBaseParams params;  // controller_patience 15 s
   MoveBase mb(params, 0.0);
   Plan(mb, true, 0.0);
-  mb.ControlCycle(0.1);
+  mb.ControlCycle();
   mb.LocalPlannerResult(true, 0.1);
   double t = 0.2;
   for (; t < 15.1; t += 0.1) {  // fails every cycle; the planner succeeds in between
     if (mb.state() == MoveBaseState::kPlanning) {
-      mb.ControlCycle(t);
+      mb.ControlCycle();
       Plan(mb, true, t + 0.005);
     }
-    ASSERT_TRUE(mb.ControlCycle(t).run_local_planner) << t;
+    ASSERT_TRUE(mb.ControlCycle().run_local_planner) << t;
     mb.LocalPlannerResult(false, t);
     ASSERT_EQ(mb.state(), MoveBaseState::kPlanning) << t;
   }
-  mb.ControlCycle(t);
+  mb.ControlCycle();
   Plan(mb, true, t + 0.005);
-  mb.ControlCycle(15.3);
+  mb.ControlCycle();
   mb.LocalPlannerResult(false, 15.3);
   EXPECT_EQ(mb.state(), MoveBaseState::kClearing);
-  const MoveBaseCommand clear = mb.ControlCycle(15.4);
+  const MoveBaseCommand clear = mb.ControlCycle();
   EXPECT_TRUE(clear.start_recovery);
   EXPECT_EQ(clear.recovery, RecoveryKind::kConservativeReset);
 }
@@ -74,7 +74,7 @@ TEST(MoveBaseTest, APlanBeforeTheNextCycleSkipsAControllerTriggeredRecovery) {
   params.controller_patience = 0.0;
   MoveBase mb(params, 0.0);
   Plan(mb, true, 0.0);
-  mb.ControlCycle(0.1);
+  mb.ControlCycle();
   mb.LocalPlannerResult(false, 0.2);
   ASSERT_EQ(mb.state(), MoveBaseState::kClearing);
   EXPECT_TRUE(mb.PlannerDue(0.25));
@@ -92,7 +92,7 @@ TEST(MoveBaseTest, PlannerPatienceRecoversInOrderThenAborts) {
     t += 0.05;
     if (mb.PlannerDue(t)) mb.PlannerFinished(false, t);  // global planning always fails
     if (cycle % 2 == 0) {
-      const MoveBaseCommand c = mb.ControlCycle(t);
+      const MoveBaseCommand c = mb.ControlCycle();
       if (c.start_recovery) {
         ran.push_back(c.recovery);
         mb.RecoveryFinished(t);
@@ -119,18 +119,18 @@ TEST(MoveBaseTest, WithoutRotationOnlyTheClearingRecoveriesRun) {
   MoveBase none(params, 0.0);
   none.PlannerFinished(false, 6.0);  // patience over: CLEARING
   ASSERT_EQ(none.state(), MoveBaseState::kClearing);
-  EXPECT_TRUE(none.ControlCycle(6.1).aborted);  // no recovery at all: abort at once
+  EXPECT_TRUE(none.ControlCycle().aborted);  // no recovery at all: abort at once
 }
 
 TEST(MoveBaseTest, ANewPlanAfterAPlanningRecoveryRestartsTheSequence) {
   MoveBase mb(MoveBaseParams{}, 0.0);
   mb.PlannerFinished(false, 5.5);
   ASSERT_EQ(mb.state(), MoveBaseState::kClearing);
-  ASSERT_TRUE(mb.ControlCycle(5.6).start_recovery);
+  ASSERT_TRUE(mb.ControlCycle().start_recovery);
   mb.RecoveryFinished(5.6);
   EXPECT_EQ(mb.recovery_index(), 1);
   EXPECT_FALSE(mb.PlannerDue(5.65));  // PLANNING: the next control cycle wakes the planner
-  mb.ControlCycle(5.65);
+  mb.ControlCycle();
   Plan(mb, true, 5.7);
   EXPECT_TRUE(mb.TakeNewPlan());
   EXPECT_EQ(mb.recovery_index(), 0);  // the trigger was planning: a plan resets the count

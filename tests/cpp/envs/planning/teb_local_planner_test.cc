@@ -23,7 +23,7 @@ TebPlanResult DriveCycles(TebLocalPlanner& planner, Pose2& robot, double& v, dou
                           int cycles) {
   TebPlanResult result;
   for (int k = 0; k < cycles; ++k) {
-    result = planner.Plan(robot, v, w, plan, obstacles);
+    result = planner.Plan(robot, v, w, plan, obstacles, 0.1 * k);
     v = result.linear;
     w = result.angular;
     for (int s = 0; s < 10; ++s) {  // 0.1 s in 10 ms steps
@@ -153,9 +153,9 @@ TEST(TebLocalPlannerTest, WarmStartKeepsTheBand) {
   TebLocalPlanner planner(params);
   const std::vector<Point2> plan = StraightPlan(10, 0.0);
   std::vector<Point2> obstacles{{1.2, 0.25}};
-  const TebPlanResult first = planner.Plan({0, 0, 0}, 0.3, 0, plan, obstacles);
+  const TebPlanResult first = planner.Plan({0, 0, 0}, 0.3, 0, plan, obstacles, 0.0);
   ASSERT_TRUE(first.feasible);
-  const TebPlanResult second = planner.Plan({0.03, 0, 0}, 0.3, 0, plan, obstacles);
+  const TebPlanResult second = planner.Plan({0.03, 0, 0}, 0.3, 0, plan, obstacles, 0.1);
   ASSERT_TRUE(second.feasible);
   // The band bends away from the obstacle both times; the second is the first continued.
   ASSERT_GE(second.band.size(), 4);
@@ -184,10 +184,40 @@ TEST(TebLocalPlannerTest, AutoResizeKeepsDtNearDtRef) {
 
 TEST(TebLocalPlannerTest, ObstacleOnTheRobotMakesThePlanInfeasible) {
   TebLocalPlanner planner{TebParams{}};
-  const TebPlanResult result = planner.Plan({0, 0, 0}, 0, 0, StraightPlan(5), {{0.1, 0.0}});
+  const TebPlanResult result = planner.Plan({0, 0, 0}, 0, 0, StraightPlan(5), {{0.1, 0.0}}, 0.0);
   EXPECT_FALSE(result.feasible);
   EXPECT_EQ(result.linear, 0.0);
   EXPECT_NE(result.failure.find("not feasible"), std::string::npos);
+}
+
+// The ideal loop's cycle with homotopy classes reads the episode's clock: with a selection
+// hysteresis that penalises the band followed, the choice changes from cycle to cycle, and
+// a switching_blocking_period holds it for that long.
+TEST(TebLocalPlannerTest, HomotopySwitchingFollowsTheClock) {
+  TebParams params;
+  params.enable_homotopy_class_planning = 1;
+  params.selection_cost_hysteresis = 2.0;  // the band followed costs double
+  const std::vector<Point2> obstacles{{2.0, 0.05}};
+  auto switches = [&](double blocking_period) {
+    params.switching_blocking_period = blocking_period;
+    TebLocalPlanner planner(params, 7);
+    int count = 0;
+    double side = 0;
+    for (int k = 0; k < 6; ++k) {
+      const TebPlanResult result =
+          planner.Plan({0, 0, 0}, 0, 0, StraightPlan(4), obstacles, 0.1 * k);
+      EXPECT_TRUE(result.feasible) << k;
+      double widest = 0;
+      for (const Pose2& p : result.band.poses) {
+        if (std::abs(p.y) > std::abs(widest)) widest = p.y;
+      }
+      if (k > 0 && (widest > 0) != (side > 0)) ++count;
+      side = widest;
+    }
+    return count;
+  };
+  EXPECT_GE(switches(0.0), 2);
+  EXPECT_EQ(switches(10.0), 1);  // one switch, then held for 10 s
 }
 
 TEST(TebLocalPlannerTest, InvalidParametersAreRejected) {
@@ -243,7 +273,7 @@ TEST_F(TebRosTest, ThePaddedFootprintRejectsWhatTebsModelAccepts) {
   EXPECT_EQ(ros.infeasible_plans(), 1);
   // The ideal loop's cycle, which checks with TEB's own model, accepts the same situation.
   TebLocalPlanner ideal(params_);
-  EXPECT_TRUE(ideal.Plan({0, 0, 0}, 0, 0, plan_, {cell}).feasible);
+  EXPECT_TRUE(ideal.Plan({0, 0, 0}, 0, 0, plan_, {cell}, 0.0).feasible);
 }
 
 TEST_F(TebRosTest, AnInfeasiblePlanClearsThePlannerWhichStartsAgainFromThePlan) {
