@@ -79,7 +79,8 @@ barn_add_library(barn_planning envs/planning
           teb_params.cc banded_cholesky.cc timed_elastic_band.cc teb_optimizer.cc
           h_signature.cc roadmap_graph.cc failure_detector.cc homotopy_class_planner.cc
           teb_local_planner.cc controller.cc move_base_params.cc move_base.cc
-          recovery_behaviors.cc
+          recovery_behaviors.cc dwa_params.cc distance_grid.cc trajectory_planner.cc
+          dwa_local_planner.cc
   DEPENDS barn_robot Eigen3::Eigen)
 # One navigation episode: its configuration and parameters, the three-rate pipeline,
 # rendering, the BARN evaluation.

@@ -37,10 +37,11 @@ barn_add_tests(envs/robot barn_robot
 barn_add_tests(envs/planning barn_planning
   costmap_test footprint_test global_planner_test banded_cholesky_test teb_optimizer_test
   move_base_test recovery_behaviors_test failure_detector_test h_signature_test
-  homotopy_class_planner_test roadmap_graph_test teb_local_planner_test)
+  homotopy_class_planner_test roadmap_graph_test teb_local_planner_test distance_grid_test
+  trajectory_planner_test dwa_local_planner_test)
 barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_episode_test gazebo_profile_test
-  evaluation_deterministic_test episode_render_test)
+  evaluation_deterministic_test episode_render_test dwa_episode_test)
 barn_add_tests(envs/faces barn_faces
   env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test
   face_registry_test)

@@ -1,9 +1,10 @@
 // barn-eval: headless BARN evaluation of the navigation stack over a world set.
-//   barn-eval --out FILE [--worlds SET] [--profile gazebo|ideal] [--teb profile|teb-defaults]
+//   barn-eval --out FILE [--worlds SET] [--profile gazebo|ideal] [--planner teb|dwa]
+//             [--teb profile|teb-defaults]
 //             [--controller fc10|fc50] [--param NAME=VALUE ...] [--runs N] [--jobs J]
 //             [--seed S] [--data DIR] [--no-noise] [--drive skid|ideal] [--latency SECONDS]
 //             [--render DIR] [--quiet] [--diagnostics]
-//   barn-eval --list-params
+//   barn-eval --list-params [--planner teb|dwa]
 #include <unistd.h>
 
 #include <cstdio>
@@ -19,13 +20,14 @@
 namespace barn {
 namespace {
 
-// Every parameter with its default in both profiles, its range and where it lands.
-void ListParams() {
+// Every parameter of the stack with `planner`, with its default in both profiles, its range
+// and where it lands.
+void ListParams(LocalPlannerKind planner) {
   std::printf("%-36s %-8s %9s %9s %9s %9s %-15s %s\n", "name", "unit", "gazebo", "ideal", "min",
               "max", "applies to", "meaning");
-  const NavigationConfig gazebo = ProfileConfig(Profile::kGazebo);
-  const NavigationConfig ideal = ProfileConfig(Profile::kIdeal);
-  for (const ParameterInfo& p : NavigationParameters()) {
+  const NavigationConfig gazebo = ProfileConfig(Profile::kGazebo, planner);
+  const NavigationConfig ideal = ProfileConfig(Profile::kIdeal, planner);
+  for (const ParameterInfo& p : NavigationParameters(planner)) {
     std::printf("%-36s %-8s %9.4g %9.4g %9.4g %9.4g %-15s %s\n", p.name.c_str(), p.unit.c_str(),
                 GetNavigationParameter(gazebo, p.name), GetNavigationParameter(ideal, p.name),
                 p.min, p.max, ParameterTargetName(p.target), p.help.c_str());
@@ -33,20 +35,23 @@ void ListParams() {
 }
 
 // "NAME=VALUE" into the option's list; UsageError naming what is wrong.
-std::pair<std::string, double> ParseAssignment(const std::string& assignment) {
+std::pair<std::string, double> ParseAssignment(const std::string& assignment,
+                                               LocalPlannerKind planner) {
   const size_t equals = assignment.find('=');
   if (equals == std::string::npos)
     throw UsageError("--param needs NAME=VALUE, got '" + assignment + "'");
   const std::string name = assignment.substr(0, equals), text = assignment.substr(equals + 1);
-  if (!FindNavigationParameter(name))
-    throw UsageError("unknown parameter '" + name + "' (see --list-params)");
+  if (!FindNavigationParameter(name, planner)) {
+    throw UsageError("unknown parameter '" + name + "' for planner " + LocalPlannerName(planner) +
+                     " (see --list-params --planner " + LocalPlannerName(planner) + ")");
+  }
   return {name, ParseNumber(text, "--param " + name)};
 }
 
 int Run(EvaluationOptions options, const std::string& out, const std::string& data_dir,
         const std::vector<std::string>& assignments, bool quiet) {
   for (const std::string& assignment : assignments)
-    options.params.push_back(ParseAssignment(assignment));
+    options.params.push_back(ParseAssignment(assignment, options.config.planner));
   if (options.config.controller == ControllerKind::kRc50)
     throw UsageError("controller rc50 needs a compensation policy; barn-eval runs fc10 and fc50");
   if (out.empty()) throw UsageError("--out FILE is required");
@@ -70,10 +75,12 @@ int Run(EvaluationOptions options, const std::string& out, const std::string& da
   file << ReportToJson(report, options);
   if (!file) throw std::runtime_error(out + ": write failed");
   const EvaluationSummary& s = report.summary;
-  std::printf("worlds %s, profile %s, controller %s, %d episodes (%zu worlds x %d runs)\n",
-              options.world_set.c_str(), ProfileName(options.config.profile),
-              ControllerName(options.config.controller), s.episodes, report.worlds.size(),
-              options.runs);
+  std::printf(
+      "worlds %s, profile %s, planner %s, controller %s, %d episodes (%zu worlds x %d "
+      "runs)\n",
+      options.world_set.c_str(), ProfileName(options.config.profile),
+      LocalPlannerName(options.config.planner), ControllerName(options.config.controller),
+      s.episodes, report.worlds.size(), options.runs);
   std::printf("%-16s %8s\n", "metric", "value");
   std::printf("%-16s %8.3f\n", "success", s.success);
   std::printf("%-16s %8.3f\n", "collision", s.collision);
@@ -99,7 +106,7 @@ int main(int argc, char** argv) {
   EvaluationOptions options;
   options.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   std::string out, data_dir, controller = "fc10", drive = "skid", profile = "gazebo";
-  std::string teb = "profile";
+  std::string teb = "profile", planner = "teb";
   std::vector<std::string> assignments;
   bool quiet = false, list_params = false, no_noise = false;
   app.add_option("--out", out, "the JSON report to write (required)")
@@ -114,6 +121,11 @@ int main(int argc, char** argv) {
                  "gazebo (BARN in Gazebo: every mechanism on) or ideal (the clean loop)")
       ->capture_default_str()
       ->check(CLI::IsMember({"gazebo", "ideal"}));
+  app.add_option("--planner", planner,
+                 "teb (the seed paper's planner) or dwa (BARN's baseline: base_local_planner's "
+                 "TrajectoryPlanner with BARN's configuration)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"teb", "dwa"}));
   app.add_option("--teb", teb,
                  "profile (the profile's TEB configuration: applr's) or teb-defaults (TEB's own "
                  "defaults, what BARN's dyna_barn launch loads)")
@@ -146,11 +158,14 @@ int main(int argc, char** argv) {
   app.add_flag("--list-params", list_params,
                "list every settable parameter with unit, default and range");
   return RunCommandLine(app, argc, argv, [&] {
+    const LocalPlannerKind local_planner = ParseLocalPlanner(planner);
     if (list_params) {
-      ListParams();
+      ListParams(local_planner);
       return 0;
     }
-    options.config = ProfileConfig(ParseProfile(profile));
+    if (teb != "profile" && local_planner != LocalPlannerKind::kTeb)
+      throw UsageError("--teb " + teb + " configures TEB: it needs --planner teb");
+    options.config = ProfileConfig(ParseProfile(profile), local_planner);
     if (teb == "teb-defaults") options.config.teb = TebDefaultParams();
     options.teb = teb;
     options.config.controller = ParseController(controller);

@@ -341,11 +341,12 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
                         {"wall_seconds", ReportNumber(s.wall_seconds)}};
   const NavigationConfig config = ConfigWithParams(options);
   Json params = Json::object();
-  for (const ParameterInfo& p : NavigationParameters())
+  for (const ParameterInfo& p : NavigationParameters(config.planner))
     params[p.name] = ReportNumber(GetNavigationParameter(config, p.name));
   const Json settings = {
       {"worlds", options.world_set},
       {"profile", ProfileName(options.config.profile)},
+      {"planner", LocalPlannerName(options.config.planner)},
       {"teb", options.teb},
       {"controller", ControllerName(options.config.controller)},
       {"runs", options.runs},

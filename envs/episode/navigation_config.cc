@@ -5,6 +5,16 @@
 
 namespace barn {
 
+const char* LocalPlannerName(LocalPlannerKind kind) {
+  return kind == LocalPlannerKind::kDwa ? "dwa" : "teb";
+}
+
+LocalPlannerKind ParseLocalPlanner(const std::string& name) {
+  if (name == "teb") return LocalPlannerKind::kTeb;
+  if (name == "dwa") return LocalPlannerKind::kDwa;
+  throw std::invalid_argument("unknown planner '" + name + "' (expected teb or dwa)");
+}
+
 const char* ControllerName(ControllerKind kind) {
   switch (kind) {
     case ControllerKind::kFc10:
@@ -33,6 +43,7 @@ void NavigationConfig::Validate() const {
   costmap.Validate();
   global_planner.Validate();
   teb.Validate();
+  dwa.Validate();
   const double physics_rate = 1.0 / robot.physics_step;
   for (auto [rate, name] : {std::pair{laser_rate, "laser_rate"},
                             {controller_rate, "controller_rate"},
@@ -53,7 +64,7 @@ void NavigationConfig::Validate() const {
   if (!(local_costmap_size > 0)) throw std::invalid_argument("local_costmap_size must be > 0 m");
 }
 
-NavigationConfig ProfileConfig(Profile profile) {
+NavigationConfig ProfileConfig(Profile profile, LocalPlannerKind planner) {
   NavigationConfig config;
   if (profile == Profile::kIdeal) {
     config.profile = Profile::kIdeal;
@@ -62,6 +73,13 @@ NavigationConfig ProfileConfig(Profile profile) {
     config.costmap = IdealCostmapParams();
     config.teb = IdealTebParams();
     config.local_costmap_size = 10;
+  }
+  if (planner == LocalPlannerKind::kDwa) {
+    config.planner = LocalPlannerKind::kDwa;
+    config.costmap = BarnCostmapParams();
+    config.planner_rate = 20;         // move_base_params.yaml controller_frequency
+    config.costmap_update_rate = 20;  // local_costmap_params.yaml update_frequency
+    config.local_costmap_size = 10;   // local_costmap_params.yaml width, height
   }
   return config;
 }

@@ -8,6 +8,7 @@
 
 #include "envs/episode/fidelity_params.h"
 #include "envs/planning/costmap_params.h"
+#include "envs/planning/dwa_params.h"
 #include "envs/planning/global_planner_params.h"
 #include "envs/planning/move_base_params.h"
 #include "envs/planning/teb_params.h"
@@ -23,19 +24,29 @@ enum class ControllerKind {
   kRc50,  // feedforward + a feedback correction from a policy at 50 Hz
 };
 
+enum class LocalPlannerKind {
+  kTeb,  // teb_local_planner (the seed paper's planner; applr's configuration)
+  kDwa,  // base_local_planner's TrajectoryPlanner in DWA mode (BARN's baseline)
+};
+const char* LocalPlannerName(LocalPlannerKind kind);  // "teb", "dwa"
+// Throws std::invalid_argument naming the value and the planners there are.
+LocalPlannerKind ParseLocalPlanner(const std::string& name);
+
 const char* ControllerName(ControllerKind kind);
 // Parses "fc10", "fc50" or "rc50"; throws std::invalid_argument naming the value.
 ControllerKind ParseController(const std::string& name);
 
 struct NavigationConfig {
-  Profile profile = Profile::kGazebo;  // what ForProfile built (reports name it)
+  Profile profile = Profile::kGazebo;  // what ProfileConfig built (reports name it)
+  LocalPlannerKind planner = LocalPlannerKind::kTeb;
   FidelityParams fidelity;
   JackalParams robot;
   LaserParams laser;
   LocalizationParams localization;
   CostmapParams costmap;
   GlobalPlannerParams global_planner;
-  TebParams teb;
+  TebParams teb;  // the planner = teb
+  DwaParams dwa;  // the planner = dwa
   MoveBaseParams move_base;
   ControllerKind controller = ControllerKind::kFc10;
 
@@ -43,8 +54,10 @@ struct NavigationConfig {
   double laser_rate = 50;           // Hz
   double controller_rate = 50;      // Hz
   double planner_rate = 10;         // Hz, the local planner (move_base's controller_frequency:
-                                    // the seed paper's 10 Hz, applr's runtime setting)
-  double costmap_update_rate = 10;  // Hz (applr: the global costmap's and, at runtime, the local)
+                                    // the seed paper's 10 Hz, applr's runtime setting; DWA:
+                                    // BARN's 20 Hz, also its sim_period's inverse)
+  double costmap_update_rate = 10;  // Hz (applr: the global costmap's and, at runtime, the
+                                    // local; DWA: BARN's local costmap, 20 Hz)
   double tuner_rate = 1;            // Hz
   bool laser_noise = true;  // Gaussian range noise (laser.noise_stddev) from the episode seed
   // Time from the state a plan is computed from to the moment its command takes effect,
@@ -57,14 +70,16 @@ struct NavigationConfig {
   double clock_start_motion = 0.1;  // m from the start before the clock starts
   double tracking_horizon =
       0.1;  // s: tracking error = executed vs planned pose this long after a plan
-  double local_costmap_size = 8;  // m, rolling window whose lethal cells become TEB obstacles
+  double local_costmap_size = 8;  // m, the rolling local costmap's side (applr 8, BARN 10)
 
   // Throws std::invalid_argument naming the first invalid field.
   void Validate() const;
 };
 
-// The configuration of a profile (see fidelity_params.h).
-NavigationConfig ProfileConfig(Profile profile);
+// The configuration of a profile (see fidelity_params.h) with a local planner. For DWA:
+// BARN's own move_base_DWA stack (its costmaps, controller_frequency and local costmap
+// rate of 20 Hz, a 10 m local costmap), whatever the profile.
+NavigationConfig ProfileConfig(Profile profile, LocalPlannerKind planner = LocalPlannerKind::kTeb);
 // The gazebo profile.
 NavigationConfig DefaultNavigationConfig();
 

@@ -79,8 +79,11 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   costmap.height = std::max(costmap.height, span_y);
   costmap_ = std::make_unique<Costmap>(
       costmap, Point2{(world_.start.x + world_.goal.x) / 2, (world_.start.y + world_.goal.y) / 2});
-  teb_ = std::make_unique<TebLocalPlanner>(config_.teb, MixSeed(seed, kRoadmapStream));
   footprint_ = CostmapFootprint(config_.costmap);
+  if (config_.planner == LocalPlannerKind::kDwa)
+    dwa_ = std::make_unique<DwaLocalPlanner>(config_.dwa, footprint_);
+  else
+    teb_ = std::make_unique<TebLocalPlanner>(config_.teb, MixSeed(seed, kRoadmapStream));
   const double step = config_.robot.physics_step;
   laser_every_ = Divisor(step, config_.laser_rate);
   controller_every_ = Divisor(step, config_.controller_rate);
@@ -239,7 +242,10 @@ void NavigationEpisode::ApplyChangedParameters() {
   for (const ParameterTarget target : changed_targets_) {
     switch (target) {
       case ParameterTarget::kTeb:
-        teb_->SetParams(config_.teb);
+        if (teb_) teb_->SetParams(config_.teb);
+        break;
+      case ParameterTarget::kDwa:
+        if (dwa_) dwa_->SetParams(config_.dwa);
         break;
       case ParameterTarget::kCostmap:
         costmap_->SetInflation(config_.costmap.inflation_radius,
@@ -291,17 +297,59 @@ bool NavigationEpisode::PlanGlobally() {
   const Pose2 robot = estimated_pose();
   std::optional<std::vector<Point2>> plan =
       global_planner_.Plan(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
-  if (!plan) {
+  if (plan) {
+    global_plan_ = std::move(*plan);
+  } else {
     ++counters_.failed_global_plans;
     // move_base keeps its last plan; the ideal loop drops it.
     if (!move_base_) global_plan_.clear();
-    return false;
   }
-  global_plan_ = std::move(*plan);
-  return true;
+  // Without move_base every planning result goes straight to the local planner.
+  if (dwa_ && !move_base_) dwa_->SetPlan(global_plan_);
+  return plan.has_value();
 }
 
-TebPlanResult NavigationEpisode::PlanLocally() {
+NavigationEpisode::LocalPlan NavigationEpisode::PlanLocally() {
+  const auto wall_start = std::chrono::steady_clock::now();
+  LocalPlan plan = dwa_ ? PlanWithDwa() : PlanWithTeb();
+  if (record_planning_times_) {
+    planning_times_.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+  }
+  return plan;
+}
+
+NavigationEpisode::LocalPlan NavigationEpisode::PlanWithDwa() {
+  DwaPlanInput input;
+  input.robot = estimated_pose();
+  input.twist = estimated_twist();
+  input.costmap = costmap_.get();
+  input.local_costmap_size = config_.local_costmap_size;
+  input.sim_period = 1.0 / config_.planner_rate;
+  const DwaPlanResult result = dwa_->ComputeVelocityCommands(input);
+  LocalPlan plan;
+  plan.feasible = result.valid;
+  plan.linear = result.linear;
+  plan.angular = result.angular;
+  const DwaTrajectory& rollout = result.trajectory;
+  if (rollout.poses.size() >= 2) {
+    plan.band.poses = rollout.poses;
+    plan.band.dts.assign(rollout.poses.size() - 1, rollout.dt);
+  } else {
+    // No rollout to follow (an escape invalid from its first pose, the stop and turn at
+    // the goal): the command held for one control period.
+    const Pose2 start = input.robot;
+    const double period = input.sim_period;
+    plan.band.poses = {
+        start,
+        {start.x + plan.linear * std::cos(start.yaw) * period,
+         start.y + plan.linear * std::sin(start.yaw) * period, start.yaw + plan.angular * period}};
+    plan.band.dts = {period};
+  }
+  return plan;
+}
+
+NavigationEpisode::LocalPlan NavigationEpisode::PlanWithTeb() {
   const Pose2 robot = estimated_pose();
   const BodyTwist twist = estimated_twist();
   // TEB's obstacles: the rolling local costmap's lethal cells (the ideal loop keeps only
@@ -317,7 +365,6 @@ TebPlanResult NavigationEpisode::PlanLocally() {
     }
     obstacles = std::move(near);
   }
-  const auto wall_start = std::chrono::steady_clock::now();
   TebPlanResult result;
   if (config_.fidelity.teb_failure_handling) {
     TebPlanInput input;
@@ -334,14 +381,10 @@ TebPlanResult NavigationEpisode::PlanLocally() {
   } else {
     result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles, time());
   }
-  if (record_planning_times_) {
-    planning_times_.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
-  }
   counters_.lm_iterations += result.stats.lm_iterations;
   counters_.lm_rejected_steps += result.stats.rejected_steps;
   counters_.bands += result.bands;
-  return result;
+  return {result.feasible, result.linear, result.angular, std::move(result.band)};
 }
 
 void NavigationEpisode::RunPlanner() {
@@ -363,23 +406,25 @@ void NavigationEpisode::RunPlanner() {
   QueuePlan(PlanLocally(), robot);
 }
 
-void NavigationEpisode::QueuePlan(TebPlanResult result, const Pose2& planned_from) {
-  // The result takes effect planner_latency after the state it was planned from (a failed
+void NavigationEpisode::QueuePlan(LocalPlan plan, const Pose2& planned_from) {
+  // The plan takes effect planner_latency after the state it was planned from (a failed
   // plan then publishes zero and drops the band).
-  pending_plan_ = PendingPlan{std::move(result), physics_->time(), planned_from,
+  pending_plan_ = PendingPlan{std::move(plan), physics_->time(), planned_from,
                               counters_.physics_steps + latency_steps_};
 }
 
 void NavigationEpisode::RunMoveBaseCycle() {
   ++counters_.planner_calls;
   trajectory_.push_back({physics_->robot_pose().x, physics_->robot_pose().y});
-  move_base_->TakeNewPlan();  // TEB reads the newest global plan at every cycle
+  // A new global plan is handed to the local planner (setPlan); TEB reads the newest
+  // global plan at every cycle anyway.
+  if (move_base_->TakeNewPlan() && dwa_) dwa_->SetPlan(global_plan_);
   const MoveBaseCommand command = move_base_->ControlCycle();
   if (command.run_local_planner) {
     const Pose2 robot = estimated_pose();
-    TebPlanResult result = PlanLocally();
-    move_base_->LocalPlannerResult(result.feasible, time());
-    QueuePlan(std::move(result), robot);
+    LocalPlan plan = PlanLocally();
+    move_base_->LocalPlannerResult(plan.feasible, time());
+    QueuePlan(std::move(plan), robot);
   }
   if (command.start_recovery) StartRecovery(command.recovery);
   if (command.aborted) {
@@ -392,7 +437,7 @@ void NavigationEpisode::PublishZero() {
   physics_->SetCommand(0, 0);
   has_band_ = false;
   plan_linear_ = plan_angular_ = 0;
-  pending_tracking_target_.reset();
+  tracking_targets_.clear();
 }
 
 void NavigationEpisode::StartRecovery(RecoveryKind kind) {
@@ -427,20 +472,21 @@ void NavigationEpisode::TickRecovery() {
 
 bool NavigationEpisode::ActivatePendingPlan() {
   if (!pending_plan_ || counters_.physics_steps < pending_plan_->activation_step) return false;
-  TebPlanResult& result = pending_plan_->result;
-  if (result.feasible) {
-    band_ = std::move(result.band);
+  LocalPlan& plan = pending_plan_->plan;
+  if (plan.feasible) {
+    band_ = std::move(plan.band);
     has_band_ = true;
-    plan_linear_ = result.linear;
-    plan_angular_ = result.angular;
+    plan_linear_ = plan.linear;
+    plan_angular_ = plan.angular;
     plan_time_ = pending_plan_->planned_at;
     plan_pose_ = pending_plan_->planned_from;
-    pending_tracking_target_ = band_.PoseAtTime(config_.tracking_horizon);
+    tracking_targets_.push_back(
+        {band_.PoseAtTime(config_.tracking_horizon), plan_time_ + config_.tracking_horizon});
   } else {
     ++counters_.infeasible_plans;
     has_band_ = false;
     plan_linear_ = plan_angular_ = 0;
-    pending_tracking_target_.reset();
+    tracking_targets_.clear();
   }
   pending_plan_.reset();
   return true;
@@ -487,12 +533,12 @@ void NavigationEpisode::CheckTermination() {
   const Pose2 pose = physics_->robot_pose();
   // Tracking error: the executed pose against the plan's pose tracking_horizon after it,
   // both in the frame the stack plans in.
-  if (pending_tracking_target_ && t >= plan_time_ + config_.tracking_horizon - 1e-9) {
+  while (!tracking_targets_.empty() && t >= tracking_targets_.front().due - 1e-9) {
     const Pose2 executed = estimated_pose();
-    tracking_sum_ += std::hypot(executed.x - pending_tracking_target_->x,
-                                executed.y - pending_tracking_target_->y);
+    const Pose2& target = tracking_targets_.front().pose;
+    tracking_sum_ += std::hypot(executed.x - target.x, executed.y - target.y);
     ++result_.tracking_samples;
-    pending_tracking_target_.reset();
+    tracking_targets_.pop_front();
   }
   if (!clock_start_ &&
       std::hypot(pose.x - world_.start.x, pose.y - world_.start.y) >= config_.clock_start_motion) {

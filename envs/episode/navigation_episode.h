@@ -2,7 +2,8 @@
 // amount of simulated time:
 //    1 Hz  tuner        (fixed parameters, or a policy through the tuner hook)
 //   10 Hz  planner      TEB band -> trajectory + feedforward command; with move_base (the
-//                       gazebo profile) its control cycle around TEB
+//                       gazebo profile) its control cycle around TEB (DWA: 20 Hz, its
+//                       chosen rollout and command)
 //   10 Hz  costmap      update from the latest scan
 //   20 Hz  global plan  at move_base's planner_frequency (the ideal loop: once a second and
 //                       when the path ahead is blocked)
@@ -15,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -27,6 +29,7 @@
 #include "envs/episode/parameter_registry.h"
 #include "envs/planning/controller.h"
 #include "envs/planning/costmap.h"
+#include "envs/planning/dwa_local_planner.h"
 #include "envs/planning/footprint.h"
 #include "envs/planning/global_planner.h"
 #include "envs/planning/move_base.h"
@@ -119,6 +122,7 @@ class NavigationEpisode {
   MoveBaseState move_base_state() const;
   const std::vector<float>& scan() const { return scan_; }
   const std::vector<Point2>& global_plan() const { return global_plan_; }
+  // The current plan's trajectory: TEB's band, or DWA's chosen rollout as a band.
   const TimedElasticBand* band() const { return has_band_ ? &band_ : nullptr; }
   double feedforward_linear() const { return plan_linear_; }
   double feedforward_angular() const { return plan_angular_; }
@@ -126,7 +130,9 @@ class NavigationEpisode {
   const std::vector<CollisionEvent>& collisions() const { return physics_->collisions(); }
   const std::vector<double>& planning_times() const {
     return planning_times_;
-  }  // s of wall time per TEB cycle
+  }  // s of wall time per local planner cycle
+  // The DWA planner (nullptr with TEB), for tests and diagnostics.
+  const DwaLocalPlanner* dwa() const { return dwa_.get(); }
   void set_record_planning_times(bool on) { record_planning_times_ = on; }
 
  private:
@@ -136,9 +142,19 @@ class NavigationEpisode {
   void UpdateLocalization();
   // The global plan from the estimated pose; false when there is none.
   bool PlanGlobally();
+  // What a local planner cycle hands on: its command and trajectory.
+  struct LocalPlan {
+    bool feasible = false;
+    double linear = 0, angular = 0;  // m/s, rad/s
+    TimedElasticBand band;
+  };
+  // One local planner cycle from the estimated state.
+  LocalPlan PlanLocally();
   // One TEB cycle (the ideal loop's or teb_local_planner_ros's).
-  TebPlanResult PlanLocally();
-  // move_base's control cycle around TEB, and the recoveries it runs.
+  LocalPlan PlanWithTeb();
+  // One TrajectoryPlannerROS cycle.
+  LocalPlan PlanWithDwa();
+  // move_base's control cycle around the local planner, and the recoveries it runs.
   void RunMoveBaseCycle();
   void StartRecovery(RecoveryKind kind);
   void TickRecovery();
@@ -155,7 +171,7 @@ class NavigationEpisode {
   long ReplanEvery() const;
   // config_.move_base with the planner frequency the rates switch gives.
   MoveBaseParams MoveBaseParamsAtRates() const;
-  void QueuePlan(TebPlanResult result, const Pose2& planned_from);
+  void QueuePlan(LocalPlan plan, const Pose2& planned_from);
 
   World world_;
   NavigationConfig config_;
@@ -163,8 +179,9 @@ class NavigationEpisode {
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<LaserScanner> laser_;
   std::unique_ptr<Costmap> costmap_;
-  GlobalPlanner global_planner_;  // remembers its last search (see global_planner.h)
-  std::unique_ptr<TebLocalPlanner> teb_;
+  GlobalPlanner global_planner_;          // remembers its last search (see global_planner.h)
+  std::unique_ptr<TebLocalPlanner> teb_;  // the one of the two local planners
+  std::unique_ptr<DwaLocalPlanner> dwa_;  // config_.planner runs
   std::unique_ptr<WheelOdometry> odometry_;
   std::unique_ptr<Imu> imu_;
   std::unique_ptr<EkfLocalizer> ekf_;
@@ -182,7 +199,7 @@ class NavigationEpisode {
   std::vector<Point2> global_plan_;
   long last_global_plan_step_ = -1;
   struct PendingPlan {
-    TebPlanResult result;
+    LocalPlan plan;
     double planned_at;  // s
     Pose2 planned_from;
     long activation_step;  // physics step at which it becomes current
@@ -196,7 +213,13 @@ class NavigationEpisode {
   double plan_linear_ = 0, plan_angular_ = 0;
   std::set<ParameterTarget> changed_targets_;  // parameters changed since the last plan
 
-  std::optional<Pose2> pending_tracking_target_;
+  // Planned poses tracking_horizon after their plans, oldest first, each due at its time
+  // (s); a planner faster than the horizon (DWA) has several pending.
+  struct TrackingTarget {
+    Pose2 pose;
+    double due;
+  };
+  std::deque<TrackingTarget> tracking_targets_;
   double tracking_sum_ = 0;
   std::optional<double> clock_start_;
   std::vector<Point2> trajectory_;

@@ -28,25 +28,32 @@ void AddFields(std::vector<Entry>& entries, const std::vector<ParamField<Params>
   }
 }
 
-const std::vector<Entry>& Entries() {
-  static const std::vector<Entry> entries = [] {
-    std::vector<Entry> e;
+std::vector<Entry> BuildEntries(LocalPlannerKind planner) {
+  std::vector<Entry> e;
+  if (planner == LocalPlannerKind::kTeb)
     AddFields(e, TebParamFields(), &NavigationConfig::teb, ParameterTarget::kTeb);
-    AddFields(e, CostmapParamFields(), &NavigationConfig::costmap, ParameterTarget::kCostmap);
-    AddFields(e, GlobalPlannerParamFields(), &NavigationConfig::global_planner,
-              ParameterTarget::kGlobalPlanner);
-    AddFields(e, MoveBaseParamFields(), &NavigationConfig::move_base, ParameterTarget::kMoveBase);
-    AddFields(e, FidelityParamFields(), &NavigationConfig::fidelity, ParameterTarget::kEpisode);
-    return e;
-  }();
-  return entries;
+  else
+    AddFields(e, DwaParamFields(), &NavigationConfig::dwa, ParameterTarget::kDwa);
+  AddFields(e, CostmapParamFields(), &NavigationConfig::costmap, ParameterTarget::kCostmap);
+  AddFields(e, GlobalPlannerParamFields(), &NavigationConfig::global_planner,
+            ParameterTarget::kGlobalPlanner);
+  AddFields(e, MoveBaseParamFields(), &NavigationConfig::move_base, ParameterTarget::kMoveBase);
+  AddFields(e, FidelityParamFields(), &NavigationConfig::fidelity, ParameterTarget::kEpisode);
+  return e;
 }
 
-const Entry& FindEntry(const std::string& name) {
-  for (const Entry& e : Entries()) {
+const std::vector<Entry>& Entries(LocalPlannerKind planner) {
+  static const std::vector<Entry> teb = BuildEntries(LocalPlannerKind::kTeb),
+                                  dwa = BuildEntries(LocalPlannerKind::kDwa);
+  return planner == LocalPlannerKind::kDwa ? dwa : teb;
+}
+
+const Entry& FindEntry(const std::string& name, LocalPlannerKind planner) {
+  for (const Entry& e : Entries(planner)) {
     if (e.info.name == name) return e;
   }
-  throw std::invalid_argument("unknown parameter '" + name + "' (see barn-eval --list-params)");
+  throw std::invalid_argument("unknown parameter '" + name + "' for planner " +
+                              LocalPlannerName(planner) + " (see barn-eval --list-params)");
 }
 
 }  // namespace
@@ -55,6 +62,8 @@ const char* ParameterTargetName(ParameterTarget target) {
   switch (target) {
     case ParameterTarget::kTeb:
       return "teb";
+    case ParameterTarget::kDwa:
+      return "dwa";
     case ParameterTarget::kCostmap:
       return "costmap";
     case ParameterTarget::kGlobalPlanner:
@@ -67,29 +76,31 @@ const char* ParameterTargetName(ParameterTarget target) {
   return "?";
 }
 
-const std::vector<ParameterInfo>& NavigationParameters() {
-  static const std::vector<ParameterInfo> infos = [] {
+const std::vector<ParameterInfo>& NavigationParameters(LocalPlannerKind planner) {
+  auto infos_of = [](LocalPlannerKind kind) {
     std::vector<ParameterInfo> out;
-    for (const Entry& e : Entries()) out.push_back(e.info);
+    for (const Entry& e : Entries(kind)) out.push_back(e.info);
     return out;
-  }();
-  return infos;
+  };
+  static const std::vector<ParameterInfo> teb = infos_of(LocalPlannerKind::kTeb),
+                                          dwa = infos_of(LocalPlannerKind::kDwa);
+  return planner == LocalPlannerKind::kDwa ? dwa : teb;
 }
 
-const ParameterInfo* FindNavigationParameter(const std::string& name) {
-  for (const ParameterInfo& info : NavigationParameters()) {
+const ParameterInfo* FindNavigationParameter(const std::string& name, LocalPlannerKind planner) {
+  for (const ParameterInfo& info : NavigationParameters(planner)) {
     if (info.name == name) return &info;
   }
   return nullptr;
 }
 
 double GetNavigationParameter(const NavigationConfig& config, const std::string& name) {
-  return FindEntry(name).get(config);
+  return FindEntry(name, config.planner).get(config);
 }
 
 ParameterTarget SetNavigationParameter(NavigationConfig& config, const std::string& name,
                                        double value) {
-  const Entry& entry = FindEntry(name);
+  const Entry& entry = FindEntry(name, config.planner);
   entry.set(config, value);
   return entry.info.target;
 }

@@ -14,7 +14,12 @@ CompensationFace::CompensationFace(const ConfigMap& config) : spec_(Compensation
   max_dw_ = read.Float("max_feedback_angular");
   w_tracking_ = read.Float("w_tracking");
   r_collision_ = read.Float("r_collision");
-  nav_ = ProfileConfig(ParseProfile(read.String("profile")));
+  nav_ = ProfileConfig(ParseProfile(read.String("profile")),
+                       ParseLocalPlanner(read.String("planner")));
+  // The face's tracking episodes are the 10 Hz planner's periods (the seed paper's
+  // hierarchy); DWA, which BARN runs at 20 Hz, runs at that 10 Hz here (applr's runtime
+  // controller_frequency), its dynamic window spanning 0.1 s.
+  nav_.planner_rate = 10;
   nav_.controller = ControllerKind::kRc50;
   nav_.laser_noise = read.Bool("laser_noise");
   nav_.planner_latency = read.Float("planner_latency");
@@ -42,7 +47,13 @@ void CompensationFace::LoadPolicy(const std::string& role, std::shared_ptr<const
     throw std::invalid_argument(
         "the compensation face takes a 'tuning' policy (the tuner above it), not '" + role + "'");
   }
-  tuner_ = std::make_shared<FrozenTuner>(std::move(policy));
+  auto tuner = std::make_shared<FrozenTuner>(std::move(policy));
+  if (tuner->planner() != nav_.planner) {
+    throw std::invalid_argument(std::string("the tuning policy tunes planner ") +
+                                LocalPlannerName(tuner->planner()) + ", this face runs " +
+                                LocalPlannerName(nav_.planner));
+  }
+  tuner_ = std::move(tuner);
 }
 
 // Runs the navigation episode up to its next planning cycle and plans, so that the new

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "envs/episode/fidelity_params.h"
+#include "envs/episode/navigation_config.h"
 
 namespace barn {
 namespace {
@@ -11,6 +12,8 @@ std::vector<ConfigFieldSpec> CompensationConfigFields() {
   return {
       {"profile", std::string("gazebo"), "",
        "gazebo (BARN in Gazebo, every mechanism on) or ideal (the clean loop)"},
+      {"planner", std::string("teb"), "",
+       "teb or dwa (DWA then runs at the hierarchy's 10 Hz, not BARN's 20 Hz)"},
       {"world_set", std::string("default"), "", "worlds sampled at each navigation reset"},
       {"data_dir", std::string(""), "", "the BARN dataset on the server (default $BARN_DATA_DIR)"},
       {"param_names", std::vector<std::string>{}, "",
@@ -32,6 +35,7 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
   const std::vector<ConfigFieldSpec> fields = CompensationConfigFields();
   const ConfigReader read(fields, config);
   ParseProfile(read.String("profile"));  // names a bad profile before any env is made
+  ParseLocalPlanner(read.String("planner"));
   const double clip = read.Float("laser_clip");
   if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
   if (!(read.Float("max_feedback_linear") > 0) || !(read.Float("max_feedback_angular") > 0)) {

@@ -3,6 +3,7 @@
 // above the compensation face) see exactly the same inputs.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -33,9 +34,13 @@ std::map<std::string, std::vector<float>> CompensationObservation(const Navigati
 struct TuningAction {
   std::vector<std::string> params;
   std::vector<double> low, high;
+  std::vector<bool> integer;  // integer parameters (vx_samples, ...) take the nearest whole value
   // Parameter i's value (param units) for an action component a in [-1, 1]: linear from
   // low (-1) to high (+1).
-  double Value(size_t i, double a) const { return low[i] + (a + 1.0) / 2.0 * (high[i] - low[i]); }
+  double Value(size_t i, double a) const {
+    const double value = low[i] + (a + 1.0) / 2.0 * (high[i] - low[i]);
+    return i < integer.size() && integer[i] ? std::round(value) : value;
+  }
 };
 // "obs:scan" plus the optional keys in `observe` ("goal", "velocity", "params").
 std::map<std::string, std::vector<float>> TuningObservation(const NavigationEpisode& episode,

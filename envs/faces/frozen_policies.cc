@@ -71,13 +71,13 @@ void FrozenCompensator::Feedback(const ControlContext& context, double* linear, 
 }
 
 FrozenTuner::FrozenTuner(std::shared_ptr<const Policy> policy) : policy_(std::move(policy)) {
-  const ConfigMap config = Only(
-      policy_->face_config(), {"tuned_params", "param_low", "param_high", "observe", "laser_clip"});
+  const ConfigMap config = Only(policy_->face_config(), {"planner", "tuned_params", "param_low",
+                                                         "param_high", "observe", "laser_clip"});
   const FaceSpec spec = TuningSpec(config);
   CheckInputs(*policy_, spec);
   const ConfigReader read(spec.config, config);
-  action_ = {read.StringList("tuned_params"), read.FloatList("param_low"),
-             read.FloatList("param_high")};
+  action_ = TuningActionFor(config);
+  planner_ = TuningPlanner(config);
   observe_ = read.StringList("observe");
   laser_clip_ = read.Float("laser_clip");
   if (policy_->output_size() != static_cast<int>(action_.params.size())) {

@@ -39,10 +39,13 @@ class FrozenTuner {
   explicit FrozenTuner(std::shared_ptr<const Policy> policy);
   // The tuner hook: sets the tuned parameters from the policy's action.
   void operator()(NavigationEpisode& episode) const;
+  // The planner whose parameters the policy tunes (its face_config's).
+  LocalPlannerKind planner() const { return planner_; }
 
  private:
   std::shared_ptr<const Policy> policy_;
   TuningAction action_;
+  LocalPlannerKind planner_ = LocalPlannerKind::kTeb;
   std::vector<std::string> observe_;
   double laser_clip_;
 };

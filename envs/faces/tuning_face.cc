@@ -18,13 +18,12 @@ double TuningReward(const TuningRewardWeights& weights, bool success, bool colli
 
 TuningFace::TuningFace(const ConfigMap& config) : spec_(TuningSpec(config)) {
   const ConfigReader read(spec_.config, config);
-  action_ = {read.StringList("tuned_params"), read.FloatList("param_low"),
-             read.FloatList("param_high")};
+  action_ = TuningActionFor(config);
   laser_clip_ = read.Float("laser_clip");
   weights_ = {read.Float("r_arrival"), read.Float("r_collision"), read.Float("w_progress"),
               read.Float("step_penalty")};
   observe_ = read.StringList("observe");
-  nav_ = ProfileConfig(ParseProfile(read.String("profile")));
+  nav_ = ProfileConfig(ParseProfile(read.String("profile")), TuningPlanner(config));
   nav_.controller = ParseController(read.String("controller"));
   nav_.laser_noise = read.Bool("laser_noise");
   nav_.planner_latency = read.Float("planner_latency");

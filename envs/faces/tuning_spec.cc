@@ -8,21 +8,40 @@
 namespace barn {
 namespace {
 
-std::vector<ConfigFieldSpec> TuningConfigFields() {
+// The tuned set's default: the seed paper's four for TEB; for DWA, APPLR's seven
+// (yuanjielu-64/applr ros_jackal/configs/DWA.yaml and DWA/parameter_tuning_envs.py's ranges).
+struct TunedDefaults {
+  std::vector<std::string> params;
+  std::vector<double> low, high;
+};
+TunedDefaults DefaultTunedParams(LocalPlannerKind planner) {
+  if (planner == LocalPlannerKind::kDwa) {
+    return {{"max_vel_x", "max_vel_theta", "vx_samples", "vtheta_samples", "path_distance_bias",
+             "goal_distance_bias", "inflation_radius"},
+            {0.2, 0.314, 4, 8, 0.1, 0.1, 0.1},
+            {2.0, 3.14, 12, 40, 1.5, 2.0, 0.6}};
+  }
+  return {{"max_vel_x", "max_vel_theta", "weight_obstacle", "inflation_radius"},
+          {0.2, 0.314, 1.0, 0.1},
+          {2.0, 3.14, 100.0, 0.6}};
+}
+
+std::vector<ConfigFieldSpec> TuningConfigFields(LocalPlannerKind planner) {
+  TunedDefaults tuned = DefaultTunedParams(planner);
   return {
       {"profile", std::string("gazebo"), "",
        "gazebo (BARN in Gazebo, every mechanism on) or ideal (the clean loop)"},
+      {"planner", std::string("teb"), "",
+       "teb (the seed paper's) or dwa (BARN's baseline); the tuned set's default follows it"},
       {"world_set", std::string("default"), "",
        "worlds sampled at each navigation reset (see barn-worlds)"},
       {"data_dir", std::string(""), "", "the BARN dataset on the server (default $BARN_DATA_DIR)"},
       {"controller", std::string("fc10"), "", "controller under the planner: fc10 or fc50"},
-      {"tuned_params",
-       std::vector<std::string>{"max_vel_x", "max_vel_theta", "weight_obstacle",
-                                "inflation_radius"},
-       "", "parameters the action sets (any of barn-eval --list-params)"},
-      {"param_low", std::vector<double>{0.2, 0.314, 1.0, 0.1}, "param units", "value at action -1"},
-      {"param_high", std::vector<double>{2.0, 3.14, 100.0, 0.6}, "param units",
-       "value at action +1"},
+      {"tuned_params", std::move(tuned.params), "",
+       "parameters the action sets (any of barn-eval --list-params --planner P; integer ones "
+       "are rounded)"},
+      {"param_low", std::move(tuned.low), "param units", "value at action -1"},
+      {"param_high", std::move(tuned.high), "param units", "value at action +1"},
       {"laser_clip", 2.0, "m", "scan ranges are clipped to this"},
       {"r_arrival", 20.0, "1", "reward on reaching the goal"},
       {"r_collision", -20.0, "1", "reward on a collision"},
@@ -36,8 +55,29 @@ std::vector<ConfigFieldSpec> TuningConfigFields() {
 
 }  // namespace
 
+LocalPlannerKind TuningPlanner(const ConfigMap& config) {
+  return ParseLocalPlanner(
+      ConfigReader(TuningConfigFields(LocalPlannerKind::kTeb), config).String("planner"));
+}
+
+TuningAction TuningActionFor(const ConfigMap& config) {
+  const LocalPlannerKind planner = TuningPlanner(config);
+  const std::vector<ConfigFieldSpec> fields = TuningConfigFields(planner);
+  const ConfigReader read(fields, config);
+  TuningAction action{read.StringList("tuned_params"),
+                      read.FloatList("param_low"),
+                      read.FloatList("param_high"),
+                      {}};
+  for (const std::string& name : action.params) {
+    const ParameterInfo* info = FindNavigationParameter(name, planner);
+    action.integer.push_back(info && info->integer);
+  }
+  return action;
+}
+
 FaceSpec TuningSpec(const ConfigMap& config) {
-  const std::vector<ConfigFieldSpec> fields = TuningConfigFields();
+  const LocalPlannerKind planner = TuningPlanner(config);
+  const std::vector<ConfigFieldSpec> fields = TuningConfigFields(planner);
   const ConfigReader read(fields, config);
   ParseProfile(read.String("profile"));  // names a bad profile before any env is made
   FaceSpec spec;
@@ -55,8 +95,11 @@ FaceSpec TuningSpec(const ConfigMap& config) {
                                 std::to_string(low.size()) + " and " + std::to_string(high.size()));
   }
   for (size_t i = 0; i < tuned.size(); ++i) {
-    const ParameterInfo* info = FindNavigationParameter(tuned[i]);
-    if (!info) throw std::invalid_argument("tuned_params: unknown parameter '" + tuned[i] + "'");
+    const ParameterInfo* info = FindNavigationParameter(tuned[i], planner);
+    if (!info) {
+      throw std::invalid_argument("tuned_params: unknown parameter '" + tuned[i] +
+                                  "' for planner " + LocalPlannerName(planner));
+    }
     if (!(low[i] < high[i]) || low[i] < info->min || high[i] > info->max) {
       throw std::invalid_argument("range of " + tuned[i] + " must satisfy " +
                                   std::to_string(info->min) +

@@ -23,6 +23,14 @@ CostmapParams IdealCostmapParams() {
   return params;
 }
 
+CostmapParams BarnCostmapParams() {
+  CostmapParams params;
+  params.resolution = 0.05;
+  params.inflation_radius = 0.30;
+  params.cost_scaling_factor = 10;
+  return params;
+}
+
 void CostmapParams::Validate() const {
   auto positive = [](double v, const char* name) {
     if (!(v > 0) || !std::isfinite(v)) {

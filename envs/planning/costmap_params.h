@@ -40,5 +40,9 @@ const std::vector<ParamField<CostmapParams>>& CostmapParamFields();
 // The ideal profile's costmap: 0.05 m cells and cost_scaling_factor 10 (BARN challenge's
 // costmaps' resolution and costmap_2d's default decay), inflation 0.5 m.
 CostmapParams IdealCostmapParams();
+// BARN's own costmaps, which its DWA baseline runs (Daffan/the-barn-challenge
+// costmap_common_params.yaml, odom_nav_params/*): 0.05 m cells, inflation 0.30 m with
+// costmap_2d's default cost_scaling_factor 10, the same laser ranges and footprint.
+CostmapParams BarnCostmapParams();
 
 }  // namespace barn

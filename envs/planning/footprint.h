@@ -5,6 +5,7 @@
 // check and DWA's rollouts test a pose (reference/move_base.md).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "common/geometry.h"
@@ -13,6 +14,7 @@
 namespace barn {
 
 class Costmap;
+struct CellWindow;
 
 struct Footprint {
   std::vector<Point2> vertices;  // m, robot frame (+x forward), in order around the polygon
@@ -39,6 +41,15 @@ inline constexpr double kFootprintOffMap = -3;  // the centre or a vertex off th
 // consecutive vertices, closing edge included) is lethal, else the highest inflated cost on
 // the outline (>= 0). Unknown space is free in BARN's costmaps, so "no information" (-2)
 // does not arise.
-double FootprintCost(const Costmap& costmap, const Pose2& pose, const Footprint& footprint);
+// With a window, "the map" is the rolling window: a centre or vertex outside it is off the map.
+double FootprintCost(const Costmap& costmap, const Pose2& pose, const Footprint& footprint,
+                     const CellWindow* window = nullptr);
+
+// The grid cells the footprint covers at `pose` (base_local_planner's FootprintHelper with
+// fill): the outline's cells edge by edge, then the interior as that helper fills it (cells
+// sorted by x, then per column the span between a pair of outline cells; repeats included).
+// A vertex outside the window ends the list where the helper stops (no fill).
+std::vector<std::pair<int, int>> FootprintCells(const Costmap& costmap, const CellWindow& window,
+                                                const Pose2& pose, const Footprint& footprint);
 
 }  // namespace barn

@@ -57,6 +57,24 @@ def test_sb3_check_env(env_id):
     env.close()
 
 
+@pytest.mark.parametrize("env_id", REGISTERED)
+def test_the_dwa_planner_passes_both_checkers(env_id):
+    env = gym.make(env_id, render_mode="rgb_array", world_set=SMALL_WORLDS, planner="dwa")
+    if env_id == "barn_gym/Tuning-v0":
+        assert env.action_space.shape == (7,)  # APPLR's DWA parameters
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sb3_check_env(env.unwrapped)
+    assert all("waypoints" in str(w.message) for w in caught), [str(w.message) for w in caught]
+    obs, info = env.reset(seed=3)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    assert np.isfinite(reward)
+    env.close()
+
+
 def test_spaces_follow_the_config_sent_to_the_server():
     env = gym.make("barn_gym/Tuning-v0", world_set=SMALL_WORLDS, tuned_params=["max_vel_x", "dt_ref"],
                    param_low=[0.3, 0.1], param_high=[1.5, 0.35], laser_clip=4,

@@ -82,6 +82,30 @@ TEST(TuningFaceTest, ActionsMapLinearlyOntoTheRanges) {
   EXPECT_THROW(face.ParametersFor({0, 0, 0}), std::invalid_argument);
 }
 
+// planner = dwa: APPLR's seven DWA parameters by default, integer ones rounded.
+TEST(TuningFaceTest, TheDwaPlannerBringsApplrsTunedSet) {
+  const ConfigMap config{{"planner", std::string("dwa")}};
+  const FaceSpec spec = TuningSpec(config);
+  EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{7}));
+  const TuningAction action = TuningActionFor(config);
+  EXPECT_EQ(action.params, (std::vector<std::string>{"max_vel_x", "max_vel_theta", "vx_samples",
+                                                     "vtheta_samples", "path_distance_bias",
+                                                     "goal_distance_bias", "inflation_radius"}));
+  TuningFace face(config);
+  const std::vector<double> mid = face.ParametersFor({0, 0, 0.1, 0.1, 0, 0, 0});
+  EXPECT_DOUBLE_EQ(mid[0], 1.1);
+  EXPECT_DOUBLE_EQ(mid[2], 8.0);   // 8.4 rounded
+  EXPECT_DOUBLE_EQ(mid[3], 26.0);  // 25.6 rounded
+  EXPECT_DOUBLE_EQ(mid[4], 0.8);
+  // TEB's knobs are not DWA's, and an unknown planner is named.
+  ExpectBadConfig({{"planner", std::string("dwa")},
+                   {"tuned_params", std::vector<std::string>{"weight_obstacle"}},
+                   {"param_low", std::vector<double>{1}},
+                   {"param_high", std::vector<double>{2}}},
+                  "unknown parameter 'weight_obstacle' for planner dwa");
+  ExpectBadConfig({{"planner", std::string("mpc")}}, "unknown planner 'mpc'");
+}
+
 TEST(TuningFaceTest, RewardTermsFollowThePaper) {
   const TuningRewardWeights w;  // 20, -20, 1, -1
   EXPECT_NEAR(TuningReward(w, false, false, 5.0, 4.2), -1 + 0.8, 1e-12);

@@ -1,0 +1,75 @@
+// The rolling local costmap's window on the shared grid, and base_local_planner's MapGrid:
+// breadth-first distances in cells over that window, 4-connected, from the global plan's
+// cells (path distance) or from the local goal (goal distance). Lethal and inscribed cells
+// are obstacles (their distance is obstacle_distance() and nothing propagates through
+// them) unless the path grid marks them inside the robot's footprint. A cell no search
+// reached has unreachable_distance(). Facts: reference/move_base.md, base_local_planner
+// src/map_grid.cpp.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/geometry.h"
+
+namespace barn {
+
+class Costmap;
+
+// A square of cells of the shared grid standing for costmap_2d's rolling window: size_m on a
+// side, its origin snapped to the grid below robot - size_m / 2 (costmap_2d's updateOrigin).
+struct CellWindow {
+  int x0 = 0, y0 = 0;  // the window's first cell on the shared grid
+  int nx = 0, ny = 0;  // cells
+  // The window around `robot` on `costmap`, clipped to the grid.
+  static CellWindow Around(const Costmap& costmap, Point2 robot, double size_m);
+  bool Contains(int cx, int cy) const {
+    return cx >= x0 && cy >= y0 && cx < x0 + nx && cy < y0 + ny;
+  }
+  // The cell holding a world point when it lies in the window (costmap_2d's worldToMap).
+  bool WorldToCell(const Costmap& costmap, Point2 p, int* cx, int* cy) const;
+  int cells() const { return nx * ny; }
+};
+
+class DistanceGrid {
+ public:
+  // Every cell of `window` unreached, unmarked and outside the robot (resetPathDist).
+  void Reset(const CellWindow& window);
+  // Marks the grid cells covered by the robot's footprint: obstacles among them do not stop
+  // the search (findBestPath does this on the path grid only).
+  void MarkWithinRobot(int cx, int cy);
+  // Path distances: every plan point (densified to one per cell) from the first inside the
+  // window up to where the plan leaves it is a source at 0 (setTargetCells). False when no
+  // plan point lies in the window.
+  bool SetTargetCells(const Costmap& costmap, const std::vector<Point2>& plan);
+  // Goal distances from the local goal: the last plan point of the first stretch inside the
+  // window (setLocalGoal). False when no plan point lies in the window.
+  bool SetLocalGoal(const Costmap& costmap, const std::vector<Point2>& plan);
+
+  // Cells of the shared grid; the cell must lie in the window.
+  double Distance(int cx, int cy) const { return cells_[Index(cx, cy)].distance; }
+  double obstacle_distance() const { return static_cast<double>(cells_.size()); }
+  double unreachable_distance() const { return static_cast<double>(cells_.size()) + 1; }
+  Point2 local_goal() const { return local_goal_; }  // m, the goal cell's centre
+  const CellWindow& window() const { return window_; }
+
+ private:
+  struct Cell {
+    double distance = 0;  // cells
+    bool marked = false;  // visited by the search
+    bool within_robot = false;
+  };
+  int Index(int cx, int cy) const { return (cy - window_.y0) * window_.nx + (cx - window_.x0); }
+  void Propagate(const Costmap& costmap);
+
+  CellWindow window_;
+  std::vector<Cell> cells_;
+  std::vector<int> queue_;  // window indices, FIFO
+  Point2 local_goal_;
+};
+
+// base_local_planner's adjustPlanResolution: points inserted so that consecutive points lie
+// at most `resolution` apart.
+std::vector<Point2> DensifyPlan(const std::vector<Point2>& plan, double resolution);
+
+}  // namespace barn
