@@ -23,13 +23,14 @@ echo "bench: results in $out"
 python3 - "$out/barn-bench.json" <<'PY' | tee -a "$out/barn-bench.txt"
 import json, statistics, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
-for profile, arg in (("gazebo", "0"), ("ideal", "1")):
-    factors = [b["realtime_factor"] for b in runs
-               if b["name"].startswith("BM_PipelineFc10Episode/")
-               and b["name"].split("/")[2].split("_")[0] == arg
-               and b.get("aggregate_name") == "median"]
-    if factors:
-        print(f"pipeline fc10 realtime factor, {profile} profile, median over {len(factors)} "
-              f"worlds: {statistics.median(factors):.0f}x "
-              f"(min {min(factors):.0f}x, max {max(factors):.0f}x)")
+for bench, planner in (("BM_PipelineFc10Episode", "teb"), ("BM_PipelineDwaEpisode", "dwa")):
+    for profile, arg in (("gazebo", "0"), ("ideal", "1")):
+        factors = [b["realtime_factor"] for b in runs
+                   if b["name"].startswith(bench + "/")
+                   and b["name"].split("/")[2].split("_")[0] == arg
+                   and b.get("aggregate_name") == "median"]
+        if factors:
+            print(f"pipeline fc10 realtime factor, {planner}, {profile} profile, median over "
+                  f"{len(factors)} worlds: {statistics.median(factors):.0f}x "
+                  f"(min {min(factors):.0f}x, max {max(factors):.0f}x)")
 PY

@@ -53,6 +53,13 @@ class Costmap {
     return cost_[Index(cx, cy)];
   }
   bool Lethal(int cx, int cy) const { return obstacle_[Index(cx, cy)] != 0; }
+  // Row-major arrays (size_x() cells a row) for loops over many cells: the inflated costs,
+  // brought up to date, and the lethal flags. Valid until the costmap changes.
+  const uint8_t* costs() const {
+    if (dirty_) UpdateInflation();
+    return cost_.data();
+  }
+  const uint8_t* lethal_flags() const { return obstacle_.data(); }
   // Cost at a world point; points outside the grid are free (unknown space is free).
   uint8_t CostAt(double x, double y) const;
   // Whether a lethal cell lies within `radius` of the point (no inflation needed).

@@ -48,14 +48,27 @@ std::vector<Point2> DensifyPlan(const std::vector<Point2>& plan, double resoluti
 
 void DistanceGrid::Reset(const CellWindow& window) {
   window_ = window;
-  cells_.assign(static_cast<size_t>(window.cells()), Cell{});
-  const double unreachable = unreachable_distance();
-  for (Cell& c : cells_) c.distance = unreachable;
+  // map_grid's obstacle and unreachable distances: the number of cells, and one more.
+  obstacle_ = static_cast<int32_t>(window.cells());
+  unreachable_ = obstacle_ + 1;
+  stride_ = window.nx + 2;
+  const size_t padded = static_cast<size_t>(stride_) * static_cast<size_t>(window.ny + 2);
+  distance_.assign(padded, unreachable_);
+  within_robot_.assign(padded, 0);
+  // The border: visited, never entered.
+  for (int x = 0; x < stride_; ++x) {
+    distance_[static_cast<size_t>(x)] = obstacle_;
+    distance_[static_cast<size_t>((window.ny + 1) * stride_ + x)] = obstacle_;
+  }
+  for (int y = 0; y < window.ny + 2; ++y) {
+    distance_[static_cast<size_t>(y * stride_)] = obstacle_;
+    distance_[static_cast<size_t>(y * stride_ + stride_ - 1)] = obstacle_;
+  }
   local_goal_ = {};
 }
 
 void DistanceGrid::MarkWithinRobot(int cx, int cy) {
-  if (window_.Contains(cx, cy)) cells_[Index(cx, cy)].within_robot = true;
+  if (window_.Contains(cx, cy)) within_robot_[Index(cx, cy)] = 1;
 }
 
 bool DistanceGrid::SetTargetCells(const Costmap& costmap, const std::vector<Point2>& plan) {
@@ -65,9 +78,7 @@ bool DistanceGrid::SetTargetCells(const Costmap& costmap, const std::vector<Poin
     int cx, cy;
     // Unknown space is free in BARN's costmaps, so every cell in the window counts.
     if (window_.WorldToCell(costmap, p, &cx, &cy)) {
-      Cell& cell = cells_[Index(cx, cy)];
-      cell.distance = 0;
-      cell.marked = true;
+      distance_[Index(cx, cy)] = 0;
       queue_.push_back(Index(cx, cy));
       started = true;
     } else if (started) {
@@ -93,39 +104,42 @@ bool DistanceGrid::SetLocalGoal(const Costmap& costmap, const std::vector<Point2
   }
   if (!started) return false;
   queue_.clear();
-  Cell& goal = cells_[Index(goal_x, goal_y)];
   local_goal_ = costmap.CellCenter(goal_x, goal_y);
-  goal.distance = 0;
-  goal.marked = true;
+  distance_[Index(goal_x, goal_y)] = 0;
   queue_.push_back(Index(goal_x, goal_y));
   Propagate(costmap);
   return true;
 }
 
 void DistanceGrid::Propagate(const Costmap& costmap) {
-  const double obstacle = obstacle_distance();
-  const int nx = window_.nx, ny = window_.ny;
+  // Which window cells stop the search: inscribed or lethal, unless inside the robot.
+  const uint8_t* costs = costmap.costs();
+  const int map_nx = costmap.size_x();
+  thread_local std::vector<uint8_t> blocked;
+  blocked.assign(distance_.size(), 0);
+  for (int y = 0; y < window_.ny; ++y) {
+    const uint8_t* row = costs + static_cast<size_t>(window_.y0 + y) * map_nx + window_.x0;
+    const size_t out = static_cast<size_t>(y + 1) * stride_ + 1;
+    for (int x = 0; x < window_.nx; ++x)
+      blocked[out + x] = row[x] >= kCostInscribed && !within_robot_[out + x];
+  }
+  const int stride = stride_;
   // Neighbours in map_grid.cpp's order: -x, +x, -y, +y.
   auto visit = [&](int from, int to) {
-    Cell& check = cells_[to];
-    if (check.marked) return;
-    check.marked = true;
-    const int cx = window_.x0 + to % nx, cy = window_.y0 + to / nx;
-    const uint8_t cost = costmap.Cost(cx, cy);
-    if (!check.within_robot && cost >= kCostInscribed) {
-      check.distance = obstacle;
+    if (distance_[to] != unreachable_) return;  // visited
+    if (blocked[to]) {
+      distance_[to] = obstacle_;
       return;
     }
-    check.distance = std::min(check.distance, cells_[from].distance + 1);
+    distance_[to] = distance_[from] + 1;
     queue_.push_back(to);
   };
   for (size_t head = 0; head < queue_.size(); ++head) {
     const int i = queue_[head];
-    const int x = i % nx, y = i / nx;
-    if (x > 0) visit(i, i - 1);
-    if (x < nx - 1) visit(i, i + 1);
-    if (y > 0) visit(i, i - nx);
-    if (y < ny - 1) visit(i, i + nx);
+    visit(i, i - 1);
+    visit(i, i + 1);
+    visit(i, i - stride);
+    visit(i, i + stride);
   }
   queue_.clear();
 }

@@ -47,23 +47,28 @@ class DistanceGrid {
   bool SetLocalGoal(const Costmap& costmap, const std::vector<Point2>& plan);
 
   // Cells of the shared grid; the cell must lie in the window.
-  double Distance(int cx, int cy) const { return cells_[Index(cx, cy)].distance; }
-  double obstacle_distance() const { return static_cast<double>(cells_.size()); }
-  double unreachable_distance() const { return static_cast<double>(cells_.size()) + 1; }
+  double Distance(int cx, int cy) const { return distance_[Index(cx, cy)]; }
+  double obstacle_distance() const { return obstacle_; }
+  double unreachable_distance() const { return unreachable_; }
   Point2 local_goal() const { return local_goal_; }  // m, the goal cell's centre
   const CellWindow& window() const { return window_; }
 
  private:
-  struct Cell {
-    double distance = 0;  // cells
-    bool marked = false;  // visited by the search
-    bool within_robot = false;
-  };
-  int Index(int cx, int cy) const { return (cy - window_.y0) * window_.nx + (cx - window_.x0); }
+  // The window's cells are stored with a one-cell border (stride nx + 2) that counts as
+  // visited, so the search needs no bounds checks.
+  int Index(int cx, int cy) const {
+    return (cy - window_.y0 + 1) * stride_ + (cx - window_.x0 + 1);
+  }
   void Propagate(const Costmap& costmap);
 
   CellWindow window_;
-  std::vector<Cell> cells_;
+  int stride_ = 0;
+  // Distances in whole cells. A cell has been visited (map_grid's target_mark) exactly when
+  // its distance is not the unreachable one: sources get 0, reached cells their distance,
+  // obstacles (and the border) the obstacle distance.
+  std::vector<int32_t> distance_;
+  std::vector<uint8_t> within_robot_;
+  int32_t obstacle_ = 0, unreachable_ = 1;
   std::vector<int> queue_;  // window indices, FIFO
   Point2 local_goal_;
 };

@@ -1,6 +1,7 @@
 #include "envs/planning/footprint.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 
@@ -75,15 +76,18 @@ void ForEachLineCell(int x0, int y0, int x1, int y1, Visit visit) {
   }
 }
 
-// The highest cost on the line, or kFootprintLethal at its first lethal cell.
-double LineCost(const Costmap& costmap, int x0, int y0, int x1, int y1) {
+// The highest cost on the line, or kFootprintLethal at its first lethal cell (`costs` and
+// `lethal` are the costmap's row-major arrays, `nx` cells a row).
+double LineCost(const uint8_t* costs, const uint8_t* lethal, int nx, int x0, int y0, int x1,
+                int y1) {
   double highest = 0;
   ForEachLineCell(x0, y0, x1, y1, [&](int x, int y) {
-    if (costmap.Lethal(x, y)) {
+    const int i = y * nx + x;
+    if (lethal[i]) {
       highest = kFootprintLethal;
       return false;
     }
-    highest = std::max(highest, static_cast<double>(costmap.Cost(x, y)));
+    highest = std::max(highest, static_cast<double>(costs[i]));
     return true;
   });
   return highest;
@@ -93,23 +97,38 @@ double LineCost(const Costmap& costmap, int x0, int y0, int x1, int y1) {
 
 double FootprintCost(const Costmap& costmap, const Pose2& pose, const Footprint& footprint,
                      const CellWindow* window) {
-  auto on_map = [&](Point2 p, int* x, int* y) {
-    return window ? window->WorldToCell(costmap, p, x, y) : costmap.WorldToCell(p.x, p.y, x, y);
+  return FootprintCost(costmap, pose, std::cos(pose.yaw), std::sin(pose.yaw), footprint, window);
+}
+
+double FootprintCost(const Costmap& costmap, const Pose2& pose, double c, double s,
+                     const Footprint& footprint, const CellWindow* window) {
+  auto on_map = [&](double x, double y, int* cx, int* cy) {
+    return window ? window->WorldToCell(costmap, {x, y}, cx, cy)
+                  : costmap.WorldToCell(x, y, cx, cy);
   };
   int cx, cy;
-  if (!on_map({pose.x, pose.y}, &cx, &cy)) return kFootprintOffMap;
-  const std::vector<Point2> corners = footprint.At(pose);
-  std::vector<std::pair<int, int>> cells;
-  for (const Point2& p : corners) {
-    int x, y;
-    if (!on_map(p, &x, &y)) return kFootprintOffMap;
-    cells.emplace_back(x, y);
+  if (!on_map(pose.x, pose.y, &cx, &cy)) return kFootprintOffMap;
+  // The vertices' cells (as Footprint::At places them), on the stack for small polygons:
+  // DWA checks thousands of poses per cycle.
+  const size_t n = footprint.vertices.size();
+  std::array<std::pair<int, int>, 8> small;
+  std::vector<std::pair<int, int>> large(n > small.size() ? n : 0);
+  std::pair<int, int>* cells = n > small.size() ? large.data() : small.data();
+  for (size_t i = 0; i < n; ++i) {
+    const Point2& v = footprint.vertices[i];
+    if (!on_map(pose.x + c * v.x - s * v.y, pose.y + s * v.x + c * v.y, &cells[i].first,
+                &cells[i].second)) {
+      return kFootprintOffMap;
+    }
   }
+  const uint8_t* costs = costmap.costs();
+  const uint8_t* lethal = costmap.lethal_flags();
+  const int nx = costmap.size_x();
   double highest = 0;
-  for (size_t i = 0; i < cells.size(); ++i) {
+  for (size_t i = 0; i < n; ++i) {
     const auto [x0, y0] = cells[i];
-    const auto [x1, y1] = cells[(i + 1) % cells.size()];
-    const double cost = LineCost(costmap, x0, y0, x1, y1);
+    const auto [x1, y1] = cells[(i + 1) % n];
+    const double cost = LineCost(costs, lethal, nx, x0, y0, x1, y1);
     if (cost < 0) return cost;
     highest = std::max(highest, cost);
   }

@@ -44,6 +44,9 @@ inline constexpr double kFootprintOffMap = -3;  // the centre or a vertex off th
 // With a window, "the map" is the rolling window: a centre or vertex outside it is off the map.
 double FootprintCost(const Costmap& costmap, const Pose2& pose, const Footprint& footprint,
                      const CellWindow* window = nullptr);
+// The same with the pose's heading given by its cosine and sine (a rollout has them).
+double FootprintCost(const Costmap& costmap, const Pose2& pose, double cos_yaw, double sin_yaw,
+                     const Footprint& footprint, const CellWindow* window);
 
 // The grid cells the footprint covers at `pose` (base_local_planner's FootprintHelper with
 // fill): the outline's cells edge by edge, then the interior as that helper fills it (cells

@@ -56,7 +56,8 @@ void TrajectoryPlanner::GenerateTrajectory(const Costmap& costmap, const Pose2& 
   for (int i = 0; i < steps; ++i) {
     int cx, cy;
     if (!window_.WorldToCell(costmap, {x, y}, &cx, &cy)) return;  // off the known map
-    const double footprint_cost = FootprintCost(costmap, {x, y, theta}, footprint_, &window_);
+    const double c = std::cos(theta), s = std::sin(theta);
+    const double footprint_cost = FootprintCost(costmap, {x, y, theta}, c, s, footprint_, &window_);
     if (footprint_cost < 0) return;
     occupancy = std::max({occupancy, footprint_cost, static_cast<double>(costmap.Cost(cx, cy))});
     path_distance = path_grid_.Distance(cx, cy);
@@ -69,8 +70,14 @@ void TrajectoryPlanner::GenerateTrajectory(const Costmap& costmap, const Pose2& 
     vx = Accelerate(sample_linear, vx, p.acc_lim_x, dt);
     vy = Accelerate(0.0, vy, p.acc_lim_y, dt);
     vtheta = Accelerate(sample_angular, vtheta, p.acc_lim_theta, dt);
-    x += (vx * std::cos(theta) + vy * std::cos(M_PI_2 + theta)) * dt;
-    y += (vx * std::sin(theta) + vy * std::sin(M_PI_2 + theta)) * dt;
+    // computeNewX/YPosition; the sideways terms only when there is sideways velocity.
+    if (vy == 0) {
+      x += (vx * c + 0.0) * dt;
+      y += (vx * s + 0.0) * dt;
+    } else {
+      x += (vx * c + vy * std::cos(M_PI_2 + theta)) * dt;
+      y += (vx * s + vy * std::sin(M_PI_2 + theta)) * dt;
+    }
     theta += vtheta * dt;
   }
   trajectory->cost = PathBias(costmap) * path_distance + GoalBias(costmap) * goal_distance +
