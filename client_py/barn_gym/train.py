@@ -84,6 +84,8 @@ def summarise(results: list[dict[str, Any]]) -> dict[str, float]:
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m barn_gym.train", description=__doc__.split("\n\n")[0])
     parser.add_argument("--face", choices=sorted(ENV_IDS), default="tuning")
+    parser.add_argument("--planner", choices=("teb", "dwa"), default="teb",
+                        help="local planner: TEB (the seed paper's) or DWA (BARN's baseline)")
     parser.add_argument("--steps", type=int, default=1500, help="TD3 env steps (all envs together)")
     parser.add_argument("--learning-starts", type=int, default=300, help="random steps before learning")
     parser.add_argument("--envs", type=int, default=4, help="server-side envs to train on")
@@ -109,12 +111,14 @@ def main(argv: Sequence[str] | None = None) -> None:
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        venv = make_sb3_vec_env(env_id, n_envs=args.envs, address=args.address, world_set=args.world_set)
+        venv = make_sb3_vec_env(env_id, n_envs=args.envs, address=args.address, world_set=args.world_set,
+                                planner=args.planner)
         width = int(np.prod(venv.action_space.shape or (0,)))
         model = TD3("MultiInputPolicy", venv, learning_starts=args.learning_starts, batch_size=256,
                     train_freq=1, gradient_steps=1, seed=args.seed, verbose=0,
                     action_noise=NormalActionNoise(np.zeros(width), 0.1 * np.ones(width)))
-        print(f"train: TD3 on {env_id}, {args.envs} envs of {args.world_set}, {args.steps} steps", flush=True)
+        print(f"train: TD3 on {env_id} ({args.planner}), {args.envs} envs of {args.world_set}, "
+              f"{args.steps} steps", flush=True)
         t = time.perf_counter()
         model.learn(total_timesteps=args.steps)
         train_seconds = time.perf_counter() - t
@@ -125,7 +129,7 @@ def main(argv: Sequence[str] | None = None) -> None:
             return lambda obs: model.predict(obs, deterministic=True)[0]
 
         worlds = range(start, start + count)
-        kwargs = {"world_set": args.eval_world_set}
+        kwargs = {"world_set": args.eval_world_set, "planner": args.planner}
         print(f"evaluate: {count} worlds of {args.eval_world_set}, trained policy and baseline", flush=True)
         policy_results = evaluate(env_id, trained, worlds, args.seed + 1, kwargs, args.address)
         baseline_results = evaluate(env_id, baseline_action, worlds, args.seed + 1, kwargs, args.address)
@@ -133,6 +137,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         raise SystemExit(f"train: {error}") from error
     report: dict[str, Any] = {
         "env_id": env_id,
+        "planner": args.planner,
         "train": {"steps": args.steps, "envs": args.envs, "world_set": args.world_set,
                   "seconds": train_seconds, "steps_per_second": args.steps / train_seconds},
         "eval": {"world_set": args.eval_world_set, "worlds": list(worlds),
