@@ -96,6 +96,7 @@ barn_add_library(barn_faces envs/faces
 # The env server: wire format, a worker's env host, the supervising process.
 barn_add_library(barn_server server
   SOURCES wire.cc env_host.cc worker_main.cc worker_pool.cc request_handlers.cc supervisor.cc
+          curve_auth.cc
   DEPENDS barn_faces cppzmq spdlog::spdlog)
 
 add_executable(barn-worlds worlds/barn_worlds_main.cc)

@@ -38,6 +38,12 @@ if [ ! -f "$stamp" ] || ! cmp -s "$requirements" "$stamp"; then
   .venv/bin/python -m pip install --quiet -r "$requirements"
   cp "$requirements" "$stamp"
 fi
+# The Compose specification's JSON schema ships inside the docker-compose 1.29.2 wheel: the
+# docker/ tests read it from the wheel, which is downloaded, not installed.
+if ! ls .venv/wheels/docker_compose-1.29.2-*.whl >/dev/null 2>&1; then
+  echo "setup: downloading the docker-compose wheel (for the Compose schema)"
+  .venv/bin/python -m pip download --quiet --no-deps -d .venv/wheels docker-compose==1.29.2
+fi
 # The client package, editable, so that the venv runs the checkout's barn_gym and finds the
 # barn-server built beside it (build/bin). Its pinned dependencies are already there.
 if ! .venv/bin/python -c "import barn_gym" 2>/dev/null; then

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 
 namespace barn {
 namespace {
@@ -15,7 +16,22 @@ std::atomic<bool> g_stop{false};
 
 void Supervisor::RequestStop() { g_stop = true; }
 
+void ServerOptions::Validate() const {
+  if (curve_secret_key.empty() != curve_authorized_keys.empty()) {
+    throw std::invalid_argument(
+        "--curve-secret-key and --curve-authorized-keys go together: give both or neither");
+  }
+  if (curve_secret_key.empty() && !IsLocalEndpoint(bind) && !insecure_public_bind) {
+    throw std::invalid_argument(
+        "refusing to serve " + bind +
+        " without authentication: give --curve-secret-key and --curve-authorized-keys "
+        "(barn-server keygen DIR makes keys), bind a loopback or ipc endpoint, or pass "
+        "--insecure-public-bind");
+  }
+}
+
 Supervisor::Supervisor(ServerOptions options) : options_(std::move(options)), context_(1) {
+  options_.Validate();
   workers_ = std::make_unique<WorkerPool>(context_, options_.pool,
                                           [this](int slot, const std::string& why) {
                                             if (handlers_) handlers_->WorkerLost(slot, why);
@@ -26,10 +42,26 @@ Supervisor::Supervisor(ServerOptions options) : options_(std::move(options)), co
 Supervisor::~Supervisor() {
   if (workers_) workers_->Shutdown();
   frontend_.reset();
+  zap_.reset();
 }
 
 int Supervisor::Run() {
   frontend_ = std::make_unique<zmq::socket_t>(context_, zmq::socket_type::router);
+  if (!options_.curve_secret_key.empty()) {
+    const std::string secret = ReadCurveKey(options_.curve_secret_key);
+    zap_ =
+        std::make_unique<ZapHandler>(context_, ReadAuthorizedKeys(options_.curve_authorized_keys));
+    frontend_->set(zmq::sockopt::curve_server, true);
+    frontend_->set(zmq::sockopt::curve_secretkey, secret);
+    frontend_->set(zmq::sockopt::zap_domain, "barn-server");
+    char public_key[41];
+    zmq_curve_public(public_key, secret.c_str());
+    spdlog::info("CURVE on: server public key {}, clients from {}", public_key,
+                 options_.curve_authorized_keys);
+  } else if (!IsLocalEndpoint(options_.bind)) {
+    spdlog::warn("--insecure-public-bind: {} accepts anyone who can reach it, unencrypted",
+                 options_.bind);
+  }
   // Hard bound: libzmq drops the connection of a peer sending more than this; between the
   // limit and twice it the request is read and answered "too_large".
   frontend_->set(zmq::sockopt::maxmsgsize,
@@ -73,6 +105,7 @@ int Supervisor::Run() {
   spdlog::info("barn-server stopping");
   workers_->Shutdown();
   frontend_.reset();
+  zap_.reset();
   return 0;
 }
 

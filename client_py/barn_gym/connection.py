@@ -15,6 +15,7 @@ from barn_gym.config import positive_seconds
 
 if TYPE_CHECKING:
     from barn_gym.local_server import LocalServer
+    from barn_gym.security import CurveKeys
 
 PROTOCOL_VERSION = 1
 DEFAULT_TIMEOUT = 60.0  # s for one request; a large tuning batch takes seconds per step
@@ -25,16 +26,17 @@ _ZERO_COPY_BYTES = 1 << 16
 class Connection:
     """Talks to the server at `address`. `server` is the LocalServer behind it, if the
     client started one: a wait then fails as soon as that process has exited, instead of
-    running into the timeout."""
+    running into the timeout. `curve`: the keys for a server that requires CURVE."""
 
     def __init__(self, address: str, timeout: float = DEFAULT_TIMEOUT, server: LocalServer | None = None,
-                 context: zmq.Context[Any] | None = None) -> None:
+                 context: zmq.Context[Any] | None = None, curve: CurveKeys | None = None) -> None:
         if not isinstance(address, str) or "://" not in address:
             raise errors.BadRequest(
                 f"address must be a ZeroMQ endpoint such as 'tcp://127.0.0.1:5555', got {address!r}")
         self.address = address
         self.timeout = positive_seconds("timeout", timeout)
         self.server = server
+        self.curve = curve
         self._context = context or zmq.Context.instance()
         self._ids = itertools.count(1)
         self._socket: zmq.Socket[bytes] | None = None
@@ -48,6 +50,8 @@ class Connection:
     def _open(self) -> None:
         socket: zmq.Socket[bytes] = self._context.socket(zmq.DEALER)
         socket.setsockopt(zmq.LINGER, 0)
+        if self.curve is not None:
+            self.curve.apply(socket)
         try:
             socket.connect(self.address)
         except zmq.ZMQError as error:
@@ -95,9 +99,12 @@ class Connection:
             remaining_ms = (deadline - time.monotonic()) * 1000
             if remaining_ms <= 0:
                 self._reopen()
+                hint = ("is the server running, with the public key given, and is this client's key "
+                        "authorised?" if self.curve is not None else
+                        "is the server running? does it require CURVE keys?")
                 raise errors.ServerTimeout(
                     f"{op}: no reply from {self.address} within {timeout:g} s "
-                    "(is the server running? raise timeout= for large batches)",
+                    f"({hint} raise timeout= for large batches)",
                     address=self.address, op=op)
             socket = self._live_socket()
             if socket.poll(min(_POLL_SLICE_MS, max(1, int(remaining_ms))), zmq.POLLIN):

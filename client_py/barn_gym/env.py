@@ -15,6 +15,7 @@ from barn_gym.actions import checked_actions
 from barn_gym.connection import DEFAULT_TIMEOUT
 from barn_gym.errors import BadRequest
 from barn_gym.group import EnvGroup
+from barn_gym.security import KeySource
 from barn_gym.spaces import action_space, observation_space
 
 RESET_OPTIONS = ("world_index",)
@@ -77,10 +78,12 @@ class BarnEnv(gym.Env[dict[str, Any], Array]):
     def __init__(self, face: str, render_mode: str | None = None,
                  address: str | Sequence[str] | None = None, timeout: float = DEFAULT_TIMEOUT,
                  server_workers: int | None = None, server_executable: str | None = None,
+                 server_public_key: KeySource = None, client_secret_key: KeySource = None,
                  **kwargs: Any) -> None:
         self.render_mode = check_render_mode(render_mode)
         self._group = EnvGroup(face, 1, kwargs, address=address, timeout=timeout,
-                               server_workers=server_workers, server_executable=server_executable)
+                               server_workers=server_workers, server_executable=server_executable,
+                               server_public_key=server_public_key, client_secret_key=client_secret_key)
         self.face = face
         self.server_spec = self._group.spec
         self.observation_space = observation_space(self.server_spec)

@@ -14,10 +14,17 @@ the caller because another part of the same request failed. A step reports a los
 envs as truncated, with their last observation and the reason in info["episode_lost"],
 without stepping them; the next reset resets all of a lost part's envs, and tells the
 caller which of them it restarted without being asked.
+
+With several servers (a farm), a server that stops answering does not stop the batch: its
+part is *down*, its envs end truncated at every step with their last observation and the
+reason, and the others go on. A down part is probed (a 1 s ping) at most every
+RETRY_SECONDS and made again once its server answers. Only when every part is down does a
+request raise, as it does for a single server.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -28,25 +35,14 @@ from barn_gym._types import Array, Message, Observations, PolicySource, Spec
 from barn_gym.config import face_config, positive_int, positive_seconds, read_policy
 from barn_gym.connection import DEFAULT_TIMEOUT, Connection
 from barn_gym.local_server import shared_local_server
+from barn_gym.security import KeySource, curve_keys, server_addresses
 from barn_gym.spaces import short_key
 
 _LOST_ERRORS = (errors.WorkerLost, errors.UnknownGroup)
 _GONE_ERRORS = (errors.ServerUnavailable, errors.ServerTimeout)
 _CLOSE_TIMEOUT = 2.0  # s: closing never waits long for a server that may have gone
-
-
-def _addresses(address: str | Sequence[str] | None) -> list[str | None]:
-    if address is None:
-        return [None]
-    if isinstance(address, str):
-        return [address]
-    try:
-        addresses: list[Any] = list(address)
-    except TypeError:
-        addresses = []
-    if not addresses or not all(isinstance(a, str) for a in addresses):
-        raise errors.BadRequest(f"address must be an endpoint string or a list of them, got {address!r}")
-    return addresses
+RETRY_SECONDS = 2.0   # s between probes of a farm server that went down
+_PROBE_TIMEOUT = 1.0  # s a probe waits for the server's answer
 
 
 def _reason(error: BaseException | str) -> str:
@@ -65,6 +61,8 @@ class _Part:
         self.group: int | None = None
         self.broken: str | None = None  # why the part must be made again
         self.lost: str | None = None    # why its envs' episodes cannot be continued
+        self.down = False               # its farm server stopped answering (see the module doc)
+        self.next_probe = 0.0           # time.monotonic() of the next probe while down
 
     @property
     def rows(self) -> slice:
@@ -77,12 +75,15 @@ class _Part:
 class EnvGroup:
     def __init__(self, face: str, count: int, kwargs: dict[str, Any],
                  address: str | Sequence[str] | None = None, timeout: float = DEFAULT_TIMEOUT,
-                 server_workers: int | None = None, server_executable: str | None = None) -> None:
-        """`kwargs` are the env's face kwargs, checked against the server's spec here."""
+                 server_workers: int | None = None, server_executable: str | None = None,
+                 server_public_key: KeySource = None, client_secret_key: KeySource = None) -> None:
+        """`kwargs` are the env's face kwargs, checked against the server's spec here.
+        `address`, the CURVE keys: see barn_gym.security."""
         self.face, self.count = face, positive_int("the number of envs", count)
         self.timeout = positive_seconds("timeout", timeout)
         self._server_workers, self._server_executable = server_workers, server_executable
-        addresses = _addresses(address)
+        addresses = server_addresses(address)
+        self._curve = curve_keys(server_public_key, client_secret_key)
         # Envs split as evenly as the servers allow, earlier servers taking the remainder.
         per, extra = divmod(self.count, len(addresses))
         self.parts, start = [], 0
@@ -126,7 +127,7 @@ class EnvGroup:
                 server = shared_local_server(self._server_workers, self._server_executable)
                 part.connection = Connection(server.endpoint, self.timeout, server=server)
             else:
-                part.connection = Connection(part.address, self.timeout)
+                part.connection = Connection(part.address, self.timeout, curve=self._curve)
         except _GONE_ERRORS as error:
             part.broken = str(error)
             raise
@@ -156,12 +157,63 @@ class EnvGroup:
             self._no_loss = np.full(self.count, "", dtype=object)
 
     def _repair(self) -> None:
-        """Makes again every broken part; their envs' episodes are lost."""
+        """Makes again every broken part; their envs' episodes are lost. A down farm part is
+        probed when due and stays down (lost) while its server does not answer."""
         for part in self.parts:
-            if part.broken is not None:
-                why = part.broken
+            if part.broken is None:
+                continue
+            why = part.broken
+            if part.down and (time.monotonic() < part.next_probe or not self._probe(part)):
+                continue
+            try:
                 self._make(part)
-                part.lost = part.lost or _reason(why)
+            except _GONE_ERRORS as error:
+                if not self._farm:
+                    raise
+                self._mark_down(part, error)
+                continue
+            part.down = False
+            part.lost = part.lost or _reason(why)
+
+    @property
+    def _farm(self) -> bool:
+        return len(self.parts) > 1
+
+    def _mark_down(self, part: _Part, error: BaseException) -> None:
+        part.broken = str(error)
+        part.lost = f"{part.where()} is not answering ({error}); barn_gym retries it"
+        part.down = True
+        part.next_probe = time.monotonic() + RETRY_SECONDS
+
+    def _probe(self, part: _Part) -> bool:
+        """Whether a down part's server answers a ping within _PROBE_TIMEOUT."""
+        part.next_probe = time.monotonic() + RETRY_SECONDS
+        try:
+            if part.connection is None:
+                part.connection = Connection(part.address, _PROBE_TIMEOUT, curve=self._curve) \
+                    if part.address is not None else None
+                if part.connection is None:
+                    return True  # the local server is restarted by _make
+                part.connection.timeout = self.timeout
+            else:
+                part.connection.call("ping", timeout=_PROBE_TIMEOUT)
+        except _GONE_ERRORS:
+            return False
+        return True
+
+    def _tolerate_gone(self, results: dict[_Part, Message | errors.BarnGymError]) -> None:
+        """In a farm, replaces each gone server's failure by marking its part down, as long
+        as some part answered; then nothing is raised for them."""
+        if not self._farm:
+            return
+        gone = [p for p, r in results.items() if isinstance(r, _GONE_ERRORS)]
+        up = [p for p in self.parts if not p.down and p not in gone]
+        if not gone or not up:
+            return
+        for part in gone:
+            error = results.pop(part)
+            assert isinstance(error, errors.BarnGymError)
+            self._mark_down(part, error)
 
     def _calls(self, requests: dict[_Part, tuple[str, dict[str, Any]]]) -> dict[_Part, Message | errors.BarnGymError]:
         """Sends {part: (op, fields)} to every part first, then collects the replies.
@@ -254,6 +306,8 @@ class EnvGroup:
 
         requests: dict[_Part, tuple[str, dict[str, Any]]] = {}
         for part in self.parts:
+            if part.down:  # its envs keep their last observation; the next step reports them lost
+                continue
             part_mask = mask[part.rows]
             if part.lost is not None:  # a lost part's envs all start afresh
                 restart(part, part.lost)
@@ -272,6 +326,7 @@ class EnvGroup:
                     continue
                 restart(part, _reason(result))
                 results.update(self._calls({part: request(part, np.ones(part.count, bool))}))
+        self._tolerate_gone(results)
         self._settle(results, obs, info, orphan=False)
         for part, result in results.items():
             if isinstance(result, _LOST_ERRORS):  # lost again while being reset
@@ -302,6 +357,10 @@ class EnvGroup:
                 part.broken, part.lost = str(result), _reason(result)
                 lost_reason[part.rows] = [part.lost] * part.count
                 del results[part]
+        self._tolerate_gone(results)
+        for part in self.parts:
+            if part.down:
+                lost_reason[part.rows] = [part.lost or "its server is not answering"] * part.count
         self._settle(results, obs, info, orphan=True)
         reward = np.zeros(self.count, np.float64)
         terminated = np.zeros(self.count, bool)

@@ -25,6 +25,7 @@ from barn_gym.connection import DEFAULT_TIMEOUT
 from barn_gym.env import check_render_mode, check_reset_options, spec_metadata, world_index_int
 from barn_gym.errors import BadRequest
 from barn_gym.group import EnvGroup
+from barn_gym.security import KeySource
 from barn_gym.spaces import action_space, observation_space
 
 
@@ -55,13 +56,15 @@ class BarnVectorEnv(gym.vector.VectorEnv[dict[str, Any], Array, Array]):
     def __init__(self, face: str, num_envs: int = 1, render_mode: str | None = None,
                  address: str | Sequence[str] | None = None, timeout: float = DEFAULT_TIMEOUT,
                  server_workers: int | None = None, server_executable: str | None = None,
+                 server_public_key: KeySource = None, client_secret_key: KeySource = None,
                  max_episode_steps: int | None = None, **kwargs: Any) -> None:
         render_mode = check_render_mode(render_mode)
         if max_episode_steps is not None:
             max_episode_steps = positive_int("max_episode_steps", max_episode_steps)
         self._group = EnvGroup(face, num_envs, kwargs, address=address,
                                timeout=timeout, server_workers=server_workers,
-                               server_executable=server_executable)
+                               server_executable=server_executable,
+                               server_public_key=server_public_key, client_secret_key=client_secret_key)
         self.face = face
         self.num_envs = self._group.count
         self.render_mode = render_mode

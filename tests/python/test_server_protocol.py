@@ -235,6 +235,10 @@ def test_bad_command_lines_are_refused():
                          (["--log-level", "loud"], "--log-level")):
         result = subprocess.run([exe, *args], capture_output=True, text=True, timeout=30)
         assert result.returncode == 2 and needle in result.stderr
+    # A public bind without CURVE keys is refused before anything starts.
     result = subprocess.run([exe, "--bind", "tcp://256.1.1.1:1", "--workers", "1"], capture_output=True, text=True,
                             timeout=30)
+    assert result.returncode == 2 and "without authentication" in result.stderr
+    result = subprocess.run([exe, "--bind", "tcp://256.1.1.1:1", "--workers", "1", "--insecure-public-bind"],
+                            capture_output=True, text=True, timeout=30)
     assert result.returncode == 1 and result.stderr

@@ -131,24 +131,30 @@ def test_a_partial_reset_after_a_server_restart_resets_the_whole_remade_group():
         venv.close()
 
 
-def test_one_dead_server_of_two_loses_the_others_step_too_but_nothing_sticks():
+def test_one_dead_server_of_two_costs_only_its_envs_episodes_and_returns():
     with Server(workers=1) as a, Server(workers=1) as b:
         endpoint_a = a.endpoint
         venv = gym.make_vec("barn_gym/Compensation-v0", num_envs=2, address=[endpoint_a, b.endpoint],
                             timeout=2, world_set=SMALL_WORLDS)
         venv.reset(seed=1)
-        for _ in range(4):
+        for _ in range(2):
             venv.step(np.zeros((2, 2)))
         a.stop(signal.SIGKILL)
-        with pytest.raises(barn_gym.ServerTimeout):
-            venv.step(np.zeros((2, 2)))  # server b ended its 5-step episode in this step
+        # No exception: a's env ends truncated with the reason, b's steps on (step 3 of 5).
+        _, _, _, truncated, info = venv.step(np.zeros((2, 2)))
+        assert truncated.tolist() == [True, False]
+        assert "is not answering" in info["final_info"]["episode_lost"][0]
+        _, _, _, truncated, info = venv.step(np.zeros((2, 2)))  # still down: lost again
+        assert truncated[0] and "retries it" in info["final_info"]["episode_lost"][0]
         with Server(workers=1, bind=endpoint_a):
-            _, _, _, truncated, info = venv.step(np.zeros((2, 2)))
-            assert truncated.all()
-            assert "no reply from" in info["final_info"]["episode_lost"][0]
-            assert "results were lost" in info["final_info"]["episode_lost"][1]
-            # From here on both envs run 5-step episodes in step again: only the 5th step
-            # truncates, and no episode is lost.
+            group = venv.unwrapped._group
+            deadline = time.monotonic() + 20
+            while group.parts[0].down and time.monotonic() < deadline:
+                time.sleep(0.2)
+                venv.step(np.zeros((2, 2)))
+            assert not group.parts[0].down, "a probe finds the restarted server"
+            venv.reset(seed=2)
+            # From here on both envs run 5-step episodes again: only the 5th step truncates.
             ends = []
             for _ in range(6):
                 _, _, _, truncated, info = venv.step(np.zeros((2, 2)))
@@ -157,6 +163,18 @@ def test_one_dead_server_of_two_loses_the_others_step_too_but_nothing_sticks():
                     assert list(info["final_info"]["episode_lost"]) == ["", ""]
             assert ends == [[False, False]] * 4 + [[True, True], [False, False]]
             venv.close()
+
+
+def test_when_every_server_of_a_batch_is_gone_the_request_raises():
+    with Server(workers=1) as a, Server(workers=1) as b:
+        venv = gym.make_vec("barn_gym/Compensation-v0", num_envs=2, address=[a.endpoint, b.endpoint],
+                            timeout=2, world_set=SMALL_WORLDS)
+        venv.reset(seed=1)
+        a.stop(signal.SIGKILL)
+        b.stop(signal.SIGKILL)
+        with pytest.raises(barn_gym.ServerTimeout):
+            venv.step(np.zeros((2, 2)))
+        venv.close()
 
 
 def test_the_reset_after_a_lost_episode_has_no_stale_reason():
