@@ -1,6 +1,7 @@
 #include "server/env_host.h"
 
 #include <cstring>
+#include <limits>
 
 #include "envs/faces/face_registry.h"
 #include "envs/faces/policy.h"
@@ -129,7 +130,11 @@ std::string EnvHost::Reset(const MsgpackValue& request) {
     ResetOptions reset_options;
     MsgpackValue index = request;
     if (has_options && !option_list[k].IsNil() && option_list[k].Find("world_index", &index)) {
-      reset_options.world_index = static_cast<int>(index.Integer());
+      const int64_t world = index.Integer();
+      if (world < 0 || world > std::numeric_limits<int>::max())
+        throw RequestError("bad_request",
+                           "world_index " + std::to_string(world) + " is out of range");
+      reset_options.world_index = static_cast<int>(world);
     }
     try {
       env.face->Reset(seed, reset_options, &env.obs, &env.info);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 
 #include "common/random.h"
@@ -295,8 +296,15 @@ void RequestHandlers::Reset(const MsgpackValue& request, MsgpackMap& reply) {
         if (!list[j].IsMap())
           throw RequestError("bad_request", list[j].path() + ": expected a map or nil");
         MsgpackValue index = list[j];
-        if (list[j].Find("world_index", &index))
-          index.Integer();  // type check here, range on the worker
+        // Type and range are checked here, before any worker resets anything; the world
+        // set's own bound is the worker's.
+        if (list[j].Find("world_index", &index)) {
+          const int64_t world = index.Integer();
+          if (world < 0 || world > std::numeric_limits<int>::max()) {
+            throw RequestError("bad_request", index.path() + ": world_index " +
+                                                  std::to_string(world) + " is out of range");
+          }
+        }
         options[j] = &list[j].object();
       }
     }

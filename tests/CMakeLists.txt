@@ -41,7 +41,7 @@ barn_add_tests(envs/planning barn_planning
   trajectory_planner_test dwa_local_planner_test)
 barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_episode_test gazebo_profile_test
-  evaluation_deterministic_test episode_render_test dwa_episode_test)
+  evaluation_deterministic_test episode_render_test dwa_episode_test navigation_config_test)
 barn_add_tests(envs/faces barn_faces
   env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test
   face_registry_test)

@@ -62,6 +62,11 @@ void NavigationConfig::Validate() const {
   if (!(clock_start_motion >= 0)) throw std::invalid_argument("clock_start_motion must be >= 0 m");
   if (!(tracking_horizon > 0)) throw std::invalid_argument("tracking_horizon must be > 0 s");
   if (!(local_costmap_size > 0)) throw std::invalid_argument("local_costmap_size must be > 0 m");
+  if (!(planner_latency >= 0) || !(planner_latency < 1.0 / planner_rate)) {
+    throw std::invalid_argument(
+        "planner_latency must be in [0, " + std::to_string(1.0 / planner_rate) +
+        ") s (shorter than the planner period), got " + std::to_string(planner_latency));
+  }
 }
 
 NavigationConfig ProfileConfig(Profile profile, LocalPlannerKind planner) {

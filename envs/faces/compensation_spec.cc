@@ -1,5 +1,6 @@
 #include "envs/faces/compensation_spec.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "envs/episode/fidelity_params.h"
@@ -34,8 +35,13 @@ std::vector<ConfigFieldSpec> CompensationConfigFields() {
 FaceSpec CompensationSpec(const ConfigMap& config) {
   const std::vector<ConfigFieldSpec> fields = CompensationConfigFields();
   const ConfigReader read(fields, config);
-  ParseProfile(read.String("profile"));  // names a bad profile before any env is made
-  ParseLocalPlanner(read.String("planner"));
+  // The stack the face will run (its planner at the hierarchy's 10 Hz), validated now: a bad
+  // profile, planner or latency is named at make.
+  NavigationConfig stack = ProfileConfig(ParseProfile(read.String("profile")),
+                                         ParseLocalPlanner(read.String("planner")));
+  stack.planner_rate = 10;
+  stack.planner_latency = read.Float("planner_latency");
+  stack.Validate();
   const double clip = read.Float("laser_clip");
   if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
   if (!(read.Float("max_feedback_linear") > 0) || !(read.Float("max_feedback_angular") > 0)) {
@@ -45,6 +51,12 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
     throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
   if (read.StringList("param_names").size() != read.FloatList("param_values").size()) {
     throw std::invalid_argument("param_names and param_values must have the same length");
+  }
+  const std::vector<std::string> names = read.StringList("param_names");
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (std::find(names.begin(), names.begin() + static_cast<long>(i), names[i]) !=
+        names.begin() + static_cast<long>(i))
+      throw std::invalid_argument("param_names names '" + names[i] + "' twice");
   }
   FaceSpec spec;
   spec.name = "compensation";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -31,6 +32,18 @@ void CheckInputs(const Policy& policy, const FaceSpec& spec) {
   }
 }
 
+// A policy whose output is not finite on a plain input (all zeros) would fail every step
+// as the client's invalid action: refused at load instead.
+void CheckFiniteOutput(const Policy& policy) {
+  std::map<std::string, std::vector<float>> observation;
+  for (const PolicyInput& input : policy.inputs())
+    observation[input.key].assign(static_cast<size_t>(input.size), 0.0f);
+  for (const float value : policy.Act(observation)) {
+    if (!std::isfinite(value))
+      throw std::invalid_argument("the policy's output is not finite (probed on a zero input)");
+  }
+}
+
 ConfigMap Only(const ConfigMap& config, const std::vector<std::string>& keys) {
   ConfigMap out;
   for (const std::string& key : keys) {
@@ -49,6 +62,7 @@ FrozenCompensator::FrozenCompensator(std::shared_ptr<const Policy> policy)
   CheckInputs(*policy_, spec);
   if (policy_->output_size() != 2)
     throw std::invalid_argument("a compensation policy must output 2 values (dv, dw)");
+  CheckFiniteOutput(*policy_);
   const ConfigReader read(spec.config, config);
   laser_clip_ = read.Float("laser_clip");
   max_dv_ = read.Float("max_feedback_linear");
@@ -84,6 +98,7 @@ FrozenTuner::FrozenTuner(std::shared_ptr<const Policy> policy) : policy_(std::mo
     throw std::invalid_argument("a tuning policy must output one value per tuned parameter (" +
                                 std::to_string(action_.params.size()) + ")");
   }
+  CheckFiniteOutput(*policy_);
 }
 
 void FrozenTuner::operator()(NavigationEpisode& episode) const {

@@ -1,5 +1,6 @@
 #include "envs/faces/tuning_spec.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "envs/episode/fidelity_params.h"
@@ -79,7 +80,10 @@ FaceSpec TuningSpec(const ConfigMap& config) {
   const LocalPlannerKind planner = TuningPlanner(config);
   const std::vector<ConfigFieldSpec> fields = TuningConfigFields(planner);
   const ConfigReader read(fields, config);
-  ParseProfile(read.String("profile"));  // names a bad profile before any env is made
+  // The stack the face will run, validated now (a bad profile or latency is named at make).
+  NavigationConfig stack = ProfileConfig(ParseProfile(read.String("profile")), planner);
+  stack.planner_latency = read.Float("planner_latency");
+  stack.Validate();
   FaceSpec spec;
   spec.name = "tuning";
   spec.step_seconds = 1.0;
@@ -89,6 +93,11 @@ FaceSpec TuningSpec(const ConfigMap& config) {
   const std::vector<std::string> tuned = read.StringList("tuned_params");
   const std::vector<double> low = read.FloatList("param_low"), high = read.FloatList("param_high");
   if (tuned.empty()) throw std::invalid_argument("tuned_params must name at least one parameter");
+  for (size_t i = 0; i < tuned.size(); ++i) {
+    if (std::find(tuned.begin(), tuned.begin() + static_cast<long>(i), tuned[i]) !=
+        tuned.begin() + static_cast<long>(i))
+      throw std::invalid_argument("tuned_params names '" + tuned[i] + "' twice");
+  }
   if (low.size() != tuned.size() || high.size() != tuned.size()) {
     throw std::invalid_argument("param_low and param_high need one value per tuned parameter (" +
                                 std::to_string(tuned.size()) + "), got " +
@@ -111,7 +120,13 @@ FaceSpec TuningSpec(const ConfigMap& config) {
   if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
   spec.observation.push_back(
       {"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"});
-  for (const std::string& key : read.StringList("observe")) {
+  const std::vector<std::string> observe = read.StringList("observe");
+  for (size_t i = 0; i < observe.size(); ++i) {
+    if (std::find(observe.begin(), observe.begin() + static_cast<long>(i), observe[i]) !=
+        observe.begin() + static_cast<long>(i))
+      throw std::invalid_argument("observe names '" + observe[i] + "' twice");
+  }
+  for (const std::string& key : observe) {
     if (key == "goal") {
       spec.observation.push_back({"obs:goal",
                                   DType::kFloat32,

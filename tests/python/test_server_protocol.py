@@ -80,6 +80,9 @@ def test_masked_and_seeded_resets(client):
     assert chosen["info"]["info:world"][0] == "gen:0:7"
     bad = client.call(op="reset", group=group, options=[{"world_index": 70}, None])
     assert bad["error"]["code"] == "bad_request" and "world_index 70" in bad["error"]["message"]
+    # An index past a 32-bit int does not wrap round to a valid world (2**32 + 3 was world 3).
+    wrapped = client.call(op="reset", group=group, options=[{"world_index": 2**32 + 3}, None])
+    assert wrapped["error"]["code"] == "bad_request" and "out of range" in wrapped["error"]["message"]
     client.ok(op="close", group=group)
 
 
@@ -184,6 +187,9 @@ def test_load_policy_enables_rc50(client):
     assert bad["error"]["code"] == "bad_policy"
     wrong_role = client.call(op="load_policy", group=group, role="tuning", policy=policy_bytes())
     assert wrong_role["error"]["code"] == "bad_policy"
+    # A policy whose output is NaN is refused at load, not at every later step.
+    nan = client.call(op="load_policy", group=group, role="compensation", policy=policy_bytes(dw=float("nan")))
+    assert nan["error"]["code"] == "bad_policy" and "not finite" in nan["error"]["message"]
     client.ok(op="load_policy", group=group, role="compensation", policy=policy_bytes())
     client.ok(op="reset", group=group, seed=1)
     client.ok(op="step", group=group, action=array(np.zeros((2, 4), np.float32)))

@@ -21,6 +21,11 @@ TEST(CompensationFaceTest, SpecHasThePapersKeys) {
   EXPECT_EQ(spec.observation[1].shape, (std::vector<int64_t>{5, 3}));
   EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
   EXPECT_THROW(CompensationSpec({{"w_tracking", 3.0}}), std::invalid_argument);
+  EXPECT_THROW(CompensationSpec({{"planner_latency", 1e300}}), std::invalid_argument);
+  EXPECT_THROW(
+      CompensationSpec({{"param_names", std::vector<std::string>{"max_vel_x", "max_vel_x"}},
+                        {"param_values", std::vector<double>{0.5, 0.6}}}),
+      std::invalid_argument);
   EXPECT_THROW(CompensationSpec({{"param_names", std::vector<std::string>{"max_vel_x"}}}),
                std::invalid_argument);
 }

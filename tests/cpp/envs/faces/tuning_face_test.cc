@@ -64,6 +64,12 @@ TEST(TuningFaceTest, BadConfigsNameTheProblem) {
                    {"param_high", std::vector<double>{9.0}}},
                   "range of max_vel_x");
   ExpectBadConfig({{"observe", std::vector<std::string>{"lidar"}}}, "unknown key 'lidar'");
+  ExpectBadConfig({{"observe", std::vector<std::string>{"goal", "goal"}}}, "names 'goal' twice");
+  ExpectBadConfig({{"tuned_params", std::vector<std::string>{"max_vel_x", "max_vel_x"}},
+                   {"param_low", std::vector<double>{0.2, 0.2}},
+                   {"param_high", std::vector<double>{1, 1}}},
+                  "names 'max_vel_x' twice");
+  ExpectBadConfig({{"planner_latency", -1.0}}, "planner_latency");
   EXPECT_THROW(TuningFace({{"world_set", std::string("barn:all")},
                            {"data_dir", std::string("/nonexistent")}}),
                std::runtime_error);
