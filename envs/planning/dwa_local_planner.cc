@@ -119,10 +119,12 @@ DwaPlanResult DwaLocalPlanner::NearGoal(const DwaPlanInput& input, const CellWin
   const bool stopped = std::abs(v.yaw_rate) <= kStoppedAngular &&
                        std::abs(v.forward) <= kStoppedLinear &&
                        std::abs(v.lateral) <= kStoppedLinear;
-  double linear = 0, angular = 0;
+  double linear = 0, angular = 0, lateral = 0;
   if (!rotating_to_goal_ && !stopped) {
-    // Slow down as fast as the limits allow.
+    // Slow down as fast as the limits allow (the sideways drift too: stopWithAccLimits
+    // checks the trajectory with it).
     linear = Sign(v.forward) * std::max(0.0, std::abs(v.forward) - p.acc_lim_x * input.sim_period);
+    lateral = Sign(v.lateral) * std::max(0.0, std::abs(v.lateral) - p.acc_lim_y * input.sim_period);
     angular =
         Sign(v.yaw_rate) * std::max(0.0, std::abs(v.yaw_rate) - p.acc_lim_theta * input.sim_period);
   } else {
@@ -140,7 +142,7 @@ DwaPlanResult DwaLocalPlanner::NearGoal(const DwaPlanInput& input, const CellWin
               : std::max(-max_vel, std::min(-min_in_place, w));
     angular = w;
   }
-  if (!planner_.CheckTrajectory(costmap, input.robot, input.twist, linear, angular)) {
+  if (!planner_.CheckTrajectory(costmap, input.robot, input.twist, linear, angular, lateral)) {
     result.failure = rotating_to_goal_ ? "the turn to the goal heading collides"
                                        : "stopping at the goal collides";
     return result;

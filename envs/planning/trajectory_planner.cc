@@ -34,12 +34,13 @@ double TrajectoryPlanner::GoalBias(const Costmap& costmap) const {
 
 void TrajectoryPlanner::GenerateTrajectory(const Costmap& costmap, const Pose2& robot,
                                            double linear, double lateral, double angular,
-                                           double sample_linear, double sample_angular,
-                                           DwaTrajectory* trajectory) const {
+                                           double sample_linear, double sample_lateral,
+                                           double sample_angular, DwaTrajectory* trajectory) const {
   const DwaParams& p = params_;
   // Enough poses that consecutive ones lie sim_granularity / angular_sim_granularity apart
   // (the linear count is in metres, the angular one in radians per second, as written).
-  int steps = static_cast<int>(std::max(std::abs(sample_linear) * p.sim_time / p.sim_granularity,
+  const double speed = std::hypot(sample_linear, sample_lateral);  // |v| without a lateral sample
+  int steps = static_cast<int>(std::max(speed * p.sim_time / p.sim_granularity,
                                         std::abs(sample_angular) / p.angular_sim_granularity) +
                                0.5);
   if (steps == 0) steps = 1;  // the current pose is scored even without motion
@@ -68,7 +69,7 @@ void TrajectoryPlanner::GenerateTrajectory(const Costmap& costmap, const Pose2& 
     }
     trajectory->poses.push_back({x, y, theta});
     vx = Accelerate(sample_linear, vx, p.acc_lim_x, dt);
-    vy = Accelerate(0.0, vy, p.acc_lim_y, dt);
+    vy = Accelerate(sample_lateral, vy, p.acc_lim_y, dt);
     vtheta = Accelerate(sample_angular, vtheta, p.acc_lim_theta, dt);
     // computeNewX/YPosition; the sideways terms only when there is sideways velocity.
     if (vy == 0) {
@@ -100,10 +101,10 @@ DwaTrajectory TrajectoryPlanner::FindBestPath(const Costmap& costmap, const Cell
 
 bool TrajectoryPlanner::CheckTrajectory(const Costmap& costmap, const Pose2& robot,
                                         const BodyTwist& twist, double sample_linear,
-                                        double sample_angular) {
+                                        double sample_angular, double sample_lateral) {
   DwaTrajectory trajectory;
   GenerateTrajectory(costmap, robot, twist.forward, twist.lateral, twist.yaw_rate, sample_linear,
-                     sample_angular, &trajectory);
+                     sample_lateral, sample_angular, &trajectory);
   return trajectory.cost >= 0;
 }
 
@@ -165,8 +166,8 @@ DwaTrajectory TrajectoryPlanner::CreateTrajectories(const Costmap& costmap, cons
   DwaTrajectory best, candidate;
   best.cost = kDwaInvalid;
   auto generate = [&](double sample_linear, double sample_angular) {
-    GenerateTrajectory(costmap, robot, vx, twist.lateral, vtheta, sample_linear, sample_angular,
-                       &candidate);
+    GenerateTrajectory(costmap, robot, vx, twist.lateral, vtheta, sample_linear, 0.0,
+                       sample_angular, &candidate);
   };
   // An escape allows no forward motion.
   if (!escaping_) {

@@ -74,10 +74,11 @@ class TrajectoryPlanner {
   // costmap through the rolling window; `sim_period` is the control period (s).
   DwaTrajectory FindBestPath(const Costmap& costmap, const CellWindow& window, const Pose2& robot,
                              const BodyTwist& twist, double sim_period);
-  // Whether one sampled command (m/s, rad/s) is valid from the robot's state, on the window
-  // and grids of the last FindBestPath (checkTrajectory).
+  // Whether one sampled command (m/s, rad/s; a sideways m/s only when stopping) is valid
+  // from the robot's state, on the window and grids of the last FindBestPath
+  // (checkTrajectory).
   bool CheckTrajectory(const Costmap& costmap, const Pose2& robot, const BodyTwist& twist,
-                       double sample_linear, double sample_angular);
+                       double sample_linear, double sample_angular, double sample_lateral = 0);
 
   bool stuck_left() const { return stuck_left_; }
   bool stuck_right() const { return stuck_right_; }
@@ -88,8 +89,8 @@ class TrajectoryPlanner {
  private:
   // The rollout of one sample from the measured velocities (m/s sideways included).
   void GenerateTrajectory(const Costmap& costmap, const Pose2& robot, double linear, double lateral,
-                          double angular, double sample_linear, double sample_angular,
-                          DwaTrajectory* trajectory) const;
+                          double angular, double sample_linear, double sample_lateral,
+                          double sample_angular, DwaTrajectory* trajectory) const;
   DwaTrajectory CreateTrajectories(const Costmap& costmap, const Pose2& robot,
                                    const BodyTwist& twist, double sim_period);
   // Clears the oscillation flags after oscillation_reset_dist of travel since the last

@@ -115,6 +115,17 @@ TEST(TrajectoryPlannerTest, ARolloutGrazingALethalCellIsInvalid) {
   EXPECT_TRUE(clear.planner.CheckTrajectory(clear.costmap, {0, 0, 0}, {0.5, 0, 0}, 0.5, 0.0));
 }
 
+// stopWithAccLimits checks its command with the sideways velocity it keeps: a drift toward a
+// wall is caught, the same stop without it is not.
+TEST(TrajectoryPlannerTest, ASidewaysSampleIsRolledOutWhenStopping) {
+  Scene t;
+  t.costmap.MarkLethalAt(0.0, 0.32);  // beside the robot, clear of the outline
+  t.planner.UpdatePlan(PlanAlongX(0, 4.5));
+  t.planner.FindBestPath(t.costmap, t.Window({0, 0}), {0, 0, 0}, {}, 0.05);
+  EXPECT_TRUE(t.planner.CheckTrajectory(t.costmap, {0, 0, 0}, {}, 0.0, 0.0));
+  EXPECT_FALSE(t.planner.CheckTrajectory(t.costmap, {0, 0, 0}, {}, 0.0, 0.0, 0.5));
+}
+
 // An obstacle at the front edge: every rollout is invalid from its first pose, so the
 // planner backs up at escape_vel (an invalid rollout, reported as cost 1), then may only
 // turn until it has moved escape_reset_dist.
