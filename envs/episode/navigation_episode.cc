@@ -80,9 +80,10 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   costmap_ = std::make_unique<Costmap>(
       costmap, Point2{(world_.start.x + world_.goal.x) / 2, (world_.start.y + world_.goal.y) / 2});
   footprint_ = CostmapFootprint(config_.costmap);
-  if (config_.planner == LocalPlannerKind::kDwa)
+  if (config_.planner == LocalPlannerKind::kDwa) {
     dwa_ = std::make_unique<DwaLocalPlanner>(config_.dwa, footprint_);
-  else
+    local_window_.emplace(config_.local_costmap_size, config_.costmap.resolution);
+  } else
     teb_ = std::make_unique<TebLocalPlanner>(config_.teb, MixSeed(seed, kRoadmapStream));
   const double step = config_.robot.physics_step;
   laser_every_ = Divisor(step, config_.laser_rate);
@@ -267,6 +268,8 @@ void NavigationEpisode::ApplyChangedParameters() {
 }
 
 void NavigationEpisode::UpdateCostmap() {
+  // The rolling local costmap moves first, then takes the scan (costmap_2d's updateMap).
+  if (local_window_) local_window_->Follow({estimated_pose().x, estimated_pose().y});
   costmap_->UpdateFromScan(config_.laser.SensorPose(estimated_pose()), config_.laser, scan_);
 }
 
@@ -326,6 +329,8 @@ NavigationEpisode::LocalPlan NavigationEpisode::PlanWithDwa() {
   input.costmap = costmap_.get();
   input.local_costmap_size = config_.local_costmap_size;
   input.sim_period = 1.0 / config_.planner_rate;
+  const CellWindow window = local_window_->On(*costmap_);
+  input.window = &window;
   const DwaPlanResult result = dwa_->ComputeVelocityCommands(input);
   LocalPlan plan;
   plan.feasible = result.valid;

@@ -179,9 +179,10 @@ class NavigationEpisode {
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<LaserScanner> laser_;
   std::unique_ptr<Costmap> costmap_;
-  GlobalPlanner global_planner_;          // remembers its last search (see global_planner.h)
-  std::unique_ptr<TebLocalPlanner> teb_;  // the one of the two local planners
-  std::unique_ptr<DwaLocalPlanner> dwa_;  // config_.planner runs
+  GlobalPlanner global_planner_;               // remembers its last search (see global_planner.h)
+  std::unique_ptr<TebLocalPlanner> teb_;       // the one of the two local planners
+  std::unique_ptr<DwaLocalPlanner> dwa_;       // config_.planner runs
+  std::optional<RollingWindow> local_window_;  // DWA's local costmap, moved at its updates
   std::unique_ptr<WheelOdometry> odometry_;
   std::unique_ptr<Imu> imu_;
   std::unique_ptr<EkfLocalizer> ekf_;

@@ -23,6 +23,31 @@ CellWindow CellWindow::Around(const Costmap& costmap, Point2 robot, double size_
   return w;
 }
 
+RollingWindow::RollingWindow(double size_m, double resolution)
+    : cells_(static_cast<int>(std::lround(size_m / resolution))), resolution_(resolution) {}
+
+void RollingWindow::Follow(Point2 robot) {
+  const double half = (cells_ - 1 + 0.5) * resolution_ / 2;
+  const int dx = static_cast<int>((robot.x - half - origin_.x) / resolution_);
+  const int dy = static_cast<int>((robot.y - half - origin_.y) / resolution_);
+  origin_.x += dx * resolution_;
+  origin_.y += dy * resolution_;
+}
+
+CellWindow RollingWindow::On(const Costmap& costmap) const {
+  const double res = costmap.params().resolution;
+  CellWindow w;
+  w.x0 = static_cast<int>(std::lround((origin_.x - costmap.origin_x()) / res));
+  w.y0 = static_cast<int>(std::lround((origin_.y - costmap.origin_y()) / res));
+  const int x1 = std::min(w.x0 + cells_, costmap.size_x()),
+            y1 = std::min(w.y0 + cells_, costmap.size_y());
+  w.x0 = std::max(w.x0, 0);
+  w.y0 = std::max(w.y0, 0);
+  w.nx = std::max(0, x1 - w.x0);
+  w.ny = std::max(0, y1 - w.y0);
+  return w;
+}
+
 bool CellWindow::WorldToCell(const Costmap& costmap, Point2 p, int* cx, int* cy) const {
   return costmap.WorldToCell(p.x, p.y, cx, cy) && Contains(*cx, *cy);
 }

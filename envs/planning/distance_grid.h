@@ -31,6 +31,27 @@ struct CellWindow {
   int cells() const { return nx * ny; }
 };
 
+// costmap_2d's rolling window as it follows the robot: at every update its origin moves
+// toward robot - (cells - 0.5) * resolution / 2 (getSizeInMetersX is (size - 1 + 0.5) cells)
+// by whole cells, the offset truncated toward zero (Costmap2D::updateOrigin), so the window
+// lags by up to a cell and not symmetrically. Starts at the world origin, as the local
+// costmap does.
+class RollingWindow {
+ public:
+  RollingWindow(double size_m, double resolution);
+  // The update of the local costmap at the robot's position.
+  void Follow(Point2 robot);
+  // The window as cells of the shared grid (the grids' origins both lie on multiples of the
+  // resolution), clipped to it.
+  CellWindow On(const Costmap& costmap) const;
+  Point2 origin() const { return origin_; }  // m
+
+ private:
+  int cells_ = 0;
+  double resolution_ = 0;
+  Point2 origin_;
+};
+
 class DistanceGrid {
  public:
   // Every cell of `window` unreached, unmarked and outside the robot (resetPathDist).

@@ -81,7 +81,8 @@ DwaPlanResult DwaLocalPlanner::ComputeVelocityCommands(const DwaPlanInput& input
     result.failure = "global plan outside the local costmap";
     return result;
   }
-  const CellWindow window = CellWindow::Around(costmap, robot, input.local_costmap_size);
+  const CellWindow window =
+      input.window ? *input.window : CellWindow::Around(costmap, robot, input.local_costmap_size);
   planner_.UpdatePlan(plan);
   const Point2 goal = plan.back();
   if (xy_tolerance_latch_ ||

@@ -25,8 +25,10 @@ struct DwaPlanInput {
   BodyTwist twist;  // the odometry's twist
   const Costmap* costmap = nullptr;
   double local_costmap_size = 10;  // m, the rolling window's side
-  double sim_period = 0.05;        // s, 1 / move_base's controller_frequency
-  double goal_yaw = 0;             // rad, the goal's heading (BARN sends the identity)
+  // The rolling local costmap where it is (RollingWindow); null: centred on the robot now.
+  const CellWindow* window = nullptr;
+  double sim_period = 0.05;  // s, 1 / move_base's controller_frequency
+  double goal_yaw = 0;       // rad, the goal's heading (BARN sends the identity)
 };
 
 struct DwaPlanResult {

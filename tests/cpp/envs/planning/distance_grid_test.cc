@@ -32,6 +32,24 @@ TEST(DistanceGridTest, TheWindowIsSnappedToTheGridBelowTheRobot) {
   EXPECT_TRUE(w.WorldToCell(costmap, {0.9, 0}, &cx, &cy));
 }
 
+// costmap_2d's updateOrigin: the origin moves by the offset to robot - 4.9875 m in whole
+// cells, truncated toward zero, so it trails the robot on one side by up to a cell.
+TEST(DistanceGridTest, TheRollingWindowMovesInWholeCellsTruncated) {
+  const Costmap costmap(BarnMap(), {0, 0});
+  RollingWindow window(2.0, 0.05);  // 40 cells: the target origin is robot - 0.9875 m
+  window.Follow({0.0, 0.0});
+  EXPECT_NEAR(window.origin().x, -0.95, 1e-12);  // -0.9875 / 0.05 = -19.75 -> -19 cells
+  window.Follow({0.03, 0.0});                    // offset (-0.9575 + 0.95) / 0.05 = -0.15 -> 0
+  EXPECT_NEAR(window.origin().x, -0.95, 1e-12);
+  window.Follow({0.06, 0.0});  // offset 0.45 cells -> 0: the window lags the robot
+  EXPECT_NEAR(window.origin().x, -0.95, 1e-12);
+  window.Follow({0.1, 0.0});  // 1.25 cells -> 1
+  EXPECT_NEAR(window.origin().x, -0.90, 1e-12);
+  const CellWindow cells = window.On(costmap);
+  EXPECT_EQ(cells.nx, 40);
+  EXPECT_EQ(cells.x0, static_cast<int>(std::lround((-0.90 + 3.0) / 0.05)));
+}
+
 TEST(DistanceGridTest, APlanIsDensifiedToOnePointPerCell) {
   const std::vector<Point2> dense = DensifyPlan({{0, 0}, {0.5, 0}, {0.52, 0}}, 0.05);
   ASSERT_EQ(dense.size(), 12u);  // 10 steps of 0.05 m, then the close point as it is
