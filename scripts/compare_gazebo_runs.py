@@ -15,7 +15,7 @@ import statistics
 import sys
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from difficulty_correlation import spearman  # noqa: E402
+from difficulty_correlation import pearson, spearman  # noqa: E402
 
 FAILURE_TIME = 100.0  # s, BARN's timeout
 
@@ -40,16 +40,6 @@ def read_report(path: str) -> dict[int, list[dict]]:
         report = json.load(f)
     return {int(w["world"].split(":", 1)[1]): w["runs"] for w in report["worlds"]
             if w["world"].startswith("barn:") and w["runs"]}
-
-
-def pearson(x: list[float], y: list[float]) -> float:
-    mx, my = statistics.mean(x), statistics.mean(y)
-    sxy = sum((a - mx) * (b - my) for a, b in zip(x, y, strict=True))
-    sxx = sum((a - mx) ** 2 for a in x)
-    syy = sum((b - my) ** 2 for b in y)
-    if sxx == 0 or syy == 0:
-        raise ValueError("one of the two series is constant: no correlation")
-    return sxy / (sxx * syy) ** 0.5
 
 
 def summary(runs: dict[int, list[dict]], worlds: list[int]) -> dict[str, float]:

@@ -29,16 +29,20 @@ def ranks(values: list[float]) -> list[float]:
     return result
 
 
+def pearson(x: list[float], y: list[float]) -> float:
+    """Pearson's correlation coefficient."""
+    mx, my = sum(x) / len(x), sum(y) / len(y)
+    sxy = sum((a - mx) * (b - my) for a, b in zip(x, y, strict=True))
+    sxx = sum((a - mx) ** 2 for a in x)
+    syy = sum((b - my) ** 2 for b in y)
+    if sxx == 0 or syy == 0:
+        raise ValueError("one of the two series is constant: no correlation")
+    return sxy / (sxx * syy) ** 0.5
+
+
 def spearman(x: list[float], y: list[float]) -> float:
     """Pearson's correlation of the ranks."""
-    rx, ry = ranks(x), ranks(y)
-    mx, my = sum(rx) / len(rx), sum(ry) / len(ry)
-    sxy = sum((a - mx) * (b - my) for a, b in zip(rx, ry, strict=True))
-    sxx = sum((a - mx) ** 2 for a in rx)
-    syy = sum((b - my) ** 2 for b in ry)
-    if sxx == 0 or syy == 0:
-        raise ValueError("one of the two series is constant: no rank correlation")
-    return sxy / (sxx * syy) ** 0.5
+    return pearson(ranks(x), ranks(y))
 
 
 def world_times(report: dict, failure_time: float) -> tuple[list[float], list[float]]:

@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   std::string log_level = "info", worker_endpoint, worker_id;
   app.add_option("--bind", options.bind,
                  "ZeroMQ endpoint; loopback by default (tcp://127.0.0.1:* picks a free port and "
-                 "prints it); another interface only when asked (e.g. tcp://0.0.0.0:5555)")
+                 "prints it); another interface (e.g. tcp://0.0.0.0:5555) only with CURVE keys "
+                 "or --insecure-public-bind")
       ->capture_default_str();
   app.add_option("--workers", options.pool.workers,
                  "worker processes (default: the number of cores)")

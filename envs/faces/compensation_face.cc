@@ -14,21 +14,7 @@ CompensationFace::CompensationFace(const ConfigMap& config) : spec_(Compensation
   max_dw_ = read.Float("max_feedback_angular");
   w_tracking_ = read.Float("w_tracking");
   r_collision_ = read.Float("r_collision");
-  nav_ = ProfileConfig(ParseProfile(read.String("profile")),
-                       ParseLocalPlanner(read.String("planner")));
-  // The face's tracking episodes are the 10 Hz planner's periods (the seed paper's
-  // hierarchy); DWA, which BARN runs at 20 Hz, runs at that 10 Hz here (applr's runtime
-  // controller_frequency), its dynamic window spanning 0.1 s.
-  nav_.planner_rate = 10;
-  nav_.controller = ControllerKind::kRc50;
-  nav_.laser_noise = read.Bool("laser_noise");
-  nav_.planner_latency = read.Float("planner_latency");
-  const std::vector<std::string> names = read.StringList("param_names");
-  const std::vector<double> values = read.FloatList("param_values");
-  for (size_t i = 0; i < names.size(); ++i) {
-    SetNavigationParameter(nav_, names[i], values[i]);  // validates name and range
-  }
-  nav_.Validate();
+  nav_ = CompensationNavigation(config);
   if (std::abs(nav_.planner_rate * spec_.step_seconds * kCompensationSteps - 1.0) > 1e-9 ||
       std::abs(nav_.controller_rate * spec_.step_seconds - 1.0) > 1e-9) {
     throw std::logic_error("the compensation face needs a 10 Hz planner and a 50 Hz controller");

@@ -1,10 +1,10 @@
 #include "envs/faces/compensation_spec.h"
 
-#include <algorithm>
 #include <stdexcept>
 
 #include "envs/episode/fidelity_params.h"
 #include "envs/episode/navigation_config.h"
+#include "envs/episode/parameter_registry.h"
 
 namespace barn {
 namespace {
@@ -32,16 +32,31 @@ std::vector<ConfigFieldSpec> CompensationConfigFields() {
 
 }  // namespace
 
+NavigationConfig CompensationNavigation(const ConfigMap& config) {
+  const std::vector<ConfigFieldSpec> fields = CompensationConfigFields();
+  const ConfigReader read(fields, config);
+  NavigationConfig nav = ProfileConfig(ParseProfile(read.String("profile")),
+                                       ParseLocalPlanner(read.String("planner")));
+  // The face's tracking episodes are the 10 Hz planner's periods (the seed paper's
+  // hierarchy); DWA, which BARN runs at 20 Hz, runs at that 10 Hz here (applr's runtime
+  // controller_frequency), its dynamic window spanning 0.1 s.
+  nav.planner_rate = 10;
+  nav.controller = ControllerKind::kRc50;
+  nav.laser_noise = read.Bool("laser_noise");
+  nav.planner_latency = read.Float("planner_latency");
+  const std::vector<std::string> names = read.DistinctStringList("param_names");
+  const std::vector<double> values = read.FloatList("param_values");
+  if (names.size() != values.size())
+    throw std::invalid_argument("param_names and param_values must have the same length");
+  for (size_t i = 0; i < names.size(); ++i)
+    SetNavigationParameter(nav, names[i], values[i]);  // validates name and range
+  nav.Validate();
+  return nav;
+}
+
 FaceSpec CompensationSpec(const ConfigMap& config) {
   const std::vector<ConfigFieldSpec> fields = CompensationConfigFields();
   const ConfigReader read(fields, config);
-  // The stack the face will run (its planner at the hierarchy's 10 Hz), validated now: a bad
-  // profile, planner or latency is named at make.
-  NavigationConfig stack = ProfileConfig(ParseProfile(read.String("profile")),
-                                         ParseLocalPlanner(read.String("planner")));
-  stack.planner_rate = 10;
-  stack.planner_latency = read.Float("planner_latency");
-  stack.Validate();
   const double clip = read.Float("laser_clip");
   if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
   if (!(read.Float("max_feedback_linear") > 0) || !(read.Float("max_feedback_angular") > 0)) {
@@ -49,15 +64,7 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
   }
   if (read.Float("w_tracking") > 0)
     throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
-  if (read.StringList("param_names").size() != read.FloatList("param_values").size()) {
-    throw std::invalid_argument("param_names and param_values must have the same length");
-  }
-  const std::vector<std::string> names = read.StringList("param_names");
-  for (size_t i = 0; i < names.size(); ++i) {
-    if (std::find(names.begin(), names.begin() + static_cast<long>(i), names[i]) !=
-        names.begin() + static_cast<long>(i))
-      throw std::invalid_argument("param_names names '" + names[i] + "' twice");
-  }
+  CompensationNavigation(config);  // the stack the face will run: a bad value is named at make
   FaceSpec spec;
   spec.name = "compensation";
   spec.step_seconds = 0.02;

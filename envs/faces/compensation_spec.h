@@ -3,6 +3,7 @@
 // that a frozen compensation policy can read its face_config without the face.
 #pragma once
 
+#include "envs/episode/navigation_config.h"
 #include "envs/faces/env_spec.h"
 
 namespace barn {
@@ -12,5 +13,9 @@ inline constexpr int kCompensationSteps = 5;
 
 // The spec under a config; throws std::invalid_argument naming a bad config value.
 FaceSpec CompensationSpec(const ConfigMap& config);
+// The navigation stack the face runs under a config: the profile's with its planner at the
+// hierarchy's 10 Hz, rc50 and the fixed parameters (validated; throws
+// std::invalid_argument naming a bad value).
+NavigationConfig CompensationNavigation(const ConfigMap& config);
 
 }  // namespace barn

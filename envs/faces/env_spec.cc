@@ -115,4 +115,14 @@ std::vector<std::string> ConfigReader::StringList(const std::string& name) const
   WrongType(name, "string list", v);
 }
 
+std::vector<std::string> ConfigReader::DistinctStringList(const std::string& name) const {
+  std::vector<std::string> list = StringList(name);
+  for (size_t i = 0; i < list.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (list[j] == list[i]) throw std::invalid_argument(name + " names '" + list[i] + "' twice");
+    }
+  }
+  return list;
+}
+
 }  // namespace barn

@@ -66,6 +66,8 @@ class ConfigReader {
   std::string String(const std::string& name) const;
   std::vector<double> FloatList(const std::string& name) const;
   std::vector<std::string> StringList(const std::string& name) const;
+  // StringList, refusing a list that names an entry twice (the message names both).
+  std::vector<std::string> DistinctStringList(const std::string& name) const;
 
  private:
   const ConfigValue& Get(const std::string& name) const;

@@ -23,11 +23,7 @@ TuningFace::TuningFace(const ConfigMap& config) : spec_(TuningSpec(config)) {
   weights_ = {read.Float("r_arrival"), read.Float("r_collision"), read.Float("w_progress"),
               read.Float("step_penalty")};
   observe_ = read.StringList("observe");
-  nav_ = ProfileConfig(ParseProfile(read.String("profile")), TuningPlanner(config));
-  nav_.controller = ParseController(read.String("controller"));
-  nav_.laser_noise = read.Bool("laser_noise");
-  nav_.planner_latency = read.Float("planner_latency");
-  nav_.Validate();
+  nav_ = TuningNavigation(config);
   worlds_ = std::make_unique<WorldPicker>(read.String("world_set"),
                                           BarnDataDirFromEnvironment(read.String("data_dir")));
 }

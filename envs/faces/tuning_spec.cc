@@ -1,6 +1,5 @@
 #include "envs/faces/tuning_spec.h"
 
-#include <algorithm>
 #include <stdexcept>
 
 #include "envs/episode/fidelity_params.h"
@@ -76,28 +75,32 @@ TuningAction TuningActionFor(const ConfigMap& config) {
   return action;
 }
 
+NavigationConfig TuningNavigation(const ConfigMap& config) {
+  const LocalPlannerKind planner = TuningPlanner(config);
+  const std::vector<ConfigFieldSpec> fields = TuningConfigFields(planner);
+  const ConfigReader read(fields, config);
+  NavigationConfig nav = ProfileConfig(ParseProfile(read.String("profile")), planner);
+  nav.controller = ParseController(read.String("controller"));
+  nav.laser_noise = read.Bool("laser_noise");
+  nav.planner_latency = read.Float("planner_latency");
+  nav.Validate();
+  return nav;
+}
+
 FaceSpec TuningSpec(const ConfigMap& config) {
   const LocalPlannerKind planner = TuningPlanner(config);
   const std::vector<ConfigFieldSpec> fields = TuningConfigFields(planner);
   const ConfigReader read(fields, config);
-  // The stack the face will run, validated now (a bad profile or latency is named at make).
-  NavigationConfig stack = ProfileConfig(ParseProfile(read.String("profile")), planner);
-  stack.planner_latency = read.Float("planner_latency");
-  stack.Validate();
+  TuningNavigation(config);  // the stack the face will run: a bad value is named at make
   FaceSpec spec;
   spec.name = "tuning";
   spec.step_seconds = 1.0;
   spec.max_episode_steps = 100;
   spec.config = fields;
   spec.policy_roles = {"compensation"};  // drives controller rc50
-  const std::vector<std::string> tuned = read.StringList("tuned_params");
+  const std::vector<std::string> tuned = read.DistinctStringList("tuned_params");
   const std::vector<double> low = read.FloatList("param_low"), high = read.FloatList("param_high");
   if (tuned.empty()) throw std::invalid_argument("tuned_params must name at least one parameter");
-  for (size_t i = 0; i < tuned.size(); ++i) {
-    if (std::find(tuned.begin(), tuned.begin() + static_cast<long>(i), tuned[i]) !=
-        tuned.begin() + static_cast<long>(i))
-      throw std::invalid_argument("tuned_params names '" + tuned[i] + "' twice");
-  }
   if (low.size() != tuned.size() || high.size() != tuned.size()) {
     throw std::invalid_argument("param_low and param_high need one value per tuned parameter (" +
                                 std::to_string(tuned.size()) + "), got " +
@@ -120,12 +123,7 @@ FaceSpec TuningSpec(const ConfigMap& config) {
   if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
   spec.observation.push_back(
       {"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"});
-  const std::vector<std::string> observe = read.StringList("observe");
-  for (size_t i = 0; i < observe.size(); ++i) {
-    if (std::find(observe.begin(), observe.begin() + static_cast<long>(i), observe[i]) !=
-        observe.begin() + static_cast<long>(i))
-      throw std::invalid_argument("observe names '" + observe[i] + "' twice");
-  }
+  const std::vector<std::string> observe = read.DistinctStringList("observe");
   for (const std::string& key : observe) {
     if (key == "goal") {
       spec.observation.push_back({"obs:goal",

@@ -14,6 +14,9 @@ namespace barn {
 FaceSpec TuningSpec(const ConfigMap& config);
 // The planner a tuning config names (its "planner", default teb).
 LocalPlannerKind TuningPlanner(const ConfigMap& config);
+// The navigation stack the face runs under a config (validated; throws
+// std::invalid_argument naming a bad value).
+NavigationConfig TuningNavigation(const ConfigMap& config);
 // The action's mapping under a valid config (see TuningSpec).
 TuningAction TuningActionFor(const ConfigMap& config);
 

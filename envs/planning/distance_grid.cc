@@ -7,20 +7,29 @@
 
 namespace barn {
 
-CellWindow CellWindow::Around(const Costmap& costmap, Point2 robot, double size_m) {
-  const double res = costmap.params().resolution;
-  const int cells = static_cast<int>(std::lround(size_m / res));
+namespace {
+
+// The square of `cells` from (x0, y0) on the shared grid, clipped to it: beyond it there is
+// no map.
+CellWindow Clipped(const Costmap& costmap, int x0, int y0, int cells) {
   CellWindow w;
-  w.x0 = static_cast<int>(std::floor((robot.x - size_m / 2 - costmap.origin_x()) / res));
-  w.y0 = static_cast<int>(std::floor((robot.y - size_m / 2 - costmap.origin_y()) / res));
-  // Clipped to the shared grid: beyond it there is no map.
-  const int x1 = std::min(w.x0 + cells, costmap.size_x()),
-            y1 = std::min(w.y0 + cells, costmap.size_y());
-  w.x0 = std::max(w.x0, 0);
-  w.y0 = std::max(w.y0, 0);
+  const int x1 = std::min(x0 + cells, costmap.size_x()),
+            y1 = std::min(y0 + cells, costmap.size_y());
+  w.x0 = std::max(x0, 0);
+  w.y0 = std::max(y0, 0);
   w.nx = std::max(0, x1 - w.x0);
   w.ny = std::max(0, y1 - w.y0);
   return w;
+}
+
+}  // namespace
+
+CellWindow CellWindow::Around(const Costmap& costmap, Point2 robot, double size_m) {
+  const double res = costmap.params().resolution;
+  return Clipped(costmap,
+                 static_cast<int>(std::floor((robot.x - size_m / 2 - costmap.origin_x()) / res)),
+                 static_cast<int>(std::floor((robot.y - size_m / 2 - costmap.origin_y()) / res)),
+                 static_cast<int>(std::lround(size_m / res)));
 }
 
 RollingWindow::RollingWindow(double size_m, double resolution)
@@ -36,16 +45,20 @@ void RollingWindow::Follow(Point2 robot) {
 
 CellWindow RollingWindow::On(const Costmap& costmap) const {
   const double res = costmap.params().resolution;
-  CellWindow w;
-  w.x0 = static_cast<int>(std::lround((origin_.x - costmap.origin_x()) / res));
-  w.y0 = static_cast<int>(std::lround((origin_.y - costmap.origin_y()) / res));
-  const int x1 = std::min(w.x0 + cells_, costmap.size_x()),
-            y1 = std::min(w.y0 + cells_, costmap.size_y());
-  w.x0 = std::max(w.x0, 0);
-  w.y0 = std::max(w.y0, 0);
-  w.nx = std::max(0, x1 - w.x0);
-  w.ny = std::max(0, y1 - w.y0);
-  return w;
+  return Clipped(costmap, static_cast<int>(std::lround((origin_.x - costmap.origin_x()) / res)),
+                 static_cast<int>(std::lround((origin_.y - costmap.origin_y()) / res)), cells_);
+}
+
+std::vector<uint8_t> BlockedCells(const Costmap& costmap, const CellWindow& window) {
+  const uint8_t* costs = costmap.costs();
+  const int map_nx = costmap.size_x(), stride = window.nx + 2;
+  std::vector<uint8_t> blocked(static_cast<size_t>(stride) * static_cast<size_t>(window.ny + 2), 0);
+  for (int y = 0; y < window.ny; ++y) {
+    const uint8_t* row = costs + static_cast<size_t>(window.y0 + y) * map_nx + window.x0;
+    uint8_t* out = blocked.data() + static_cast<size_t>(y + 1) * stride + 1;
+    for (int x = 0; x < window.nx; ++x) out[x] = row[x] >= kCostInscribed;
+  }
+  return blocked;
 }
 
 bool CellWindow::WorldToCell(const Costmap& costmap, Point2 p, int* cx, int* cy) const {
@@ -96,7 +109,8 @@ void DistanceGrid::MarkWithinRobot(int cx, int cy) {
   if (window_.Contains(cx, cy)) within_robot_[Index(cx, cy)] = 1;
 }
 
-bool DistanceGrid::SetTargetCells(const Costmap& costmap, const std::vector<Point2>& plan) {
+bool DistanceGrid::SetTargetCells(const Costmap& costmap, const std::vector<Point2>& plan,
+                                  const std::vector<uint8_t>& blocked) {
   queue_.clear();
   bool started = false;
   for (const Point2& p : DensifyPlan(plan, costmap.params().resolution)) {
@@ -111,11 +125,12 @@ bool DistanceGrid::SetTargetCells(const Costmap& costmap, const std::vector<Poin
     }
   }
   if (!started) return false;
-  Propagate(costmap);
+  Propagate(blocked);
   return true;
 }
 
-bool DistanceGrid::SetLocalGoal(const Costmap& costmap, const std::vector<Point2>& plan) {
+bool DistanceGrid::SetLocalGoal(const Costmap& costmap, const std::vector<Point2>& plan,
+                                const std::vector<uint8_t>& blocked) {
   int goal_x = -1, goal_y = -1;
   bool started = false;
   for (const Point2& p : DensifyPlan(plan, costmap.params().resolution)) {
@@ -132,27 +147,17 @@ bool DistanceGrid::SetLocalGoal(const Costmap& costmap, const std::vector<Point2
   local_goal_ = costmap.CellCenter(goal_x, goal_y);
   distance_[Index(goal_x, goal_y)] = 0;
   queue_.push_back(Index(goal_x, goal_y));
-  Propagate(costmap);
+  Propagate(blocked);
   return true;
 }
 
-void DistanceGrid::Propagate(const Costmap& costmap) {
-  // Which window cells stop the search: inscribed or lethal, unless inside the robot.
-  const uint8_t* costs = costmap.costs();
-  const int map_nx = costmap.size_x();
-  thread_local std::vector<uint8_t> blocked;
-  blocked.assign(distance_.size(), 0);
-  for (int y = 0; y < window_.ny; ++y) {
-    const uint8_t* row = costs + static_cast<size_t>(window_.y0 + y) * map_nx + window_.x0;
-    const size_t out = static_cast<size_t>(y + 1) * stride_ + 1;
-    for (int x = 0; x < window_.nx; ++x)
-      blocked[out + x] = row[x] >= kCostInscribed && !within_robot_[out + x];
-  }
+void DistanceGrid::Propagate(const std::vector<uint8_t>& blocked) {
   const int stride = stride_;
   // Neighbours in map_grid.cpp's order: -x, +x, -y, +y.
   auto visit = [&](int from, int to) {
     if (distance_[to] != unreachable_) return;  // visited
-    if (blocked[to]) {
+    // Inscribed or lethal stops the search, unless inside the robot.
+    if (blocked[to] && !within_robot_[to]) {
       distance_[to] = obstacle_;
       return;
     }

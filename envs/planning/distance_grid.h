@@ -60,12 +60,14 @@ class DistanceGrid {
   // the search (findBestPath does this on the path grid only).
   void MarkWithinRobot(int cx, int cy);
   // Path distances: every plan point (densified to one per cell) from the first inside the
-  // window up to where the plan leaves it is a source at 0 (setTargetCells). False when no
-  // plan point lies in the window.
-  bool SetTargetCells(const Costmap& costmap, const std::vector<Point2>& plan);
+  // window up to where the plan leaves it is a source at 0 (setTargetCells). `blocked`:
+  // BlockedCells of the window. False when no plan point lies in the window.
+  bool SetTargetCells(const Costmap& costmap, const std::vector<Point2>& plan,
+                      const std::vector<uint8_t>& blocked);
   // Goal distances from the local goal: the last plan point of the first stretch inside the
   // window (setLocalGoal). False when no plan point lies in the window.
-  bool SetLocalGoal(const Costmap& costmap, const std::vector<Point2>& plan);
+  bool SetLocalGoal(const Costmap& costmap, const std::vector<Point2>& plan,
+                    const std::vector<uint8_t>& blocked);
 
   // Cells of the shared grid; the cell must lie in the window.
   double Distance(int cx, int cy) const { return distance_[Index(cx, cy)]; }
@@ -80,7 +82,7 @@ class DistanceGrid {
   int Index(int cx, int cy) const {
     return (cy - window_.y0 + 1) * stride_ + (cx - window_.x0 + 1);
   }
-  void Propagate(const Costmap& costmap);
+  void Propagate(const std::vector<uint8_t>& blocked);
 
   CellWindow window_;
   int stride_ = 0;
@@ -93,6 +95,10 @@ class DistanceGrid {
   std::vector<int> queue_;  // window indices, FIFO
   Point2 local_goal_;
 };
+
+// The window's inscribed and lethal cells (1), in the grids' layout (the window with a
+// one-cell border, stride nx + 2): read once per cycle for both grids.
+std::vector<uint8_t> BlockedCells(const Costmap& costmap, const CellWindow& window);
 
 // base_local_planner's adjustPlanResolution: points inserted so that consecutive points lie
 // at most `resolution` apart.

@@ -132,25 +132,22 @@ void TebParams::Validate() const {
   Require(min_samples >= 2 && min_samples <= max_samples,
           "min_samples must be in [2, max_samples]");
   Require(max_samples <= 1000, "max_samples must be <= 1000");
-  Require(Finite(force_reinit_new_goal_dist) && force_reinit_new_goal_dist >= 0,
-          "force_reinit_new_goal_dist must be >= 0 m");
-  Require(Finite(force_reinit_new_goal_angular) && force_reinit_new_goal_angular >= 0,
-          "force_reinit_new_goal_angular must be >= 0 rad");
-  Require(Finite(xy_goal_tolerance) && xy_goal_tolerance >= 0, "xy_goal_tolerance must be >= 0 m");
-  Require(Finite(footprint_radius) && footprint_radius >= 0, "footprint_radius must be >= 0");
   Require(Finite(footprint_half_length) && footprint_half_length > 0,
           "footprint_half_length must be > 0");
   Require(Finite(footprint_half_width) && footprint_half_width > 0,
           "footprint_half_width must be > 0");
   Require(Finite(costmap_obstacles_behind_robot_dist),
           "costmap_obstacles_behind_robot_dist must be finite");
-  Require(Finite(obstacle_association_force_inclusion_factor) &&
-              obstacle_association_force_inclusion_factor >= 0,
-          "obstacle_association_force_inclusion_factor must be >= 0");
-  Require(Finite(obstacle_association_cutoff_factor) && obstacle_association_cutoff_factor >= 0,
-          "obstacle_association_cutoff_factor must be >= 0");
+  // Non-negative, finite fields.
   for (auto [value, name] :
-       {std::pair{global_plan_prune_distance, "global_plan_prune_distance"},
+       {std::pair{force_reinit_new_goal_dist, "force_reinit_new_goal_dist"},
+        {force_reinit_new_goal_angular, "force_reinit_new_goal_angular"},
+        {xy_goal_tolerance, "xy_goal_tolerance"},
+        {footprint_radius, "footprint_radius"},
+        {obstacle_association_force_inclusion_factor,
+         "obstacle_association_force_inclusion_factor"},
+        {obstacle_association_cutoff_factor, "obstacle_association_cutoff_factor"},
+        {global_plan_prune_distance, "global_plan_prune_distance"},
         {min_resolution_collision_check_angular, "min_resolution_collision_check_angular"},
         {shrink_horizon_min_duration, "shrink_horizon_min_duration"},
         {oscillation_v_eps, "oscillation_v_eps"},

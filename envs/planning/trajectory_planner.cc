@@ -56,9 +56,10 @@ void TrajectoryPlanner::GenerateTrajectory(const Costmap& costmap, const Pose2& 
   double path_distance = 0, goal_distance = 0, occupancy = 0;
   for (int i = 0; i < steps; ++i) {
     int cx, cy;
-    if (!window_.WorldToCell(costmap, {x, y}, &cx, &cy)) return;  // off the known map
+    if (!window().WorldToCell(costmap, {x, y}, &cx, &cy)) return;  // off the known map
     const double c = std::cos(theta), s = std::sin(theta);
-    const double footprint_cost = FootprintCost(costmap, {x, y, theta}, c, s, footprint_, &window_);
+    const double footprint_cost =
+        FootprintCost(costmap, {x, y, theta}, c, s, footprint_, &window());
     if (footprint_cost < 0) return;
     occupancy = std::max({occupancy, footprint_cost, static_cast<double>(costmap.Cost(cx, cy))});
     path_distance = path_grid_.Distance(cx, cy);
@@ -88,14 +89,14 @@ void TrajectoryPlanner::GenerateTrajectory(const Costmap& costmap, const Pose2& 
 DwaTrajectory TrajectoryPlanner::FindBestPath(const Costmap& costmap, const CellWindow& window,
                                               const Pose2& robot, const BodyTwist& twist,
                                               double sim_period) {
-  window_ = window;
   path_grid_.Reset(window);
   goal_grid_.Reset(window);
   // Obstacles under the robot's own footprint do not block its path distances.
   for (const auto& [cx, cy] : FootprintCells(costmap, window, robot, footprint_))
     path_grid_.MarkWithinRobot(cx, cy);
-  path_grid_.SetTargetCells(costmap, plan_);
-  goal_grid_.SetLocalGoal(costmap, plan_);
+  const std::vector<uint8_t> blocked = BlockedCells(costmap, window);
+  path_grid_.SetTargetCells(costmap, plan_, blocked);
+  goal_grid_.SetLocalGoal(costmap, plan_, blocked);
   return CreateTrajectories(costmap, robot, twist, sim_period);
 }
 
@@ -188,7 +189,7 @@ DwaTrajectory TrajectoryPlanner::CreateTrajectories(const Costmap& costmap, cons
       const Point2 ahead{end.x + p.heading_lookahead * std::cos(end.yaw),
                          end.y + p.heading_lookahead * std::sin(end.yaw)};
       int cx, cy;
-      if (window_.WorldToCell(costmap, ahead, &cx, &cy)) {
+      if (window().WorldToCell(costmap, ahead, &cx, &cy)) {
         const double ahead_distance = goal_grid_.Distance(cx, cy);
         // As written in ROS: a clockwise sample is refused by stuck_left and a
         // counter-clockwise one by stuck_right (the flags below are set the other way).

@@ -85,6 +85,8 @@ class TrajectoryPlanner {
   bool escaping() const { return escaping_; }
   const DistanceGrid& path_grid() const { return path_grid_; }
   const DistanceGrid& goal_grid() const { return goal_grid_; }
+  // The rolling window of the last FindBestPath (the grids').
+  const CellWindow& window() const { return path_grid_.window(); }
 
  private:
   // The rollout of one sample from the measured velocities (m/s sideways included).
@@ -105,7 +107,6 @@ class TrajectoryPlanner {
   Footprint footprint_;
   std::vector<Point2> plan_;
   DistanceGrid path_grid_, goal_grid_;
-  CellWindow window_;
   bool stuck_left_ = false, stuck_right_ = false, rotating_left_ = false, rotating_right_ = false;
   bool escaping_ = false;
   Point2 prev_;   // where the last in-place rotation was chosen

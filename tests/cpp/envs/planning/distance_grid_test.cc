@@ -99,9 +99,9 @@ TEST(DistanceGridTest, PathAndGoalDistancesMatchABruteForce) {
 
   DistanceGrid path, goal;
   path.Reset(w);
-  ASSERT_TRUE(path.SetTargetCells(costmap, plan));
+  ASSERT_TRUE(path.SetTargetCells(costmap, plan, BlockedCells(costmap, w)));
   goal.Reset(w);
-  ASSERT_TRUE(goal.SetLocalGoal(costmap, plan));
+  ASSERT_TRUE(goal.SetLocalGoal(costmap, plan, BlockedCells(costmap, w)));
   // Sources: the densified plan's cells until it leaves the window; the goal is the last.
   std::vector<std::pair<int, int>> sources;
   for (const Point2& p : DensifyPlan(plan, 0.05)) {
@@ -138,7 +138,7 @@ TEST(DistanceGridTest, ObstaclesUnderTheRobotDoNotBlockThePathGrid) {
   path.Reset(w);
   int cx, cy;
   ASSERT_TRUE(costmap.WorldToCell(0.0, 1.0, &cx, &cy));
-  ASSERT_TRUE(path.SetTargetCells(costmap, {{0, -1.0}}));
+  ASSERT_TRUE(path.SetTargetCells(costmap, {{0, -1.0}}, BlockedCells(costmap, w)));
   EXPECT_EQ(path.Distance(cx, cy), path.unreachable_distance());  // behind the wall
   // With the wall's cells around x = 0 inside the robot, the search passes through them.
   path.Reset(w);
@@ -149,7 +149,7 @@ TEST(DistanceGridTest, ObstaclesUnderTheRobotDoNotBlockThePathGrid) {
       path.MarkWithinRobot(wx + dx, wy + dy);
     }
   }
-  ASSERT_TRUE(path.SetTargetCells(costmap, {{0, -1.0}}));
+  ASSERT_TRUE(path.SetTargetCells(costmap, {{0, -1.0}}, BlockedCells(costmap, w)));
   EXPECT_LT(path.Distance(cx, cy), path.obstacle_distance());
 }
 
