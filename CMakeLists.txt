@@ -93,10 +93,12 @@ barn_add_library(barn_faces envs/faces
   SOURCES env_spec.cc env_face.cc face_observations.cc policy.cc frozen_policies.cc
           tuning_spec.cc tuning_face.cc compensation_spec.cc compensation_face.cc face_registry.cc
   DEPENDS barn_episode Eigen3::Eigen msgpackc-cxx)
-# The env server: wire format, a worker's env host, the supervising process.
+# The env server: wire format, a worker's env host, the limits, the request handlers and
+# the workers they reach (processes or in-process), the connection gate, the supervisor.
 barn_add_library(barn_server server
-  SOURCES wire.cc env_host.cc worker_main.cc worker_pool.cc request_handlers.cc supervisor.cc
-          curve_auth.cc
+  SOURCES wire.cc env_host.cc worker_main.cc worker_pool.cc in_process_workers.cc
+          server_limits.cc data_roots.cc world_set_check.cc reply_ledger.cc request_handlers.cc
+          connection_gate.cc supervisor.cc curve_auth.cc
   DEPENDS barn_faces cppzmq spdlog::spdlog)
 
 add_executable(barn-worlds worlds/barn_worlds_main.cc)

@@ -1,7 +1,10 @@
 // barn-server: the env server (proto/PROTOCOL.md).
-//   barn-server [--bind tcp://127.0.0.1:5555] [--workers N] [--max-message-bytes B]
-//               [--idle-timeout S] [--log-level debug|info|warn|error]
+//   barn-server [--bind tcp://127.0.0.1:5555] [--workers N] [--data-root DIR]...
+//               [limits: --max-message-bytes B --max-reply-bytes B --max-envs-per-group N ...]
+//               [--idle-timeout S] [--worker-timeout S] [--heartbeat-timeout S]
+//               [--log-level debug|info|warn|error]
 //               [--curve-secret-key FILE --curve-authorized-keys DIR | --insecure-public-bind]
+//   (barn-server --help lists every limit with its default.)
 //   barn-server keygen DIR [--name NAME]     writes DIR/NAME.key and DIR/NAME.key_secret
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -10,6 +13,7 @@
 #include <cstdio>
 
 #include "common/command_line.h"
+#include "server/curve_auth.h"
 #include "server/supervisor.h"
 #include "server/worker_main.h"
 
@@ -38,14 +42,49 @@ int main(int argc, char** argv) {
   app.add_option("--workers", options.pool.workers,
                  "worker processes (default: the number of cores)")
       ->check(IntegerIn(1, 256));
-  app.add_option("--max-message-bytes", options.limits.max_message_bytes,
-                 "larger requests are refused")
-      ->capture_default_str()
-      ->check(IntegerIn(1024, 1L << 30));
-  app.add_option("--idle-timeout", options.limits.idle_timeout,
+  app.add_option("--data-root", options.data_roots,
+                 "a folder under which clients may name a dataset as data_dir (repeatable; "
+                 "default: $BARN_DATA_DIR if set, else none)");
+  ServerLimits& limits = options.limits;
+  const auto limit = [&](const char* flag, auto& value, const char* help, long low, long high) {
+    app.add_option(flag, value, help)
+        ->capture_default_str()
+        ->check(IntegerIn(low, high))
+        ->group("Limits");
+  };
+  limit("--max-message-bytes", limits.max_message_bytes, "larger requests are refused (too_large)",
+        1024, 1L << 30);
+  limit("--max-reply-bytes", limits.max_reply_bytes,
+        "a reply (render, step, reset) larger than this is refused before any work", 1024,
+        1L << 31);
+  limit("--max-envs-per-group", limits.max_envs_per_group, "envs in one group", 1, 1 << 20);
+  limit("--max-groups-per-connection", limits.max_groups_per_connection,
+        "groups one connection may hold", 1, 1 << 20);
+  limit("--max-envs-per-connection", limits.max_envs_per_connection,
+        "envs over the groups of one connection", 1, 1 << 20);
+  limit("--max-groups", limits.max_groups, "groups on the server", 1, 1 << 20);
+  limit("--max-envs", limits.max_envs, "envs on the server", 1, 1 << 22);
+  limit("--max-queued-bytes-per-peer", limits.max_queued_bytes_per_peer,
+        "unread reply bytes of one connection before its requests are refused", 1024, 1L << 40);
+  limit("--max-queued-bytes", limits.max_queued_bytes, "unread reply bytes over all connections",
+        1024, 1L << 42);
+  limit("--max-requests-queued-per-group", limits.max_requests_queued_per_group,
+        "requests waiting behind a group's running one", 1, 1 << 16);
+  limit("--max-connections", limits.max_connections,
+        "client connections (lowered to what the file descriptor limit allows)", 1, 1 << 20);
+  app.add_option("--idle-timeout", limits.idle_timeout,
                  "seconds without a request before a group is reclaimed")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--worker-timeout", options.pool.worker_timeout,
+                 "seconds a worker may take for one request before it is replaced")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--heartbeat-timeout", options.pool.heartbeat_timeout,
+                 "seconds without a worker's heartbeat (it sends 5 a second) before it is "
+                 "replaced as stopped or frozen")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 3600.0));
   app.add_option("--curve-secret-key", options.curve_secret_key,
                  "the server's CURVE secret key file (Z85, from barn-server keygen): clients "
                  "must then encrypt and present an authorised key");

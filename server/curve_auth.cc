@@ -14,18 +14,10 @@
 namespace barn {
 namespace {
 
-constexpr const char* kZapEndpoint = "inproc://zeromq.zap.01";
-
 bool IsZ85Key(const std::string& key) {
   if (key.size() != 40) return false;
   uint8_t binary[32];
   return zmq_z85_decode(binary, key.c_str()) != nullptr;
-}
-
-std::string Z85ToBinary(const std::string& key) {
-  uint8_t binary[32];
-  zmq_z85_decode(binary, key.c_str());
-  return std::string(reinterpret_cast<const char*>(binary), 32);
 }
 
 std::string Trim(const std::string& text) {
@@ -35,6 +27,12 @@ std::string Trim(const std::string& text) {
 }
 
 }  // namespace
+
+std::string Z85ToBinary(const std::string& key) {
+  uint8_t binary[32];
+  zmq_z85_decode(binary, key.c_str());
+  return std::string(reinterpret_cast<const char*>(binary), 32);
+}
 
 bool IsLocalEndpoint(const std::string& endpoint) {
   if (endpoint.rfind("ipc://", 0) == 0 || endpoint.rfind("inproc://", 0) == 0) return true;
@@ -102,55 +100,6 @@ std::set<std::string> ReadAuthorizedKeys(const std::string& path) {
   if (keys.empty())
     throw std::runtime_error("--curve-authorized-keys " + path + ": no *.key file in it");
   return keys;
-}
-
-ZapHandler::ZapHandler(zmq::context_t& context, std::set<std::string> authorized_z85)
-    : context_(context), socket_(context, zmq::socket_type::rep) {
-  for (const std::string& key : authorized_z85) authorized_.insert(Z85ToBinary(key));
-  socket_.set(zmq::sockopt::linger, 0);
-  // Bound before any CURVE socket binds, so that no handshake finds no handler.
-  socket_.bind(kZapEndpoint);
-  thread_ = std::thread([this] { Serve(); });
-}
-
-ZapHandler::~ZapHandler() {
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
-}
-
-void ZapHandler::Serve() {
-  while (!stop_) {
-    zmq::pollitem_t item{static_cast<void*>(socket_), 0, ZMQ_POLLIN, 0};
-    try {
-      if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) == 0) continue;
-      std::vector<zmq::message_t> request;
-      if (!zmq::recv_multipart(socket_, std::back_inserter(request))) continue;
-      // version, request id, domain, address, identity, mechanism, credentials...
-      const std::string version = request.size() > 0 ? request[0].to_string() : "";
-      const std::string id = request.size() > 1 ? request[1].to_string() : "";
-      const std::string address = request.size() > 3 ? request[3].to_string() : "?";
-      const std::string mechanism = request.size() > 5 ? request[5].to_string() : "";
-      const bool admit = version == "1.0" && mechanism == "CURVE" && request.size() >= 7 &&
-                         authorized_.count(request[6].to_string()) > 0;
-      if (admit) {
-        ++admitted_;
-      } else {
-        ++refused_;
-        spdlog::warn("refused a {} client from {}: its key is not authorised",
-                     mechanism.empty() ? "?" : mechanism, address);
-      }
-      const std::string reply_version = "1.0", status = admit ? "200" : "400",
-                        text = admit ? "OK" : "unauthorised key", empty;
-      // version, request id, status code, status text, user id, metadata
-      const std::vector<zmq::const_buffer> reply{zmq::buffer(reply_version), zmq::buffer(id),
-                                                 zmq::buffer(status),        zmq::buffer(text),
-                                                 zmq::buffer(empty),         zmq::buffer(empty)};
-      zmq::send_multipart(socket_, reply);
-    } catch (const zmq::error_t& error) {
-      if (error.num() == ETERM) return;
-      if (error.num() != EINTR) spdlog::error("ZAP handler: {}", error.what());
-    }
-  }
 }
 
 }  // namespace barn

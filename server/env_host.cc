@@ -88,15 +88,24 @@ EnvHost::Group& EnvHost::Find(const MsgpackValue& request) {
 std::string EnvHost::Make(const MsgpackValue& request) {
   const int64_t id = request.Get("group").Integer();
   const std::string face = request.Get("face").String();
-  MsgpackValue config_value = request;
-  const ConfigMap config =
-      request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
+  MsgpackValue field = request;
+  ConfigMap config = request.Find("config", &field) ? wire::ReadConfig(field) : ConfigMap{};
+  // The supervisor resolved the dataset folder (within its data roots) for every env.
+  if (request.Find("data_dir", &field) && !field.String().empty())
+    config["data_dir"] = field.String();
   const std::vector<MsgpackValue> seeds = request.Get("seeds").Array();
+  std::vector<int64_t> indices;
+  if (request.Find("env_ids", &field)) {
+    for (const MsgpackValue& index : field.Array()) indices.push_back(index.Integer());
+  }
+  if (!indices.empty() && indices.size() != seeds.size())
+    throw RequestError("bad_request", "make: env_ids and seeds differ in length");
   Group group;
-  for (const MsgpackValue& seed : seeds) {
+  for (size_t k = 0; k < seeds.size(); ++k) {
     Env env;
+    env.index = indices.empty() ? static_cast<int64_t>(k) : indices[k];
     env.face = MakeFace(face, config);
-    env.pending_seed = OptionalSeed(seed);
+    env.pending_seed = OptionalSeed(seeds[k]);
     group.envs.push_back(std::move(env));
   }
   if (group.envs.empty()) throw RequestError("bad_request", "make needs at least one env");
@@ -119,27 +128,39 @@ std::string EnvHost::Reset(const MsgpackValue& request) {
       (has_options && option_list.size() != envs.size())) {
     throw RequestError("bad_request", "reset: seeds and options need one entry per reset env");
   }
+  // Everything is read and checked before the first env resets: a failed reset changes none.
+  struct Planned {
+    Env* env;
+    std::optional<uint64_t> seed;
+    ResetOptions options;
+  };
+  std::vector<Planned> plan;
   for (size_t k = 0; k < envs.size(); ++k) {
     const int64_t local = envs[k].Integer();
     if (local < 0 || local >= static_cast<int64_t>(group.envs.size()))
       throw RequestError("bad_request", "bad env index");
     Env& env = group.envs[static_cast<size_t>(local)];
-    std::optional<uint64_t> seed = has_seeds ? OptionalSeed(seed_list[k]) : std::nullopt;
-    if (!seed && env.pending_seed) seed = env.pending_seed;
-    env.pending_seed.reset();
-    ResetOptions reset_options;
+    Planned planned{&env, has_seeds ? OptionalSeed(seed_list[k]) : std::nullopt, {}};
     MsgpackValue index = request;
     if (has_options && !option_list[k].IsNil() && option_list[k].Find("world_index", &index)) {
       const int64_t world = index.Integer();
-      if (world < 0 || world > std::numeric_limits<int>::max())
-        throw RequestError("bad_request",
-                           "world_index " + std::to_string(world) + " is out of range");
-      reset_options.world_index = static_cast<int>(world);
+      if (world < 0 || world >= env.face->world_count()) {
+        throw RequestError("bad_request", "env " + std::to_string(env.index) + ": world_index " +
+                                              std::to_string(world) + " is out of range");
+      }
+      planned.options.world_index = static_cast<int>(world);
     }
+    plan.push_back(planned);
+  }
+  for (Planned& planned : plan) {
+    Env& env = *planned.env;
+    std::optional<uint64_t> seed = planned.seed;
+    if (!seed && env.pending_seed) seed = env.pending_seed;
+    env.pending_seed.reset();
     try {
-      env.face->Reset(seed, reset_options, &env.obs, &env.info);
+      env.face->Reset(seed, planned.options, &env.obs, &env.info);
     } catch (const std::invalid_argument& error) {
-      throw RequestError("bad_request", error.what());
+      throw RequestError("bad_request", "env " + std::to_string(env.index) + ": " + error.what());
     }
     env.has_obs = true;
   }
@@ -157,17 +178,20 @@ std::string EnvHost::Step(const MsgpackValue& request) {
                                              std::to_string(count) + ", " + std::to_string(width) +
                                              ")");
   }
+  for (const Env& env : group.envs) {
+    if (!env.has_obs)  // checked for all before any env steps
+      throw RequestError("bad_request", "env " + std::to_string(env.index) + " was never reset");
+  }
   std::vector<StepOutcome> outcomes;
   for (int64_t i = 0; i < count; ++i) {
     Env& env = group.envs[static_cast<size_t>(i)];
-    if (!env.has_obs)
-      throw RequestError("bad_request", "env " + std::to_string(i) + " was never reset");
     std::vector<float> a(static_cast<size_t>(width));
     std::memcpy(a.data(), action.bytes.data() + i * width * 4, static_cast<size_t>(width) * 4);
     try {
       outcomes.push_back(env.face->Step(a, &env.obs, &env.info));
     } catch (const std::invalid_argument& error) {
-      throw RequestError("invalid_action", "env " + std::to_string(i) + ": " + error.what());
+      throw RequestError("invalid_action",
+                         "env " + std::to_string(env.index) + ": " + error.what());
     }
   }
   return Reply(group, &outcomes);

@@ -25,6 +25,7 @@ class EnvHost {
 
  private:
   struct Env {
+    int64_t index = 0;  // in the client's group (errors name it)
     std::unique_ptr<EnvFace> face;
     std::optional<uint64_t> pending_seed;  // from make, used by a first reset without a seed
     Observation obs;

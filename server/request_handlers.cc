@@ -7,9 +7,13 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <random>
 
 #include "common/random.h"
 #include "envs/faces/face_registry.h"
+#include "envs/faces/policy.h"
+#include "worlds/barn_dataset.h"
+#include "worlds/world_render.h"
 
 namespace barn {
 
@@ -33,6 +37,40 @@ FaceSpec SpecFor(const std::string& name, const ConfigMap& config) {
   } catch (const std::invalid_argument& error) {
     throw RequestError("bad_config", error.what());
   }
+}
+
+// A string config value, or the spec's default for it.
+std::string ConfigString(const ConfigMap& config, const FaceSpec& spec, const std::string& key) {
+  if (auto it = config.find(key); it != config.end()) {
+    if (const auto* text = std::get_if<std::string>(&it->second)) return *text;
+  }
+  for (const ConfigFieldSpec& field : spec.config) {
+    if (field.name == key) {
+      if (const auto* text = std::get_if<std::string>(&field.default_value)) return *text;
+    }
+  }
+  return "";
+}
+
+// An upper bound on the bytes one env adds to a reset or step reply of this spec (arrays'
+// data, and the info strings, which are world ids of at most a few dozen characters).
+size_t ReplyBytesPerEnv(const FaceSpec& spec) {
+  size_t bytes = 8 + 1 + 1;  // reward, terminated, truncated
+  for (const ArraySpec& a : spec.observation) bytes += static_cast<size_t>(a.size()) * 4;
+  for (const ArraySpec& a : spec.info) {
+    if (a.dtype == DType::kString)
+      bytes += 64;
+    else
+      bytes += static_cast<size_t>(a.size()) * (a.dtype == DType::kBool ? 1 : 8);
+  }
+  return bytes;
+}
+constexpr size_t kReplyOverheadBytes = 4096;  // keys, dtypes, shapes of a reply's arrays
+
+// The bytes of one render frame (RGB, the renderer's fixed view).
+size_t FrameBytes() {
+  const WorldView view;
+  return static_cast<size_t>(view.width_px()) * static_cast<size_t>(view.height_px()) * 3;
 }
 
 // The workers' replies to one request, unpacked once. Rows are gathered from them in the
@@ -94,20 +132,34 @@ std::function<void(Packer&)> ArrayField(wire::Array array) {
   return [a = std::move(array)](Packer& p) { wire::PackArray(p, a); };
 }
 
+// A worker's error reply as (code, message); nullopt for a success.
+std::optional<std::pair<std::string, std::string>> WorkerError(const std::string& reply) {
+  try {
+    const msgpack::object_handle handle = msgpack::unpack(reply.data(), reply.size());
+    const MsgpackValue value(handle.get(), "");
+    if (value.Get("ok").Bool()) return std::nullopt;
+    const MsgpackValue error = value.Get("error");
+    return std::make_pair(error.Get("code").String(), error.Get("message").String());
+  } catch (const std::exception& error) {
+    return std::make_pair(std::string("internal"),
+                          std::string("unreadable worker reply: ") + error.what());
+  }
+}
+
 }  // namespace
 
 const std::vector<RequestHandlers::Op>& RequestHandlers::Ops() {
   static const std::vector<Op> ops = {
-      {"hello", &RequestHandlers::Hello},
-      {"ping", &RequestHandlers::Ping},
-      {"spec", &RequestHandlers::Spec},
-      {"make", &RequestHandlers::Make},
-      {"reset", &RequestHandlers::Reset},
-      {"step", &RequestHandlers::Step},
-      {"load_policy", &RequestHandlers::LoadPolicy},
-      {"render", &RequestHandlers::Render},
-      {"close", &RequestHandlers::Close},
-      {"stats", &RequestHandlers::Stats},
+      {"hello", &RequestHandlers::Hello, false},
+      {"ping", &RequestHandlers::Ping, false},
+      {"spec", &RequestHandlers::Spec, false},
+      {"make", &RequestHandlers::Make, false},
+      {"reset", &RequestHandlers::Reset, true},
+      {"step", &RequestHandlers::Step, true},
+      {"load_policy", &RequestHandlers::LoadPolicy, true},
+      {"render", &RequestHandlers::Render, true},
+      {"close", &RequestHandlers::Close, true},
+      {"stats", &RequestHandlers::Stats, false},
   };
   return ops;
 }
@@ -118,16 +170,41 @@ std::vector<std::string> RequestHandlers::OpNames() {
   return names;
 }
 
-RequestHandlers::RequestHandlers(WorkerPool& workers, RequestLimits limits)
-    : workers_(workers), limits_(limits) {}
+RequestHandlers::RequestHandlers(WorkerLink& workers, ServerLimits limits, DataRoots data_roots,
+                                 ReplySink sink, ConnectionState connections)
+    : workers_(workers),
+      limits_(limits),
+      data_roots_(std::move(data_roots)),
+      sink_(std::move(sink)),
+      connections_(std::move(connections)) {
+  limits_.Validate();
+}
+
+int64_t RequestHandlers::NewGroupHandle() const {
+  // From the system's entropy source: a handle cannot be guessed from another one.
+  static std::random_device entropy;
+  while (true) {
+    const uint64_t draw = (static_cast<uint64_t>(entropy()) << 32) ^ entropy();
+    const int64_t handle = static_cast<int64_t>(draw & ((uint64_t{1} << 53) - 1));
+    if (handle > 0 && !groups_.count(handle)) return handle;
+  }
+}
 
 void RequestHandlers::WorkerLost(int slot, const std::string& why) {
   for (auto& [id, group] : groups_) {
     if (group.envs_of.count(slot) && !group.lost) {
       group.lost = true;
-      group.lost_reason = "the worker hosting part of env group " + std::to_string(id) + " died (" +
-                          why + "); make the group again";
+      group.lost_reason =
+          "the worker hosting part of this env group died (" + why + "); make the group again";
     }
+  }
+  std::vector<uint64_t> waiting;
+  for (const auto& [tag, job] : jobs_) {
+    if (job.waiting.count(slot)) waiting.push_back(tag);
+  }
+  for (uint64_t tag : waiting) {
+    Fail(tag, "worker_lost",
+         "a worker died while serving this request (" + why + "); make the group again");
   }
 }
 
@@ -141,9 +218,9 @@ RequestHandlers::Group& RequestHandlers::FindGroup(const MsgpackValue& request, 
   return it->second;
 }
 
-void RequestHandlers::Hello(const MsgpackValue& request, MsgpackMap& reply) {
-  MsgpackValue version = request;
-  if (request.Find("protocol", &version) && version.Integer() != wire::kProtocolVersion) {
+void RequestHandlers::Hello(Call& call) {
+  MsgpackValue version = call.request;
+  if (call.request.Find("protocol", &version) && version.Integer() != wire::kProtocolVersion) {
     throw RequestError("version_mismatch",
                        "server speaks protocol " + std::to_string(wire::kProtocolVersion) +
                            ", client asked for " + std::to_string(version.Integer()));
@@ -154,44 +231,99 @@ void RequestHandlers::Hello(const MsgpackValue& request, MsgpackMap& reply) {
     names.push_back(face.name);
     env_ids.AddValue(face.name, face.env_id);
   }
-  reply.AddValue("protocol", wire::kProtocolVersion)
+  call.reply.AddValue("protocol", wire::kProtocolVersion)
       .AddValue("server", std::string("barn-gym 0.1.0"))
       .AddValue("faces", names)
       .AddMap("env_ids", std::move(env_ids))
-      .AddMap("limits", MsgpackMap()
-                            .AddValue("max_message_bytes", limits_.max_message_bytes)
-                            .AddValue("max_envs_per_group", limits_.max_envs_per_group)
-                            .AddValue("workers", workers_.size()));
+      .AddMap("limits",
+              MsgpackMap()
+                  .AddValue("max_message_bytes", limits_.max_message_bytes)
+                  .AddValue("max_reply_bytes", limits_.max_reply_bytes)
+                  .AddValue("max_envs_per_group", limits_.max_envs_per_group)
+                  .AddValue("max_groups_per_connection", limits_.max_groups_per_connection)
+                  .AddValue("max_envs_per_connection", limits_.max_envs_per_connection)
+                  .AddValue("max_groups", limits_.max_groups)
+                  .AddValue("max_envs", limits_.max_envs)
+                  .AddValue("max_queued_bytes_per_peer", limits_.max_queued_bytes_per_peer)
+                  .AddValue("max_connections", limits_.max_connections)
+                  .AddValue("workers", workers_.size()));
 }
 
-void RequestHandlers::Ping(const MsgpackValue&, MsgpackMap&) {}
+void RequestHandlers::Ping(Call&) {}
 
-void RequestHandlers::Spec(const MsgpackValue& request, MsgpackMap& reply) {
-  MsgpackValue config_value = request;
+void RequestHandlers::Spec(Call& call) {
+  MsgpackValue config_value = call.request;
   const ConfigMap config =
-      request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
-  const FaceSpec spec = SpecFor(request.Get("face").String(), config);
-  reply.Add("spec", [spec](Packer& p) { wire::PackSpec(p, spec); });
+      call.request.Find("config", &config_value) ? wire::ReadConfig(config_value) : ConfigMap{};
+  const FaceSpec spec = SpecFor(call.request.Get("face").String(), config);
+  call.reply.Add("spec", [spec](Packer& p) { wire::PackSpec(p, spec); });
 }
 
-void RequestHandlers::Make(const MsgpackValue& request, MsgpackMap& reply) {
+void RequestHandlers::CheckCapacity(const std::string& peer, int64_t count) const {
+  int groups = 0, envs = 0, peer_groups = 0, peer_envs = 0;
+  for (const auto& [id, g] : groups_) {
+    ++groups;
+    envs += g.count;
+    if (g.owner == peer) {
+      ++peer_groups;
+      peer_envs += g.count;
+    }
+  }
+  const auto refuse = [](const std::string& what, long have, long limit, const char* flag) {
+    throw RequestError("limit_exceeded", what + ": " + std::to_string(have) + " of " +
+                                             std::to_string(limit) + " (" + flag +
+                                             "); close groups first");
+  };
+  if (peer_groups + 1 > limits_.max_groups_per_connection)
+    refuse("env groups of this connection", peer_groups, limits_.max_groups_per_connection,
+           "--max-groups-per-connection");
+  if (peer_envs + count > limits_.max_envs_per_connection)
+    refuse("envs of this connection (with the " + std::to_string(count) + " asked for)",
+           peer_envs + count, limits_.max_envs_per_connection, "--max-envs-per-connection");
+  if (groups + 1 > limits_.max_groups)
+    refuse("env groups on this server", groups, limits_.max_groups, "--max-groups");
+  if (envs + count > limits_.max_envs)
+    refuse("envs on this server (with the " + std::to_string(count) + " asked for)", envs + count,
+           limits_.max_envs, "--max-envs");
+}
+
+void RequestHandlers::Make(Call& call) {
+  const MsgpackValue& request = call.request;
   const std::string face = request.Get("face").String();
   MsgpackValue config_value = request;
   const bool has_config = request.Find("config", &config_value) && !config_value.IsNil();
   const ConfigMap config = has_config ? wire::ReadConfig(config_value) : ConfigMap{};
   const int64_t count = request.Get("count").Integer();
   if (count < 1 || count > limits_.max_envs_per_group) {
-    throw RequestError("bad_request", "count must be in [1, " +
-                                          std::to_string(limits_.max_envs_per_group) + "], got " +
-                                          std::to_string(count));
+    throw RequestError(count < 1 ? "bad_request" : "limit_exceeded",
+                       "count must be in [1, " + std::to_string(limits_.max_envs_per_group) +
+                           "] (--max-envs-per-group), got " + std::to_string(count));
   }
   MsgpackValue seed_value = request;
   std::optional<uint64_t> seed;
   if (request.Find("seed", &seed_value) && !seed_value.IsNil()) seed = seed_value.Unsigned();
   Group group;
+  group.owner = call.peer;
   group.face = face;
   group.spec = SpecFor(face, config);  // validates the config before any worker works
   group.count = static_cast<int>(count);
+  CheckCapacity(call.peer, count);
+  const size_t reply_bytes =
+      static_cast<size_t>(count) * ReplyBytesPerEnv(group.spec) + kReplyOverheadBytes;
+  if (reply_bytes > limits_.max_reply_bytes) {
+    throw RequestError("too_large", "a step reply of " + std::to_string(count) + " " + face +
+                                        " envs would be up to " + std::to_string(reply_bytes) +
+                                        " bytes, over the " +
+                                        std::to_string(limits_.max_reply_bytes) +
+                                        " of --max-reply-bytes: make fewer envs per group");
+  }
+  // The dataset: a client's data_dir only inside the server's roots; else the server's own.
+  const std::string requested_dir = ConfigString(config, group.spec, "data_dir");
+  const std::optional<std::string> data_dir =
+      requested_dir.empty() ? BarnDataDirFromEnvironment("") : data_roots_.Resolve(requested_dir);
+  group.world_count =
+      world_sets_.WorldCount(ConfigString(config, group.spec, "world_set"), data_dir);
+  group.was_reset.assign(static_cast<size_t>(count), false);
   // Env j goes to worker (start + j) % N, start = the least loaded worker, so that small
   // groups stay on few workers (a worker crash then touches only those).
   std::vector<int> load(static_cast<size_t>(workers_.size()), 0);
@@ -205,18 +337,20 @@ void RequestHandlers::Make(const MsgpackValue& request, MsgpackMap& reply) {
     group.placement.emplace_back(slot, static_cast<int>(group.envs_of[slot].size()));
     group.envs_of[slot].push_back(j);
   }
-  const int64_t group_id = next_group_++;
-  std::map<int, std::string> requests;
+  const int64_t group_id = NewGroupHandle();
+  WorkerReplyMap requests;
   for (const auto& [slot, envs] : group.envs_of) {
-    MsgpackMap request = WorkerRequest("make", group_id);
-    request.AddValue("face", face);
-    request.Add("config", [&](Packer& p) {
+    MsgpackMap worker_request = WorkerRequest("make", group_id);
+    worker_request.AddValue("face", face);
+    worker_request.Add("config", [&](Packer& p) {
       if (has_config)
         p.pack(config_value.object());
       else
         p.pack_map(0);
     });
-    request.Add("seeds", [&](Packer& p) {
+    worker_request.AddValue("data_dir", data_dir.value_or(""));
+    worker_request.AddValue("env_ids", envs);
+    worker_request.Add("seeds", [&](Packer& p) {
       p.pack_array(static_cast<uint32_t>(envs.size()));
       for (int j : envs) {
         if (seed)
@@ -225,19 +359,22 @@ void RequestHandlers::Make(const MsgpackValue& request, MsgpackMap& reply) {
           p.pack_nil();
       }
     });
-    requests[slot] = request.Bytes();
+    requests[slot] = worker_request.Bytes();
   }
-  workers_.Call(requests);
   group.last_used = std::chrono::steady_clock::now();
   const FaceSpec spec = group.spec;
   groups_[group_id] = std::move(group);
-  reply.AddValue("group", group_id).AddValue("count", count).Add("spec", [spec](Packer& p) {
-    wire::PackSpec(p, spec);
-  });
+  call.Defer(
+      group_id, std::move(requests),
+      [group_id, count, spec](const WorkerReplyMap&, MsgpackMap& reply) {
+        reply.AddValue("group", group_id).AddValue("count", count).Add("spec", [spec](Packer& p) {
+          wire::PackSpec(p, spec);
+        });
+      });
 }
 
-void RequestHandlers::MergeReplies(const Group& group, const std::map<int, std::string>& replies,
-                                   bool step, MsgpackMap& reply) {
+void RequestHandlers::MergeReplies(const Group& group, const WorkerReplyMap& replies, bool step,
+                                   MsgpackMap& reply) {
   const WorkerReplies parts(replies);
   const WorkerReplies::SlotRows rows(group.placement.begin(), group.placement.end());
   MsgpackMap obs;
@@ -257,7 +394,8 @@ void RequestHandlers::MergeReplies(const Group& group, const std::map<int, std::
   }
 }
 
-void RequestHandlers::Reset(const MsgpackValue& request, MsgpackMap& reply) {
+void RequestHandlers::Reset(Call& call) {
+  const MsgpackValue& request = call.request;
   int64_t group_id;
   Group& group = FindGroup(request, &group_id);
   const size_t n = static_cast<size_t>(group.count);
@@ -292,32 +430,36 @@ void RequestHandlers::Reset(const MsgpackValue& request, MsgpackMap& reply) {
     if (list.size() != n)
       throw RequestError("bad_request", "options needs " + std::to_string(n) + " entries");
     for (size_t j = 0; j < n; ++j) {
-      if (!list[j].IsNil()) {
-        if (!list[j].IsMap())
-          throw RequestError("bad_request", list[j].path() + ": expected a map or nil");
-        MsgpackValue index = list[j];
-        // Type and range are checked here, before any worker resets anything; the world
-        // set's own bound is the worker's.
-        if (list[j].Find("world_index", &index)) {
-          const int64_t world = index.Integer();
-          if (world < 0 || world > std::numeric_limits<int>::max()) {
-            throw RequestError("bad_request", index.path() + ": world_index " +
-                                                  std::to_string(world) + " is out of range");
-          }
+      if (list[j].IsNil()) continue;
+      if (!list[j].IsMap())
+        throw RequestError("bad_request", list[j].path() + ": expected a map or nil");
+      for (const std::string& key : list[j].Keys()) {
+        if (key != "world_index") {
+          throw RequestError("bad_request",
+                             list[j].path() + ": unknown reset option '" + key + "' (world_index)");
         }
-        options[j] = &list[j].object();
+        // The whole range is checked here, before any worker resets anything.
+        const MsgpackValue value = list[j].Get(key);
+        const int64_t world = value.Integer();
+        if (world < 0 || world >= group.world_count) {
+          throw RequestError("bad_request", value.path() + ": world_index " +
+                                                std::to_string(world) +
+                                                " is outside the group's world set of " +
+                                                std::to_string(group.world_count) + " worlds");
+        }
       }
+      options[j] = &list[j].object();
     }
   }
-  std::map<int, std::string> requests;
+  WorkerReplyMap requests;
   for (const auto& [slot, envs] : group.envs_of) {
     std::vector<int> locals;
     for (size_t local = 0; local < envs.size(); ++local) {
       if (mask[static_cast<size_t>(envs[local])]) locals.push_back(static_cast<int>(local));
     }
-    MsgpackMap request = WorkerRequest("reset", group_id);
-    request.AddValue("envs", locals);
-    request.Add("seeds", [&](Packer& p) {
+    MsgpackMap worker_request = WorkerRequest("reset", group_id);
+    worker_request.AddValue("envs", locals);
+    worker_request.Add("seeds", [&](Packer& p) {
       p.pack_array(static_cast<uint32_t>(locals.size()));
       for (int local : locals) {
         const auto& s = seeds[static_cast<size_t>(envs[static_cast<size_t>(local)])];
@@ -327,7 +469,7 @@ void RequestHandlers::Reset(const MsgpackValue& request, MsgpackMap& reply) {
           p.pack_nil();
       }
     });
-    request.Add("options", [&](Packer& p) {
+    worker_request.Add("options", [&](Packer& p) {
       p.pack_array(static_cast<uint32_t>(locals.size()));
       for (int local : locals) {
         const msgpack::object* o = options[static_cast<size_t>(envs[static_cast<size_t>(local)])];
@@ -337,15 +479,22 @@ void RequestHandlers::Reset(const MsgpackValue& request, MsgpackMap& reply) {
           p.pack_nil();
       }
     });
-    requests[slot] = request.Bytes();
+    requests[slot] = worker_request.Bytes();
   }
-  MergeReplies(group, workers_.Call(requests), false, reply);
+  call.Defer(group_id, std::move(requests),
+             [this, group_id, mask](const WorkerReplyMap& replies, MsgpackMap& reply) {
+               Group& g = groups_.at(group_id);
+               MergeReplies(g, replies, false, reply);
+               for (size_t j = 0; j < mask.size(); ++j) {
+                 if (mask[j]) g.was_reset[j] = true;
+               }
+             });
 }
 
-void RequestHandlers::Step(const MsgpackValue& request, MsgpackMap& reply) {
+void RequestHandlers::Step(Call& call) {
   int64_t group_id;
-  Group& group = FindGroup(request, &group_id);
-  const wire::Array action = wire::ReadArray(request.Get("action"));
+  Group& group = FindGroup(call.request, &group_id);
+  const wire::Array action = wire::ReadArray(call.request.Get("action"));
   const int64_t width = group.spec.action.size();
   if (action.dtype != DType::kFloat32 || action.shape.size() != 2 ||
       action.shape[0] != group.count || action.shape[1] != width) {
@@ -358,6 +507,10 @@ void RequestHandlers::Step(const MsgpackValue& request, MsgpackMap& reply) {
   }
   const size_t row = static_cast<size_t>(width) * 4;
   for (int64_t j = 0; j < group.count; ++j) {
+    if (!group.was_reset[static_cast<size_t>(j)]) {
+      throw RequestError("bad_request",
+                         "env " + std::to_string(j) + " was never reset: reset the group first");
+    }
     for (int64_t k = 0; k < width; ++k) {
       float v;
       std::memcpy(&v, action.bytes.data() + j * static_cast<int64_t>(row) + k * 4, 4);
@@ -368,7 +521,7 @@ void RequestHandlers::Step(const MsgpackValue& request, MsgpackMap& reply) {
       }
     }
   }
-  std::map<int, std::string> requests;
+  WorkerReplyMap requests;
   for (const auto& [slot, envs] : group.envs_of) {
     std::string rows;
     for (int j : envs) rows.append(action.bytes, static_cast<size_t>(j) * row, row);
@@ -381,16 +534,25 @@ void RequestHandlers::Step(const MsgpackValue& request, MsgpackMap& reply) {
                  })
             .Bytes();
   }
-  MergeReplies(group, workers_.Call(requests), true, reply);
-  env_steps_ += group.count;
+  call.Defer(group_id, std::move(requests),
+             [this, group_id](const WorkerReplyMap& replies, MsgpackMap& reply) {
+               const Group& g = groups_.at(group_id);
+               MergeReplies(g, replies, true, reply);
+               env_steps_ += g.count;
+             });
 }
 
-void RequestHandlers::LoadPolicy(const MsgpackValue& request, MsgpackMap&) {
+void RequestHandlers::LoadPolicy(Call& call) {
   int64_t group_id;
-  Group& group = FindGroup(request, &group_id);
-  const std::string role = request.Get("role").String();
-  const std::string policy = request.Get("policy").Binary();
-  std::map<int, std::string> requests;
+  Group& group = FindGroup(call.request, &group_id);
+  const std::string role = call.request.Get("role").String();
+  const std::string policy = call.request.Get("policy").Binary();
+  try {
+    Policy::Parse(policy);  // a malformed file is refused here; its fit by each worker
+  } catch (const std::invalid_argument& error) {
+    throw RequestError("bad_policy", error.what());
+  }
+  WorkerReplyMap requests;
   for (const auto& [slot, envs] : group.envs_of) {
     requests[slot] =
         WorkerRequest("load_policy", group_id)
@@ -402,15 +564,16 @@ void RequestHandlers::LoadPolicy(const MsgpackValue& request, MsgpackMap&) {
                  })
             .Bytes();
   }
-  workers_.Call(requests);
+  call.Defer(group_id, std::move(requests), [](const WorkerReplyMap&, MsgpackMap&) {});
 }
 
-void RequestHandlers::Render(const MsgpackValue& request, MsgpackMap& reply) {
+void RequestHandlers::Render(Call& call) {
   int64_t group_id;
-  Group& group = FindGroup(request, &group_id);
+  Group& group = FindGroup(call.request, &group_id);
   std::vector<int64_t> wanted;
-  MsgpackValue field = request;
-  if (request.Find("envs", &field) && !field.IsNil()) {
+  MsgpackValue field = call.request;
+  if (call.request.Find("envs", &field) && !field.IsNil()) {
+    std::vector<bool> seen(static_cast<size_t>(group.count), false);
     for (const MsgpackValue& v : field.Array()) {
       const int64_t j = v.Integer();
       if (j < 0 || j >= group.count) {
@@ -418,11 +581,27 @@ void RequestHandlers::Render(const MsgpackValue& request, MsgpackMap& reply) {
                                               " is outside the group of " +
                                               std::to_string(group.count));
       }
+      if (seen[static_cast<size_t>(j)])
+        throw RequestError("bad_request", field.path() + ": env " + std::to_string(j) +
+                                              " is named twice; envs must be distinct");
+      seen[static_cast<size_t>(j)] = true;
       wanted.push_back(j);
     }
     if (wanted.empty()) throw RequestError("bad_request", "render: envs names no env");
   } else {
     for (int64_t j = 0; j < group.count; ++j) wanted.push_back(j);
+  }
+  const size_t reply_bytes = wanted.size() * FrameBytes() + kReplyOverheadBytes;
+  if (reply_bytes > limits_.max_reply_bytes) {
+    throw RequestError("too_large", "render of " + std::to_string(wanted.size()) +
+                                        " frames would be " + std::to_string(reply_bytes) +
+                                        " bytes, over the " +
+                                        std::to_string(limits_.max_reply_bytes) +
+                                        " of --max-reply-bytes: ask for fewer envs");
+  }
+  for (int64_t j : wanted) {
+    if (!group.was_reset[static_cast<size_t>(j)])
+      throw RequestError("bad_request", "render: env " + std::to_string(j) + " was never reset");
   }
   // Each worker renders its own envs among those wanted; the frames come back in that order.
   std::map<int, std::vector<int>> locals_of;
@@ -432,33 +611,36 @@ void RequestHandlers::Render(const MsgpackValue& request, MsgpackMap& reply) {
     slot_rows.emplace_back(slot, static_cast<int64_t>(locals_of[slot].size()));
     locals_of[slot].push_back(local);
   }
-  std::map<int, std::string> requests;
+  WorkerReplyMap requests;
   for (const auto& [slot, locals] : locals_of)
     requests[slot] = WorkerRequest("render", group_id).AddValue("envs", locals).Bytes();
-  reply.Add("frames",
-            ArrayField(WorkerReplies(workers_.Call(requests)).Gather("", "frames", slot_rows)));
+  call.Defer(
+      group_id, std::move(requests), [slot_rows](const WorkerReplyMap& replies, MsgpackMap& reply) {
+        reply.Add("frames", ArrayField(WorkerReplies(replies).Gather("", "frames", slot_rows)));
+      });
 }
 
-void RequestHandlers::Close(const MsgpackValue& request, MsgpackMap&) {
-  const int64_t group_id = request.Get("group").Integer();
-  if (!groups_.count(group_id)) {
-    throw RequestError("unknown_group", "no env group " + std::to_string(group_id));
-  }
-  CloseGroup(group_id);
-}
-
-void RequestHandlers::CloseGroup(int64_t group_id) {
+void RequestHandlers::Close(Call& call) {
+  const int64_t group_id = call.request.Get("group").Integer();
   auto it = groups_.find(group_id);
-  std::map<int, std::string> requests;
+  if (it == groups_.end())
+    throw RequestError("unknown_group", "no env group " + std::to_string(group_id));
+  DropGroup(group_id);
+}
+
+void RequestHandlers::DropGroup(int64_t group_id) {
+  auto it = groups_.find(group_id);
+  std::deque<std::pair<std::string, std::string>> queued = std::move(it->second.queued);
   if (!it->second.lost) {  // a lost group's envs went with their worker
-    for (const auto& [slot, envs] : it->second.envs_of)
-      requests[slot] = WorkerRequest("close", group_id).Bytes();
+    const std::string close = WorkerRequest("close", group_id).Bytes();
+    for (const auto& [slot, envs] : it->second.envs_of) workers_.Send(slot, 0, close);
   }
   groups_.erase(it);
-  if (!requests.empty()) workers_.Call(requests);
+  // Requests that waited behind the close now find no group.
+  for (const auto& [peer, payload] : queued) Dispatch(peer, payload);
 }
 
-void RequestHandlers::Stats(const MsgpackValue&, MsgpackMap& reply) {
+void RequestHandlers::Stats(Call& call) {
   int envs = 0;
   for (const auto& [gid, g] : groups_) envs += g.lost ? 0 : g.count;
   MsgpackMap latency;
@@ -475,105 +657,282 @@ void RequestHandlers::Stats(const MsgpackValue&, MsgpackMap& reply) {
                                   ? 0.0
                                   : sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)]));
   }
-  reply.AddValue("workers", workers_.size())
+  call.reply.AddValue("workers", workers_.size())
       .AddValue("worker_pids", workers_.pids())
       .AddValue("groups", static_cast<int>(groups_.size()))
       .AddValue("envs", envs)
       .AddValue("requests", requests_)
       .AddValue("errors", errors_)
+      .AddValue("errors_by_code", errors_by_code_)
       .AddValue("env_steps", env_steps_)
+      .AddValue("requests_in_flight", requests_in_flight())
+      .AddValue("connections", connections_.connections ? connections_.connections() : 0)
+      .AddValue("queued_reply_bytes",
+                connections_.total_queued_bytes ? connections_.total_queued_bytes() : 0)
       .AddMap("latency_us", std::move(latency));
 }
 
-std::string RequestHandlers::Dispatch(const MsgpackValue& request, const msgpack::object* id) {
-  const std::string op = request.Get("op").String();
-  for (const Op& entry : Ops()) {
-    if (op != entry.name) continue;
-    MsgpackMap reply;
-    reply.AddValue("ok", true);
-    if (id) reply.Add("id", [id](Packer& p) { p.pack(*id); });
-    (this->*entry.handler)(request, reply);
-    return reply.Bytes();
+void RequestHandlers::Handle(const std::string& peer, const std::string& payload) {
+  try {
+    Dispatch(peer, payload);
+  } catch (const std::exception& error) {  // only a failing sink can land here
+    spdlog::error("request of {} bytes could not be answered: {}", payload.size(), error.what());
   }
-  std::string names;
-  for (const Op& entry : Ops()) names += (names.empty() ? "" : ", ") + std::string(entry.name);
-  throw RequestError("unknown_op", "unknown op '" + op + "' (" + names + ")");
 }
 
-std::string RequestHandlers::Handle(const std::string& payload) {
+void RequestHandlers::Dispatch(const std::string& peer, const std::string& payload) {
   ++requests_;
-  if (payload.size() > limits_.max_message_bytes) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto refuse = [&](const msgpack::object* id, const std::string& code,
+                          const std::string& message) {
     ++errors_;
-    return wire::ErrorReply(nullptr, "too_large",
-                            "request of " + std::to_string(payload.size()) +
-                                " bytes exceeds the limit of " +
-                                std::to_string(limits_.max_message_bytes));
+    ++errors_by_code_[code];
+    sink_(peer, wire::ErrorReply(id, code, message));
+  };
+  if (payload.size() > limits_.max_message_bytes) {
+    return refuse(nullptr, "too_large",
+                  "request of " + std::to_string(payload.size()) + " bytes exceeds the limit of " +
+                      std::to_string(limits_.max_message_bytes) + " (--max-message-bytes)");
   }
   msgpack::object_handle handle;
   try {
     handle = msgpack::unpack(payload.data(), payload.size());
   } catch (const std::exception& error) {
-    ++errors_;
-    return wire::ErrorReply(nullptr, "bad_message",
-                            std::string("not a msgpack message: ") + error.what());
+    return refuse(nullptr, "bad_message", std::string("not a msgpack message: ") + error.what());
   }
   const msgpack::object& root = handle.get();
-  if (root.type != msgpack::type::MAP) {
-    ++errors_;
-    return wire::ErrorReply(nullptr, "bad_message", "a request must be a msgpack map");
-  }
+  if (root.type != msgpack::type::MAP)
+    return refuse(nullptr, "bad_message", "a request must be a msgpack map");
   const MsgpackValue request(root, "");
-  MsgpackValue id_value = request;
-  const msgpack::object* id = request.Find("id", &id_value) ? &id_value.object() : nullptr;
-  const auto start = std::chrono::steady_clock::now();
+  MsgpackValue field = request;
+  const msgpack::object* id = request.Find("id", &field) ? &field.object() : nullptr;
   std::string op = "?";
   MsgpackValue op_value = request;
   if (request.Find("op", &op_value) && op_value.object().type == msgpack::type::STR)
     op = op_value.String();
-  std::string reply;
-  try {
-    reply = Dispatch(request, id);
-  } catch (const RequestError& error) {
-    ++errors_;
-    spdlog::debug("request {} failed: {} ({})", op, error.what(), error.code);
-    reply = wire::ErrorReply(id, error.code, error.what());
-  } catch (const std::invalid_argument& error) {
-    ++errors_;
-    reply = wire::ErrorReply(id, "bad_request", error.what());
-  } catch (const std::exception& error) {
-    ++errors_;
-    spdlog::error("request {} failed unexpectedly: {}", op, error.what());
-    reply = wire::ErrorReply(id, "internal", error.what());
+  const Op* entry = nullptr;
+  for (const Op& candidate : Ops()) {
+    if (op == candidate.name) entry = &candidate;
   }
+  MsgpackMap reply;
+  Call call{peer, request, reply, {}, {}, 0};
+  try {
+    if (!entry) {
+      request.Get("op").String();  // names a missing or non-string op
+      std::string names;
+      for (const Op& o : Ops()) names += (names.empty() ? "" : ", ") + std::string(o.name);
+      throw RequestError("unknown_op", "unknown op '" + op + "' (" + names + ")");
+    }
+    if (entry->group_bound) {
+      // Behind the group's running request, in order (the queue is bounded).
+      auto it = groups_.find(request.Get("group").Integer());
+      if (it != groups_.end() && it->second.busy) {
+        if (static_cast<int>(it->second.queued.size()) >= limits_.max_requests_queued_per_group) {
+          throw RequestError("limit_exceeded",
+                             "env group " + std::to_string(it->first) + " already has " +
+                                 std::to_string(it->second.queued.size()) +
+                                 " requests waiting (--max-requests-queued-per-group)");
+        }
+        it->second.queued.emplace_back(peer, payload);
+        return;
+      }
+    }
+    if (op != "close" && connections_.queued_bytes) {
+      const size_t queued = connections_.queued_bytes(peer);
+      const size_t total = connections_.total_queued_bytes();
+      if (queued > limits_.max_queued_bytes_per_peer || total > limits_.max_queued_bytes) {
+        throw RequestError("limit_exceeded",
+                           queued > limits_.max_queued_bytes_per_peer
+                               ? std::to_string(queued) +
+                                     " bytes of this connection's earlier replies are "
+                                     "still unread (--max-queued-bytes-per-peer " +
+                                     std::to_string(limits_.max_queued_bytes_per_peer) +
+                                     "): read them first"
+                               : std::to_string(total) +
+                                     " bytes of replies are unread on this server "
+                                     "(--max-queued-bytes): try again later");
+      }
+    }
+    reply.AddValue("ok", true);
+    if (id) reply.Add("id", [id](Packer& p) { p.pack(*id); });
+    (this->*entry->handler)(call);
+  } catch (const RequestError& error) {
+    spdlog::debug("request {} failed: {} ({})", op, error.what(), error.code);
+    refuse(id, error.code, error.what());
+    return Record(entry ? op : "?", start);
+  } catch (const std::invalid_argument& error) {
+    refuse(id, "bad_request", error.what());
+    return Record(entry ? op : "?", start);
+  } catch (const std::exception& error) {
+    spdlog::error("request {} failed unexpectedly: {}", op, error.what());
+    refuse(id, "internal", error.what());
+    return Record(entry ? op : "?", start);
+  }
+  if (call.worker_requests.empty()) {
+    sink_(peer, reply.Bytes());
+    return Record(op, start);
+  }
+  const uint64_t tag = next_tag_++;
+  Job& job = jobs_[tag];
+  job.peer = peer;
+  if (id) job.id = std::make_shared<msgpack::object_handle>(msgpack::clone(*id));
+  job.op = op;
+  job.group = call.group;
+  job.finish = std::move(call.finish);
+  job.start = start;
+  for (const auto& [slot, bytes] : call.worker_requests) job.waiting.insert(slot);
+  groups_.at(call.group).busy = true;
+  for (const auto& [slot, bytes] : call.worker_requests) workers_.Send(slot, tag, bytes);
+}
+
+void RequestHandlers::OnWorkerReply(int slot, uint64_t tag, const std::string& reply) {
+  auto it = jobs_.find(tag);
+  if (it == jobs_.end() || !it->second.waiting.count(slot)) return;  // a closed or failed job
+  it->second.waiting.erase(slot);
+  it->second.replies[slot] = reply;
+  if (it->second.waiting.empty()) Complete(tag);
+}
+
+void RequestHandlers::Complete(uint64_t tag) {
+  Job job = std::move(jobs_.at(tag));
+  jobs_.erase(tag);
+  std::map<int, std::pair<std::string, std::string>> failed;
+  for (const auto& [slot, reply] : job.replies) {
+    if (auto error = WorkerError(reply)) failed[slot] = *error;
+  }
+  const msgpack::object* id = job.id ? &job.id->get() : nullptr;
+  auto group = groups_.find(job.group);
+  std::string answer;
+  if (failed.empty()) {
+    MsgpackMap reply;
+    reply.AddValue("ok", true);
+    if (id) reply.Add("id", [id](Packer& p) { p.pack(*id); });
+    try {
+      job.finish(job.replies, reply);
+      answer = reply.Bytes();
+    } catch (const std::exception& error) {
+      failed[-1] = {"internal", std::string("merging the workers' replies: ") + error.what()};
+    }
+  }
+  if (!failed.empty()) {
+    auto [code, message] = failed.begin()->second;
+    const bool partial = failed.size() < job.replies.size() || failed.count(-1);
+    if (job.op == "make" && group != groups_.end()) {
+      // A group that failed to be made is forgotten; the parts that were made are closed.
+      for (const auto& [slot, reply] : job.replies) {
+        if (!failed.count(slot)) workers_.Send(slot, 0, WorkerRequest("close", job.group).Bytes());
+      }
+      group->second.busy = false;
+      group->second.lost = true;  // its parts are closed above
+      DropGroup(job.group);
+      group = groups_.end();
+    } else if (partial && group != groups_.end()) {
+      // Every part validates before it changes anything, and the handlers validate the
+      // whole request first; a part failing where others succeeded is a bug, and the
+      // group's envs no longer agree: it is retired rather than left half-changed.
+      group->second.lost = true;
+      group->second.lost_reason = "an earlier " + job.op + " failed on part of the group (" + code +
+                                  ": " + message + "); make the group again";
+      message += " (the request succeeded on the group's other workers: the group is retired)";
+    }
+    ++errors_;
+    ++errors_by_code_[code];
+    answer = wire::ErrorReply(id, code, message);
+  }
+  sink_(job.peer, std::move(answer));
+  Record(job.op, job.start);
+  if (group != groups_.end()) Release(job.group);
+}
+
+void RequestHandlers::Fail(uint64_t tag, const std::string& code, const std::string& message) {
+  Job job = std::move(jobs_.at(tag));
+  jobs_.erase(tag);
+  ++errors_;
+  ++errors_by_code_[code];
+  sink_(job.peer, wire::ErrorReply(job.id ? &job.id->get() : nullptr, code, message));
+  Record(job.op, job.start);
+  auto group = groups_.find(job.group);
+  if (group == groups_.end()) return;
+  if (job.op == "make") {
+    // The parts made on the other workers are closed (a worker without one ignores it).
+    const std::string close = WorkerRequest("close", job.group).Bytes();
+    for (const auto& [slot, envs] : group->second.envs_of) workers_.Send(slot, 0, close);
+    group->second.lost = true;
+    group->second.busy = false;
+    DropGroup(job.group);
+    return;
+  }
+  Release(job.group);
+}
+
+void RequestHandlers::Release(int64_t group_id) {
+  auto it = groups_.find(group_id);
+  if (it == groups_.end()) return;
+  it->second.busy = false;
+  // Run the requests that waited, until one needs the workers again.
+  while (true) {
+    it = groups_.find(group_id);
+    if (it == groups_.end() || it->second.busy || it->second.queued.empty()) return;
+    auto [peer, payload] = std::move(it->second.queued.front());
+    it->second.queued.pop_front();
+    Dispatch(peer, payload);
+  }
+}
+
+void RequestHandlers::FailAll(const std::string& code, const std::string& message) {
+  std::vector<uint64_t> tags;
+  for (const auto& [tag, job] : jobs_) tags.push_back(tag);
+  for (uint64_t tag : tags) {
+    auto it = jobs_.find(tag);
+    if (it == jobs_.end()) continue;
+    Job job = std::move(it->second);
+    jobs_.erase(it);
+    ++errors_;
+    ++errors_by_code_[code];
+    sink_(job.peer, wire::ErrorReply(job.id ? &job.id->get() : nullptr, code, message));
+  }
+  for (auto& [id, group] : groups_) {
+    for (const auto& [peer, payload] : group.queued) {
+      ++errors_;
+      ++errors_by_code_[code];
+      // The queued request's id, if it can be read.
+      try {
+        const msgpack::object_handle handle = msgpack::unpack(payload.data(), payload.size());
+        MsgpackValue request(handle.get(), ""), request_id = request;
+        sink_(peer,
+              wire::ErrorReply(request.Find("id", &request_id) ? &request_id.object() : nullptr,
+                               code, message));
+      } catch (const std::exception&) {
+        sink_(peer, wire::ErrorReply(nullptr, code, message));
+      }
+    }
+    group.queued.clear();
+    group.busy = false;
+  }
+}
+
+void RequestHandlers::Record(const std::string& op, std::chrono::steady_clock::time_point start) {
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-  // Only the ops there are get their own row: unknown names would grow the table.
-  bool known = false;
-  for (const Op& entry : Ops()) known = known || op == entry.name;
-  Latency& l = latency_[known ? op : "?"];
+  Latency& l = latency_[op];  // only the ops there are, and "?": the table stays small
   ++l.count;
   l.total += us;
   if (l.samples.size() < Latency::kKept)
     l.samples.push_back(us);
   else
     l.samples[static_cast<size_t>((l.count - 1) % Latency::kKept)] = us;  // the oldest one
-  return reply;
 }
 
 void RequestHandlers::ReclaimIdleGroups() {
   const auto now = std::chrono::steady_clock::now();
   std::vector<int64_t> idle;
   for (const auto& [id, g] : groups_) {
-    if (std::chrono::duration<double>(now - g.last_used).count() > limits_.idle_timeout)
+    if (!g.busy && std::chrono::duration<double>(now - g.last_used).count() > limits_.idle_timeout)
       idle.push_back(id);
   }
   for (int64_t id : idle) {
     spdlog::info("reclaiming env group {} after {} s idle", id, limits_.idle_timeout);
-    try {
-      CloseGroup(id);
-    } catch (const std::exception& error) {
-      spdlog::warn("reclaiming group {}: {}", id, error.what());
-    }
+    DropGroup(id);
   }
 }
 

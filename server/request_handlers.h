@@ -1,50 +1,80 @@
 // What barn-server does with a client's request: decode it, dispatch it by its op through
 // one table (which also names the ops in errors and in the stats), keep the env groups and
 // where their envs live on the workers, and answer with one message. No sockets here: the
-// supervisor passes in payloads and sends the replies.
+// supervisor passes in each request with its peer's routing id, and replies leave through
+// the reply sink, at once or when the workers have answered. Nothing waits on a worker, so
+// `ping`, `spec`, `stats` and other groups' requests are answered while a worker computes;
+// a group's own requests run one at a time, in order.
+//
+// A group belongs to the connection that made it: its handle is a random 53-bit number,
+// and the limits on groups and envs per connection count the groups a peer made. Every
+// request is validated before any env changes; a request whose parts fail on some workers
+// and succeed on others (a server bug: validation is complete) leaves the group unusable
+// with a named error rather than half-changed.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <map>
+#include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "server/data_roots.h"
+#include "server/server_limits.h"
 #include "server/wire.h"
-#include "server/worker_pool.h"
+#include "server/worker_link.h"
+#include "server/world_set_check.h"
 
 namespace barn {
 
-struct RequestLimits {
-  size_t max_message_bytes = 64u << 20;  // larger requests get "too_large" (up to twice this)
-  int max_envs_per_group = 4096;
-  double idle_timeout = 600;  // s without a request before a group is reclaimed
-};
-
 class RequestHandlers {
  public:
-  RequestHandlers(WorkerPool& workers, RequestLimits limits);
+  // Where replies go: the peer's routing id and the reply bytes.
+  using ReplySink = std::function<void(const std::string& peer, std::string reply)>;
+  // What the supervisor knows about its connections, for the limits and the stats.
+  struct ConnectionState {
+    std::function<size_t(const std::string& peer)> queued_bytes;  // unread reply bytes
+    std::function<size_t()> total_queued_bytes;
+    std::function<int()> connections;
+  };
 
-  // One request's reply. Never throws: every failure becomes an error reply.
-  std::string Handle(const std::string& payload);
-  // The groups with envs on a worker that died can no longer be stepped (WorkerPool's lost
-  // handler calls this).
+  RequestHandlers(WorkerLink& workers, ServerLimits limits, DataRoots data_roots, ReplySink sink,
+                  ConnectionState connections = {});
+
+  // One request of `peer`. Never throws: every failure becomes an error reply.
+  void Handle(const std::string& peer, const std::string& payload);
+  // A worker's reply to the request sent with `tag`.
+  void OnWorkerReply(int slot, uint64_t tag, const std::string& reply);
+  // The worker in `slot` died or hung: its groups can no longer be stepped, and the
+  // requests waiting on it are answered "worker_lost".
   void WorkerLost(int slot, const std::string& why);
   // Closes the groups idle for longer than the idle timeout.
   void ReclaimIdleGroups();
+  // Answers every request in flight or queued with this error (the server is stopping).
+  void FailAll(const std::string& code, const std::string& message);
+  int requests_in_flight() const { return static_cast<int>(jobs_.size()); }
 
   // Every op, in the order the table lists them.
   static std::vector<std::string> OpNames();
 
  private:
   struct Group {
+    std::string owner;  // the peer that made it
     std::string face;
     FaceSpec spec;
     int count = 0;
+    int world_count = 0;
     std::vector<std::pair<int, int>> placement;  // env -> (worker slot, local index)
     std::map<int, std::vector<int>> envs_of;     // worker slot -> its envs (global indices)
+    std::vector<bool> was_reset;                 // per env: stepping needs a first reset
     bool lost = false;
     std::string lost_reason;
+    bool busy = false;  // a request of the group is with the workers
+    std::deque<std::pair<std::string, std::string>> queued;  // (peer, payload) behind it
     std::chrono::steady_clock::time_point last_used;
   };
   struct Latency {
@@ -53,38 +83,82 @@ class RequestHandlers {
     long count = 0;
     double total = 0;
   };
-  // An op's handler: the request and its id (echoed) to the reply's fields after "ok"/"id".
-  using Handler = void (RequestHandlers::*)(const MsgpackValue& request, MsgpackMap& reply);
+  using WorkerReplyMap = std::map<int, std::string>;
+  // Builds a successful reply from the workers' replies (after "ok"/"id"); may throw.
+  using Finish = std::function<void(const WorkerReplyMap& replies, MsgpackMap& reply)>;
+  // One request being handled: what an op's handler sees and what it leaves behind.
+  struct Call {
+    const std::string& peer;
+    const MsgpackValue& request;
+    MsgpackMap& reply;
+    // Set by a handler that needs the workers: one request per slot, and what to do with
+    // their replies (run only when every part succeeded).
+    WorkerReplyMap worker_requests;
+    Finish finish;
+    int64_t group = 0;  // the group the worker requests are for (0: none)
+    void Defer(int64_t group_id, WorkerReplyMap requests, Finish then) {
+      group = group_id;
+      worker_requests = std::move(requests);
+      finish = std::move(then);
+    }
+  };
+  // A request waiting on the workers.
+  struct Job {
+    std::string peer;
+    std::shared_ptr<msgpack::object_handle> id;  // echoed; null when the request had none
+    std::string op;
+    int64_t group = 0;
+    std::set<int> waiting;
+    WorkerReplyMap replies;
+    Finish finish;
+    std::chrono::steady_clock::time_point start;
+  };
+  using Handler = void (RequestHandlers::*)(Call& call);
   struct Op {
     const char* name;
     Handler handler;
+    bool group_bound;  // runs after the group's earlier requests
   };
   static const std::vector<Op>& Ops();
 
-  std::string Dispatch(const MsgpackValue& request, const msgpack::object* id);
-  void Hello(const MsgpackValue& request, MsgpackMap& reply);
-  void Ping(const MsgpackValue& request, MsgpackMap& reply);
-  void Spec(const MsgpackValue& request, MsgpackMap& reply);
-  void Make(const MsgpackValue& request, MsgpackMap& reply);
-  void Reset(const MsgpackValue& request, MsgpackMap& reply);
-  void Step(const MsgpackValue& request, MsgpackMap& reply);
-  void LoadPolicy(const MsgpackValue& request, MsgpackMap& reply);
-  void Render(const MsgpackValue& request, MsgpackMap& reply);
-  void Close(const MsgpackValue& request, MsgpackMap& reply);
-  void Stats(const MsgpackValue& request, MsgpackMap& reply);
+  void Dispatch(const std::string& peer, const std::string& payload);
+  void Hello(Call& call);
+  void Ping(Call& call);
+  void Spec(Call& call);
+  void Make(Call& call);
+  void Reset(Call& call);
+  void Step(Call& call);
+  void LoadPolicy(Call& call);
+  void Render(Call& call);
+  void Close(Call& call);
+  void Stats(Call& call);
 
   Group& FindGroup(const MsgpackValue& request, int64_t* group_id);
-  // Forgets the group and tells its workers (the group must exist).
-  void CloseGroup(int64_t group_id);
+  int64_t NewGroupHandle() const;
+  // Refuses a make that would pass a limit on groups or envs.
+  void CheckCapacity(const std::string& peer, int64_t count) const;
+  // A job's workers have all answered (or it failed): reply, then run the group's queue.
+  void Complete(uint64_t tag);
+  void Fail(uint64_t tag, const std::string& code, const std::string& message);
+  void Release(int64_t group_id);
+  // Forgets the group and tells its workers (no reply expected).
+  void DropGroup(int64_t group_id);
+  void Record(const std::string& op, std::chrono::steady_clock::time_point start);
   // Adds the workers' merged obs/info(/step) replies to the client's reply.
-  void MergeReplies(const Group& group, const std::map<int, std::string>& replies, bool step,
-                    MsgpackMap& reply);
+  static void MergeReplies(const Group& group, const WorkerReplyMap& replies, bool step,
+                           MsgpackMap& reply);
 
-  WorkerPool& workers_;
-  RequestLimits limits_;
+  WorkerLink& workers_;
+  ServerLimits limits_;
+  DataRoots data_roots_;
+  WorldSetCheck world_sets_;
+  ReplySink sink_;
+  ConnectionState connections_;
   std::map<int64_t, Group> groups_;
-  int64_t next_group_ = 1;
+  std::map<uint64_t, Job> jobs_;
+  uint64_t next_tag_ = 1;
   long requests_ = 0, errors_ = 0, env_steps_ = 0;
+  std::map<std::string, long> errors_by_code_;
   std::map<std::string, Latency> latency_;
 };
 

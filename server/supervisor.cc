@@ -5,12 +5,32 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
+#include <zmq_addon.hpp>
+
+#include "server/curve_auth.h"
 
 namespace barn {
 namespace {
 
 std::atomic<bool> g_stop{false};
+
+// The default data root: the server's own dataset, if it has one.
+std::vector<std::string> DefaultDataRoots() {
+  const char* env = std::getenv("BARN_DATA_DIR");
+  if (env && *env) return {env};
+  return {};
+}
+
+// A peer as the handlers see it: the routing id, and whether it is a REQ socket (which
+// wants an empty delimiter frame before the reply).
+std::string PeerKey(const zmq::message_t& routing_id, bool req_style) {
+  return routing_id.to_string() + (req_style ? '\1' : '\0');
+}
+
+// Requests read per wake-up before the workers are looked at again.
+constexpr int kRequestsPerRound = 64;
 
 }  // namespace
 
@@ -28,32 +48,80 @@ void ServerOptions::Validate() const {
         "(barn-server keygen DIR makes keys), bind a loopback or ipc endpoint, or pass "
         "--insecure-public-bind");
   }
+  limits.Validate();
+  DataRoots check(data_roots);
 }
 
 Supervisor::Supervisor(ServerOptions options) : options_(std::move(options)), context_(1) {
+  if (options_.data_roots.empty()) options_.data_roots = DefaultDataRoots();
   options_.Validate();
-  workers_ = std::make_unique<WorkerPool>(context_, options_.pool,
-                                          [this](int slot, const std::string& why) {
-                                            if (handlers_) handlers_->WorkerLost(slot, why);
-                                          });
-  handlers_ = std::make_unique<RequestHandlers>(*workers_, options_.limits);
+  const long file_limit = RaiseFileLimit();
+  const int cap =
+      ConnectionCapForFileLimit(options_.limits.max_connections, file_limit, options_.pool.workers);
+  if (cap < options_.limits.max_connections) {
+    spdlog::warn("--max-connections lowered from {} to {}: the file descriptor limit is {}",
+                 options_.limits.max_connections, cap, file_limit);
+    options_.limits.max_connections = cap;
+  }
+  workers_ = std::make_unique<WorkerPool>(
+      context_, options_.pool,
+      [this](int slot, uint64_t tag, const std::string& reply) {
+        handlers_->OnWorkerReply(slot, tag, reply);
+      },
+      [this](int slot, const std::string& why) { handlers_->WorkerLost(slot, why); });
+  RequestHandlers::ConnectionState state;
+  state.queued_bytes = [this](const std::string& peer) { return ledger_.queued(peer); };
+  state.total_queued_bytes = [this] { return ledger_.total(); };
+  state.connections = [this] { return gate_ ? gate_->connections() : 0; };
+  handlers_ = std::make_unique<RequestHandlers>(
+      *workers_, options_.limits, DataRoots(options_.data_roots),
+      [this](const std::string& peer, std::string reply) { SendReply(peer, std::move(reply)); },
+      state);
 }
 
 Supervisor::~Supervisor() {
   if (workers_) workers_->Shutdown();
   frontend_.reset();
-  zap_.reset();
+  gate_.reset();
+}
+
+void Supervisor::SendReply(const std::string& peer, std::string reply) {
+  const bool req_style = !peer.empty() && peer.back() == '\1';
+  const std::string routing_id = peer.substr(0, peer.empty() ? 0 : peer.size() - 1);
+  zmq::message_t message = ledger_.Message(peer, std::move(reply));
+  // A peer that is gone, or whose queue is full, loses the reply (ROUTER drops it).
+  if (!frontend_->send(zmq::buffer(routing_id),
+                       zmq::send_flags::sndmore | zmq::send_flags::dontwait))
+    return;
+  if (req_style)
+    (void)frontend_->send(zmq::const_buffer(),
+                          zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+  (void)frontend_->send(message, zmq::send_flags::dontwait);
+}
+
+void Supervisor::ReadRequests() {
+  for (int k = 0; k < kRequestsPerRound && !g_stop; ++k) {
+    std::vector<zmq::message_t> frames;
+    if (!zmq::recv_multipart(*frontend_, std::back_inserter(frames), zmq::recv_flags::dontwait))
+      return;
+    if (frames.size() < 2) continue;
+    // DEALER clients send [payload]; REQ clients [empty, payload]: answer in kind.
+    const bool req_style = frames.size() >= 3 && frames[1].size() == 0;
+    handlers_->Handle(PeerKey(frames[0], req_style), frames.back().to_string());
+  }
 }
 
 int Supervisor::Run() {
+  std::optional<std::set<std::string>> authorized;
+  if (!options_.curve_secret_key.empty())
+    authorized = ReadAuthorizedKeys(options_.curve_authorized_keys);
+  gate_ = std::make_unique<ConnectionGate>(context_, authorized, options_.limits.max_connections);
   frontend_ = std::make_unique<zmq::socket_t>(context_, zmq::socket_type::router);
-  if (!options_.curve_secret_key.empty()) {
+  frontend_->set(zmq::sockopt::zap_domain, "barn-server");
+  if (authorized) {
     const std::string secret = ReadCurveKey(options_.curve_secret_key);
-    zap_ =
-        std::make_unique<ZapHandler>(context_, ReadAuthorizedKeys(options_.curve_authorized_keys));
     frontend_->set(zmq::sockopt::curve_server, true);
     frontend_->set(zmq::sockopt::curve_secretkey, secret);
-    frontend_->set(zmq::sockopt::zap_domain, "barn-server");
     char public_key[41];
     zmq_curve_public(public_key, secret.c_str());
     spdlog::info("CURVE on: server public key {}, clients from {}", public_key,
@@ -67,45 +135,51 @@ int Supervisor::Run() {
   frontend_->set(zmq::sockopt::maxmsgsize,
                  static_cast<int64_t>(options_.limits.max_message_bytes) * 2);
   frontend_->set(zmq::sockopt::linger, 0);
+  // A connection that has not completed its handshake within 10 s is dropped (it holds a
+  // file descriptor meanwhile).
+  frontend_->set(zmq::sockopt::handshake_ivl, 10000);
+  gate_->Watch(*frontend_);
   frontend_->bind(options_.bind);
   const std::string endpoint = frontend_->get(zmq::sockopt::last_endpoint);
   workers_->Start();
-  spdlog::info("barn-server listening on {} with {} workers", endpoint, workers_->size());
+  spdlog::info("barn-server listening on {} with {} workers (up to {} connections)", endpoint,
+               workers_->size(), options_.limits.max_connections);
   std::printf("listening on %s\n", endpoint.c_str());
   std::fflush(stdout);
   auto last_reclaim = std::chrono::steady_clock::now();
+  std::vector<zmq::pollitem_t> items;
   while (!g_stop) {
-    zmq::pollitem_t item{static_cast<void*>(*frontend_), 0, ZMQ_POLLIN, 0};
+    items.clear();
+    items.push_back({static_cast<void*>(*frontend_), 0, ZMQ_POLLIN, 0});
+    gate_->AddPollItems(&items);
+    workers_->AddPollItems(&items);
     try {
-      zmq::poll(&item, 1, std::chrono::milliseconds(200));
+      zmq::poll(items.data(), items.size(), std::chrono::milliseconds(100));
     } catch (const zmq::error_t& error) {
-      if (error.num() == EINTR) continue;
-      throw;
+      if (error.num() != EINTR) throw;
     }
-    workers_->CheckWorkers();
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_reclaim).count() >
-        1.0) {
-      handlers_->ReclaimIdleGroups();
-      last_reclaim = std::chrono::steady_clock::now();
+    // Nothing here may end the server: a failure is logged and the loop serves on.
+    try {
+      gate_->Service();
+      workers_->Service();
+      if (items[0].revents & ZMQ_POLLIN) ReadRequests();
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_reclaim).count() >
+          1.0) {
+        handlers_->ReclaimIdleGroups();
+        last_reclaim = std::chrono::steady_clock::now();
+      }
+    } catch (const std::exception& error) {
+      spdlog::error("serving loop: {}", error.what());
     }
-    if (!(item.revents & ZMQ_POLLIN)) continue;
-    std::vector<zmq::message_t> frames;
-    if (!zmq::recv_multipart(*frontend_, std::back_inserter(frames), zmq::recv_flags::dontwait))
-      continue;
-    if (frames.size() < 2) continue;
-    // DEALER clients send [payload]; REQ clients [empty, payload]: answer in kind.
-    const bool req_style = frames.size() >= 3 && frames[1].size() == 0;
-    const std::string payload = frames.back().to_string();
-    const std::string reply = handlers_->Handle(payload);
-    std::vector<zmq::const_buffer> out{zmq::buffer(frames[0].data(), frames[0].size())};
-    if (req_style) out.push_back(zmq::const_buffer());
-    out.push_back(zmq::buffer(reply));
-    zmq::send_multipart(*frontend_, out);
   }
-  spdlog::info("barn-server stopping");
+  spdlog::info("barn-server stopping ({} requests in flight)", handlers_->requests_in_flight());
+  handlers_->FailAll("server_stopping",
+                     "the server is stopping: this request was not completed; its group is gone");
+  // Let the stopping replies leave before the socket closes.
+  frontend_->set(zmq::sockopt::linger, 1000);
   workers_->Shutdown();
   frontend_.reset();
-  zap_.reset();
+  gate_.reset();
   return 0;
 }
 

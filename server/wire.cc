@@ -49,6 +49,9 @@ Array ReadArray(const MsgpackValue& value) {
       if (d < 0 || d > (int64_t{1} << 31))
         throw RequestError("bad_request", dim.path() + ": bad dimension");
       array.shape.push_back(d);
+      // Checked before multiplying: count * d must not overflow int64.
+      if (d != 0 && count > (int64_t{1} << 32) / d)
+        throw RequestError("bad_request", value.path() + ": array too large");
       count *= d;
       if (count > (int64_t{1} << 32))
         throw RequestError("bad_request", value.path() + ": array too large");
@@ -217,12 +220,50 @@ Array Gather(const std::vector<const Array*>& parts,
   return out;
 }
 
+std::string ValidUtf8(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  const auto byte = [&](size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char lead = byte(i);
+    // The length of a well-formed sequence starting here (RFC 3629), 0 if none.
+    size_t length = 0;
+    if (lead < 0x80) {
+      length = 1;
+    } else if (lead >= 0xC2 && lead <= 0xF4) {
+      length = lead < 0xE0 ? 2 : lead < 0xF0 ? 3 : 4;
+      if (i + length > text.size()) length = 0;
+      for (size_t k = 1; k < length; ++k) {
+        if ((byte(i + k) & 0xC0) != 0x80) length = 0;
+      }
+      // No overlong forms, surrogates or code points past U+10FFFF.
+      if (length >= 3) {
+        const unsigned char second = byte(i + 1);
+        if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second > 0x9F) ||
+            (lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second > 0x8F))
+          length = 0;
+      }
+    }
+    if (length == 0) {
+      out += "\xEF\xBF\xBD";  // U+FFFD for each invalid byte
+      ++i;
+    } else {
+      out.append(text, i, length);
+      i += length;
+    }
+  }
+  return out;
+}
+
 std::string ErrorReply(const msgpack::object* id, const std::string& code,
                        const std::string& message) {
   MsgpackMap reply;
   reply.AddValue("ok", false);
   if (id) reply.Add("id", [id](Packer& p) { p.pack(*id); });
-  reply.AddMap("error", MsgpackMap().AddValue("code", code).AddValue("message", message));
+  // Messages quote what the client sent, which need not be text: strict msgpack decoders
+  // reject a str that is not UTF-8.
+  reply.AddMap("error",
+               MsgpackMap().AddValue("code", code).AddValue("message", ValidUtf8(message)));
   return reply.Bytes();
 }
 

@@ -56,6 +56,9 @@ ConfigMap ReadConfig(const MsgpackValue& value);
 Array Gather(const std::vector<const Array*>& parts,
              const std::vector<std::pair<int, int64_t>>& order);
 
+// `text` with every byte that is not part of well-formed UTF-8 replaced by U+FFFD.
+std::string ValidUtf8(const std::string& text);
+// An error reply; the message is made valid UTF-8.
 std::string ErrorReply(const msgpack::object* id, const std::string& code,
                        const std::string& message);
 

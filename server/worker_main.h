@@ -1,6 +1,7 @@
-// A worker process's main loop: it serves an EnvHost over a DEALER socket connected to the
-// supervisor's private endpoint, one request at a time, until told to shut down or until
-// its parent goes away.
+// A worker process: binds its private ipc endpoint (given by the supervisor), serves the
+// supervisor's tagged requests with one EnvHost, and publishes a heartbeat from a thread of
+// its own every kWorkerHeartbeatSeconds, so that the supervisor tells a busy worker from a
+// stopped or frozen one. Exits when told to or when the supervisor is gone.
 #pragma once
 
 #include <string>

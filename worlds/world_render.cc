@@ -3,9 +3,7 @@
 namespace barn {
 
 Image RenderWorld(const World& world, const WorldView& view) {
-  const int width = static_cast<int>((view.max_x - view.min_x) * view.pixels_per_meter);
-  const int height = static_cast<int>((view.max_y - view.min_y) * view.pixels_per_meter);
-  Image image(width, height, {245, 245, 245});
+  Image image(view.width_px(), view.height_px(), {245, 245, 245});
   // Goal region first, so everything else draws over it.
   image.FillCircle(view.PixelX(world.goal.x), view.PixelY(world.goal.y),
                    world.goal_radius * view.pixels_per_meter, {205, 235, 205});

@@ -17,6 +17,9 @@ struct WorldView {
 
   double PixelX(double x) const { return (x - min_x) * pixels_per_meter; }
   double PixelY(double y) const { return (max_y - y) * pixels_per_meter; }  // +y up
+  // The image size a render of this view has.
+  int width_px() const { return static_cast<int>((max_x - min_x) * pixels_per_meter); }
+  int height_px() const { return static_cast<int>((max_y - min_y) * pixels_per_meter); }
 };
 
 Image RenderWorld(const World& world, const WorldView& view = {});

@@ -40,6 +40,8 @@ class EnvFace {
  public:
   virtual ~EnvFace() = default;
   virtual const FaceSpec& spec() const = 0;
+  // The number of worlds in the face's set (ResetOptions::world_index is below it).
+  virtual int world_count() const = 0;
   // `seed` re-seeds the env's generator (worlds and noise), as gymnasium's reset does.
   virtual void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
                      Info* info) = 0;

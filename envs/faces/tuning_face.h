@@ -29,6 +29,7 @@ class TuningFace : public EnvFace {
   explicit TuningFace(const ConfigMap& config);
 
   const FaceSpec& spec() const override { return spec_; }
+  int world_count() const override { return worlds_->size(); }
   void Reset(std::optional<uint64_t> seed, const ResetOptions& options, Observation* obs,
              Info* info) override;
   StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) override;

@@ -82,7 +82,7 @@ def test_masked_and_seeded_resets(client):
     assert bad["error"]["code"] == "bad_request" and "world_index 70" in bad["error"]["message"]
     # An index past a 32-bit int does not wrap round to a valid world (2**32 + 3 was world 3).
     wrapped = client.call(op="reset", group=group, options=[{"world_index": 2**32 + 3}, None])
-    assert wrapped["error"]["code"] == "bad_request" and "out of range" in wrapped["error"]["message"]
+    assert wrapped["error"]["code"] == "bad_request" and "outside the group's world set" in wrapped["error"]["message"]
     client.ok(op="close", group=group)
 
 
