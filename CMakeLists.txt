@@ -8,6 +8,11 @@ endif()
 option(BARN_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(BARN_BUILD_BENCHMARKS "Build barn-bench (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 option(BARN_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything (make test-sanitize).
+option(BARN_SANITIZE "Build with ASan and UBSan" OFF)
+# The libFuzzer targets of tests/fuzz (make fuzz): clang, everything instrumented for
+# coverage and built with ASan and UBSan.
+option(BARN_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,6 +30,18 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 add_compile_options(-fno-math-errno -fno-trapping-math)
 if(BARN_WARNINGS_AS_ERRORS)
   add_compile_options(-Werror)
+endif()
+if(BARN_SANITIZE OR BARN_BUILD_FUZZERS)
+  # Any undefined behaviour fails the run instead of printing and going on.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(BARN_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BARN_BUILD_FUZZERS needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -114,4 +131,7 @@ if(BARN_BUILD_TESTS)
 endif()
 if(BARN_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(BARN_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

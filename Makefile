@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc)
 CMAKE ?= cmake
 VENV_PYTHON := .venv/bin/python
 
-.PHONY: setup configure build test test-cpp test-python bench demo lint format clean
+.PHONY: setup configure build test test-cpp test-python test-sanitize fuzz bench demo lint format clean
 
 # Set-up runs once, and again only when what it installs changes (the stamp is older than
 # the script or a requirements list); `make setup` forces it.
@@ -38,6 +38,23 @@ test-cpp:
 
 test-python:
 	BARN_BUILD_DIR=$(abspath $(BUILD_DIR)) $(VENV_PYTHON) -m pytest -q tests/python
+
+# The C++ tests again, built with AddressSanitizer + UndefinedBehaviorSanitizer (its own
+# build folder; any finding fails the run).
+SANITIZE_BUILD_DIR ?= build-sanitize
+test-sanitize: $(SETUP_STAMP)
+	$(CMAKE) -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBARN_SANITIZE=ON \
+	  -DBARN_BUILD_BENCHMARKS=OFF
+	$(CMAKE) --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
+	cd $(SANITIZE_BUILD_DIR) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
+# The libFuzzer target over the request decoder and dispatcher (tests/fuzz), for
+# FUZZ_SECONDS (clang, ASan + UBSan; its own build folder).
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 120
+fuzz: $(SETUP_STAMP)
+	./scripts/fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS)
 
 bench: build
 	./scripts/bench.sh $(BUILD_DIR)

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libbox2d-dev cppzmq-dev libzmq3-dev libmsgpack-cxx-dev libboost-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libtinyxml2-dev zlib1g-dev libpng-dev nlohmann-json3-dev libcli11-dev clang-format
+  libtinyxml2-dev zlib1g-dev libpng-dev nlohmann-json3-dev libcli11-dev clang-format clang
   python3 python3-venv python3-pip
 )
 missing=()
@@ -22,6 +22,17 @@ if [ ${#missing[@]} -gt 0 ]; then
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# libFuzzer (make fuzz) ships in clang's runtime package, named after its major version.
+clang_major=$(clang --version | sed -n 's/.*clang version \([0-9]*\).*/\1/p' | head -n 1)
+runtime="libclang-rt-${clang_major}-dev"
+if ! dpkg-query -W -f='${Status}' "$runtime" 2>/dev/null | grep -q "install ok installed"; then
+  echo "setup: installing $runtime (libFuzzer)"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$runtime"
 fi
 
 # The venv is rebuilt when its requirements change (a stamp records the last install).

@@ -7,6 +7,7 @@
 //   (barn-server --help lists every limit with its default.)
 //   barn-server keygen DIR [--name NAME]     writes DIR/NAME.key and DIR/NAME.key_secret
 #include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -106,6 +107,8 @@ int main(int argc, char** argv) {
   app.add_option("--worker", worker_endpoint)->group("");
   app.add_option("--worker-id", worker_id)->group("");
   return RunCommandLine(app, argc, argv, [&] {
+    // Logs go to stderr: stdout carries the one "listening on ENDPOINT" line for scripts.
+    spdlog::set_default_logger(spdlog::stderr_color_mt("barn-server"));
     spdlog::set_level(spdlog::level::from_str(log_level));
     if (!worker_endpoint.empty()) return RunWorker(worker_endpoint, worker_id);
     if (*keygen) {

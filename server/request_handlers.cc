@@ -181,6 +181,7 @@ RequestHandlers::RequestHandlers(WorkerLink& workers, ServerLimits limits, DataR
 }
 
 int64_t RequestHandlers::NewGroupHandle() const {
+  if (sequential_handles_) return next_sequential_handle_++;
   // From the system's entropy source: a handle cannot be guessed from another one.
   static std::random_device entropy;
   while (true) {
@@ -339,7 +340,9 @@ void RequestHandlers::Make(Call& call) {
   }
   const int64_t group_id = NewGroupHandle();
   WorkerReplyMap requests;
-  for (const auto& [slot, envs] : group.envs_of) {
+  for (const auto& part : group.envs_of) {  // no structured binding: lambdas use it
+    const int slot = part.first;
+    const std::vector<int>& envs = part.second;
     MsgpackMap worker_request = WorkerRequest("make", group_id);
     worker_request.AddValue("face", face);
     worker_request.Add("config", [&](Packer& p) {
@@ -452,7 +455,9 @@ void RequestHandlers::Reset(Call& call) {
     }
   }
   WorkerReplyMap requests;
-  for (const auto& [slot, envs] : group.envs_of) {
+  for (const auto& part : group.envs_of) {  // no structured binding: lambdas use it
+    const int slot = part.first;
+    const std::vector<int>& envs = part.second;
     std::vector<int> locals;
     for (size_t local = 0; local < envs.size(); ++local) {
       if (mask[static_cast<size_t>(envs[local])]) locals.push_back(static_cast<int>(local));
@@ -636,8 +641,16 @@ void RequestHandlers::DropGroup(int64_t group_id) {
     for (const auto& [slot, envs] : it->second.envs_of) workers_.Send(slot, 0, close);
   }
   groups_.erase(it);
-  // Requests that waited behind the close now find no group.
-  for (const auto& [peer, payload] : queued) Dispatch(peer, payload);
+  // Requests that waited behind the close find no group, once the close is answered.
+  for (auto& entry : queued) orphans_.push_back(std::move(entry));
+}
+
+void RequestHandlers::RunOrphans() {
+  while (!orphans_.empty()) {
+    auto [peer, payload] = std::move(orphans_.front());
+    orphans_.pop_front();
+    Dispatch(peer, payload);
+  }
 }
 
 void RequestHandlers::Stats(Call& call) {
@@ -770,7 +783,8 @@ void RequestHandlers::Dispatch(const std::string& peer, const std::string& paylo
   }
   if (call.worker_requests.empty()) {
     sink_(peer, reply.Bytes());
-    return Record(op, start);
+    Record(op, start);
+    return RunOrphans();
   }
   const uint64_t tag = next_tag_++;
   Job& job = jobs_[tag];
@@ -841,6 +855,7 @@ void RequestHandlers::Complete(uint64_t tag) {
   }
   sink_(job.peer, std::move(answer));
   Record(job.op, job.start);
+  RunOrphans();
   if (group != groups_.end()) Release(job.group);
 }
 
@@ -860,7 +875,7 @@ void RequestHandlers::Fail(uint64_t tag, const std::string& code, const std::str
     group->second.lost = true;
     group->second.busy = false;
     DropGroup(job.group);
-    return;
+    return RunOrphans();
   }
   Release(job.group);
 }
@@ -934,6 +949,7 @@ void RequestHandlers::ReclaimIdleGroups() {
     spdlog::info("reclaiming env group {} after {} s idle", id, limits_.idle_timeout);
     DropGroup(id);
   }
+  RunOrphans();
 }
 
 }  // namespace barn

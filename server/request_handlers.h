@@ -57,6 +57,9 @@ class RequestHandlers {
   // Answers every request in flight or queued with this error (the server is stopping).
   void FailAll(const std::string& code, const std::string& message);
   int requests_in_flight() const { return static_cast<int>(jobs_.size()); }
+  // Handles 1, 2, 3, ... instead of random ones, so that a fuzzer's requests can name the
+  // groups its earlier requests made. Never in a server.
+  void UseSequentialHandlesForFuzzing() { sequential_handles_ = true; }
 
   // Every op, in the order the table lists them.
   static std::vector<std::string> OpNames();
@@ -141,8 +144,10 @@ class RequestHandlers {
   void Complete(uint64_t tag);
   void Fail(uint64_t tag, const std::string& code, const std::string& message);
   void Release(int64_t group_id);
-  // Forgets the group and tells its workers (no reply expected).
+  // Forgets the group and tells its workers (no reply expected); requests queued behind it
+  // become orphans, answered by RunOrphans after the current reply.
   void DropGroup(int64_t group_id);
+  void RunOrphans();
   void Record(const std::string& op, std::chrono::steady_clock::time_point start);
   // Adds the workers' merged obs/info(/step) replies to the client's reply.
   static void MergeReplies(const Group& group, const WorkerReplyMap& replies, bool step,
@@ -156,7 +161,10 @@ class RequestHandlers {
   ConnectionState connections_;
   std::map<int64_t, Group> groups_;
   std::map<uint64_t, Job> jobs_;
+  std::deque<std::pair<std::string, std::string>> orphans_;  // (peer, payload)
   uint64_t next_tag_ = 1;
+  bool sequential_handles_ = false;
+  mutable int64_t next_sequential_handle_ = 1;
   long requests_ = 0, errors_ = 0, env_steps_ = 0;
   std::map<std::string, long> errors_by_code_;
   std::map<std::string, Latency> latency_;

@@ -45,7 +45,9 @@ barn_add_tests(envs/episode barn_episode
 barn_add_tests(envs/faces barn_faces
   env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test
   face_registry_test)
-barn_add_tests(server barn_server wire_test env_host_test curve_auth_test)
+barn_add_tests(server barn_server
+  wire_test env_host_test curve_auth_test request_handlers_test data_roots_test reply_ledger_test
+  connection_gate_test)
 
 # The layering holds: a robot-layer file that includes a faces header does not compile.
 add_executable(layering_probe EXCLUDE_FROM_ALL cpp/layering_probe.cc)

@@ -91,13 +91,26 @@ class BadPolicy(BarnGymError, ValueError):
     code = "bad_policy"
 
 
+class LimitExceeded(BarnGymError, RuntimeError):
+    """A server limit (groups or envs per connection or in total, unread replies, queued
+    requests) would be passed; the message names the limit and its barn-server flag."""
+
+    code = "limit_exceeded"
+
+
+class ServerStopping(BarnGymError, ConnectionError):
+    """The server shut down while the request was open; its groups are gone."""
+
+    code = "server_stopping"
+
+
 class InternalServerError(BarnGymError, RuntimeError):
     code = "internal"
 
 
 _BY_CODE: dict[str, type[BarnGymError]] = {cls.code: cls for cls in (
     BadMessage, TooLarge, UnknownOp, VersionMismatch, BadRequest, BadConfig, InvalidAction,
-    UnknownGroup, WorkerLost, BadPolicy, InternalServerError)}
+    UnknownGroup, WorkerLost, BadPolicy, LimitExceeded, ServerStopping, InternalServerError)}
 
 
 def from_reply(error: dict[str, Any], *, address: str | None = None,

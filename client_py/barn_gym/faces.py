@@ -22,13 +22,20 @@ BUILT_IN_FACES: dict[str, str] = {
     "barn_gym/Compensation-v0": "compensation",
 }
 
+# Episode lengths of the built-in faces (their spec's max_episode_steps; the same test holds
+# them equal), so that gymnasium's env.spec.max_episode_steps is known before any server.
+BUILT_IN_EPISODE_STEPS: dict[str, int] = {"tuning": 100, "compensation": 5}
 
-def register_face(env_id: str, face: str) -> None:
+
+def register_face(env_id: str, face: str, max_episode_steps: int | None = None) -> None:
     """Registers `env_id` for `face` (single env and server-side vector env)."""
     if env_id in registry:
         return
+    if max_episode_steps is None:
+        max_episode_steps = BUILT_IN_EPISODE_STEPS.get(face)
     register(id=env_id, entry_point="barn_gym.env:BarnEnv",
-             vector_entry_point="barn_gym.vector_env:BarnVectorEnv", kwargs={"face": face})
+             vector_entry_point="barn_gym.vector_env:BarnVectorEnv", kwargs={"face": face},
+             max_episode_steps=max_episode_steps)
 
 
 def server_faces(address: str | None = None, timeout: float = DEFAULT_TIMEOUT) -> dict[str, str]:

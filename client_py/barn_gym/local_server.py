@@ -131,8 +131,10 @@ class LocalServer:
         self._dir = tempfile.mkdtemp(prefix=_DIR_PREFIX)
         pathlib.Path(self._dir, _OWNER_FILE).write_text(str(self.owner_pid))
         self.endpoint = f"ipc://{self._dir}/server.sock"
+        # The server is private to this user (an ipc socket in a 0700 folder), so it may read
+        # any dataset folder the user can: data_dir= is not confined for it.
         command = [str(self.executable), "--bind", self.endpoint, "--workers", str(self.workers),
-                   "--log-level", log_level]
+                   "--log-level", log_level, "--data-root", "/"]
         try:
             self.process = subprocess.Popen(
                 command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, text=True,

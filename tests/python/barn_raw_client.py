@@ -35,13 +35,13 @@ def policy_bytes(dw=0.5):
 class Server:
     """barn-server on an ephemeral loopback port, stopped by stop() or the context exit."""
 
-    def __init__(self, workers=2, extra=(), bind="tcp://127.0.0.1:*"):
+    def __init__(self, workers=2, extra=(), bind="tcp://127.0.0.1:*", preexec_fn=None):
         exe = build_dir() / "bin" / "barn-server"
         env = dict(os.environ)
         env.pop("BARN_DATA_DIR", None)
         self.process = subprocess.Popen(
             [str(exe), "--bind", bind, "--workers", str(workers), "--log-level", "warn", *extra],
-            stdout=subprocess.PIPE, text=True, env=env)
+            stdout=subprocess.PIPE, text=True, env=env, preexec_fn=preexec_fn)
         line = self.process.stdout.readline()
         if not line.startswith("listening on "):
             self.process.kill()

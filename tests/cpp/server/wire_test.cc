@@ -120,5 +120,40 @@ TEST(WireTest, GatherReordersRowsFromParts) {
   EXPECT_EQ(v[2], 1.0f);
 }
 
+TEST(WireTest, ValidUtf8KeepsTextAndReplacesEveryInvalidByte) {
+  EXPECT_EQ(wire::ValidUtf8("plain"), "plain");
+  EXPECT_EQ(wire::ValidUtf8("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"),
+            "caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80");
+  const std::string replacement = "\xEF\xBF\xBD";
+  EXPECT_EQ(wire::ValidUtf8("a\xFF\xFE"), "a" + replacement + replacement);
+  EXPECT_EQ(wire::ValidUtf8("\xC3"), replacement);                    // truncated
+  EXPECT_EQ(wire::ValidUtf8("\xC0\xAF"), replacement + replacement);  // overlong
+  EXPECT_EQ(wire::ValidUtf8("\xED\xA0\x80"), replacement + replacement + replacement);
+  EXPECT_EQ(wire::ValidUtf8("\xF4\x90\x80\x80").size(), 4 * replacement.size());
+}
+
+TEST(WireTest, AnErrorReplyIsValidUtf8WhateverItQuotes) {
+  const std::string reply = wire::ErrorReply(nullptr, "unknown_op", "unknown op '\xFF'");
+  const msgpack::object_handle handle = msgpack::unpack(reply.data(), reply.size());
+  const std::string message = MsgpackValue(handle.get(), "").Get("error").Get("message").String();
+  EXPECT_EQ(message, "unknown op '\xEF\xBF\xBD'");
+}
+
+TEST(WireTest, AnArrayWhoseElementCountOverflowsIsRefused) {
+  MsgpackMap array;
+  array.AddValue("dtype", std::string("float32"))
+      .AddValue("shape", std::vector<int64_t>{int64_t{1} << 31, 2, int64_t{1} << 31})
+      .Add("data", [](MsgpackPacker& p) { p.pack_bin(0); });
+  const std::string bytes = array.Bytes();
+  const msgpack::object_handle handle = msgpack::unpack(bytes.data(), bytes.size());
+  try {
+    wire::ReadArray(MsgpackValue(handle.get(), "action"));
+    FAIL() << "accepted";
+  } catch (const wire::RequestError& error) {
+    EXPECT_EQ(error.code, "bad_request");
+    EXPECT_NE(std::string(error.what()).find("too large"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace barn

@@ -26,6 +26,9 @@ def test_every_id_is_served_by_the_generic_classes(env_id):
     env = gym.make(env_id, world_set=SMALL_WORLDS)
     assert isinstance(env.unwrapped, BarnEnv)
     assert env.unwrapped.face == BUILT_IN_FACES[env_id]
+    # The registered episode length is the face's own (it was None).
+    assert spec.max_episode_steps == env.unwrapped.server_spec["max_episode_steps"] > 0
+    assert env.spec.max_episode_steps == spec.max_episode_steps
     env.close()
     venv = gym.make_vec(env_id, num_envs=2, world_set=SMALL_WORLDS)
     assert isinstance(venv.unwrapped, BarnVectorEnv)
