@@ -66,9 +66,10 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
     }
     if (!data_dir) {
       Invalid(name,
-              "needs the BARN dataset: set BARN_DATA_DIR (or pass --data DIR) to the "
-              "folder with world_N.world files (jackal_helper/worlds/BARN of the BARN "
-              "challenge repository)");
+              "needs the BARN dataset, the folder with world_N.world files "
+              "(jackal_helper/worlds/BARN of the BARN challenge repository): give it as "
+              "data_dir (an env's kwarg or config value), --data DIR (barn-eval, "
+              "barn-worlds) or $BARN_DATA_DIR");
     }
     BarnDataset check(*data_dir);  // fails early, naming the directory, if it is not a dataset
     set.data_dir_ = *data_dir;

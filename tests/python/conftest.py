@@ -23,3 +23,17 @@ def barn_data_dir():
         if candidate and (pathlib.Path(candidate) / "worlds").is_dir():
             return pathlib.Path(candidate)
     pytest.skip("BARN dataset not found (set BARN_DATA_DIR)")
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """Tests kill servers on purpose (SIGKILL leaves no time to clean up): remove the private
+    folders of those no longer running, as a starting barn-server would."""
+    import shutil
+    for folder in pathlib.Path("/tmp").glob("barn-server-*"):
+        try:
+            pid = int((folder / "supervisor.pid").read_text())
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            shutil.rmtree(folder, ignore_errors=True)
+        except (OSError, ValueError):
+            continue
