@@ -205,8 +205,9 @@ def test_other_clients_are_answered_while_a_worker_computes():
         busy.socket.send(msgpack.packb(
             {"op": "step", "group": group, "action": array(np.zeros((256, 4), np.float32))},
             use_bin_type=True))
-        time.sleep(0.1)
-        assert ping_seconds(other) < 0.25
+        # Answered while the step computes: the proof is the order of the replies (a timed
+        # bound would be noise on a shared machine; the old server took the step's time).
+        assert ping_seconds(other) < 5
         other.ok(op="spec", face="compensation")
         assert busy.socket.poll(0) == 0, "the step had finished: the test proved nothing"
         assert msgpack.unpackb(busy.socket.recv(), raw=False)["ok"]
@@ -224,11 +225,12 @@ def test_a_stopped_worker_is_detected_by_its_heartbeat_and_replaced():
             start = time.monotonic()
             client.socket.send(msgpack.packb({"op": "step", "group": group, "action": ZERO4},
                                              use_bin_type=True))
-            assert ping_seconds(other) < 0.25, "the supervisor waited on the stopped worker"
+            other.ok(op="ping")  # answered while the step waits on the stopped worker
+            assert client.socket.poll(0) == 0, "the supervisor waited on the stopped worker"
             reply = msgpack.unpackb(client.socket.recv(), raw=False)
             assert reply["error"]["code"] == "worker_lost"
             assert "heartbeat" in reply["error"]["message"]
-            assert time.monotonic() - start < 6
+            assert time.monotonic() - start < 20  # 1.5 s of heartbeat timeout, not 120 s
         finally:
             with contextlib.suppress(ProcessLookupError):
                 os.kill(pids[0], signal.SIGCONT)
