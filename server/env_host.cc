@@ -163,6 +163,7 @@ std::string EnvHost::Reset(const MsgpackValue& request) {
       throw RequestError("bad_request", "env " + std::to_string(env.index) + ": " + error.what());
     }
     env.has_obs = true;
+    env.ended = false;
   }
   return Reply(group, nullptr);
 }
@@ -178,9 +179,13 @@ std::string EnvHost::Step(const MsgpackValue& request) {
                                              std::to_string(count) + ", " + std::to_string(width) +
                                              ")");
   }
-  for (const Env& env : group.envs) {
-    if (!env.has_obs)  // checked for all before any env steps
+  for (const Env& env : group.envs) {  // checked for all before any env steps
+    if (!env.has_obs)
       throw RequestError("bad_request", "env " + std::to_string(env.index) + " was never reset");
+    if (env.ended) {
+      throw RequestError("bad_request", "env " + std::to_string(env.index) +
+                                            "'s episode has ended: reset it before stepping");
+    }
   }
   std::vector<StepOutcome> outcomes;
   for (int64_t i = 0; i < count; ++i) {
@@ -189,6 +194,7 @@ std::string EnvHost::Step(const MsgpackValue& request) {
     std::memcpy(a.data(), action.bytes.data() + i * width * 4, static_cast<size_t>(width) * 4);
     try {
       outcomes.push_back(env.face->Step(a, &env.obs, &env.info));
+      env.ended = outcomes.back().terminated || outcomes.back().truncated;
     } catch (const std::invalid_argument& error) {
       throw RequestError("invalid_action",
                          "env " + std::to_string(env.index) + ": " + error.what());

@@ -31,6 +31,7 @@ class EnvHost {
     Observation obs;
     Info info;
     bool has_obs = false;
+    bool ended = false;  // the last step terminated or truncated it: it needs a reset
     std::unique_ptr<EpisodeRenderer> renderer;  // made at the first render
   };
   struct Group {

@@ -180,6 +180,21 @@ RequestHandlers::RequestHandlers(WorkerLink& workers, ServerLimits limits, DataR
   limits_.Validate();
 }
 
+std::string RequestHandlers::ConnectionOf(const std::string& peer) const {
+  return connections_.connection_of ? connections_.connection_of(peer) : peer;
+}
+
+std::pair<std::string, std::string> RequestHandlers::PopQueued(Group& group) {
+  auto entry = std::move(group.queued.front());
+  group.queued.pop_front();
+  const std::string connection = ConnectionOf(entry.first);
+  auto it = queued_request_bytes_.find(connection);
+  it->second -= entry.second.size();
+  if (it->second == 0) queued_request_bytes_.erase(it);
+  total_queued_request_bytes_ -= entry.second.size();
+  return entry;
+}
+
 int64_t RequestHandlers::NewGroupHandle() const {
   if (sequential_handles_) return next_sequential_handle_++;
   // From the system's entropy source: a handle cannot be guessed from another one.
@@ -304,11 +319,11 @@ void RequestHandlers::Make(Call& call) {
   std::optional<uint64_t> seed;
   if (request.Find("seed", &seed_value) && !seed_value.IsNil()) seed = seed_value.Unsigned();
   Group group;
-  group.owner = call.peer;
+  group.owner = ConnectionOf(call.peer);
   group.face = face;
   group.spec = SpecFor(face, config);  // validates the config before any worker works
   group.count = static_cast<int>(count);
-  CheckCapacity(call.peer, count);
+  CheckCapacity(group.owner, count);
   const size_t reply_bytes =
       static_cast<size_t>(count) * ReplyBytesPerEnv(group.spec) + kReplyOverheadBytes;
   if (reply_bytes > limits_.max_reply_bytes) {
@@ -325,6 +340,7 @@ void RequestHandlers::Make(Call& call) {
   group.world_count =
       world_sets_.WorldCount(ConfigString(config, group.spec, "world_set"), data_dir);
   group.was_reset.assign(static_cast<size_t>(count), false);
+  group.ended.assign(static_cast<size_t>(count), false);
   // Env j goes to worker (start + j) % N, start = the least loaded worker, so that small
   // groups stay on few workers (a worker crash then touches only those).
   std::vector<int> load(static_cast<size_t>(workers_.size()), 0);
@@ -376,8 +392,8 @@ void RequestHandlers::Make(Call& call) {
       });
 }
 
-void RequestHandlers::MergeReplies(const Group& group, const WorkerReplyMap& replies, bool step,
-                                   MsgpackMap& reply) {
+void RequestHandlers::MergeReplies(const Group& group, const WorkerReplyMap& replies,
+                                   std::vector<bool>* ended, MsgpackMap& reply) {
   const WorkerReplies parts(replies);
   const WorkerReplies::SlotRows rows(group.placement.begin(), group.placement.end());
   MsgpackMap obs;
@@ -391,9 +407,15 @@ void RequestHandlers::MergeReplies(const Group& group, const WorkerReplyMap& rep
       info.Add(spec.key, ArrayField(parts.Gather("info", spec.key, rows)));
   }
   reply.AddMap("obs", std::move(obs)).AddMap("info", std::move(info));
-  if (step) {
-    for (const char* key : {"reward", "terminated", "truncated"})
-      reply.Add(key, ArrayField(parts.Gather("", key, rows)));
+  if (ended) {
+    ended->assign(group.placement.size(), false);
+    for (const char* key : {"reward", "terminated", "truncated"}) {
+      wire::Array merged = parts.Gather("", key, rows);
+      if (std::string(key) != "reward") {
+        for (size_t j = 0; j < ended->size(); ++j) (*ended)[j] = (*ended)[j] || merged.bytes[j];
+      }
+      reply.Add(key, ArrayField(std::move(merged)));
+    }
   }
 }
 
@@ -489,9 +511,9 @@ void RequestHandlers::Reset(Call& call) {
   call.Defer(group_id, std::move(requests),
              [this, group_id, mask](const WorkerReplyMap& replies, MsgpackMap& reply) {
                Group& g = groups_.at(group_id);
-               MergeReplies(g, replies, false, reply);
+               MergeReplies(g, replies, nullptr, reply);
                for (size_t j = 0; j < mask.size(); ++j) {
-                 if (mask[j]) g.was_reset[j] = true;
+                 if (mask[j]) g.was_reset[j] = true, g.ended[j] = false;
                }
              });
 }
@@ -515,6 +537,10 @@ void RequestHandlers::Step(Call& call) {
     if (!group.was_reset[static_cast<size_t>(j)]) {
       throw RequestError("bad_request",
                          "env " + std::to_string(j) + " was never reset: reset the group first");
+    }
+    if (group.ended[static_cast<size_t>(j)]) {
+      throw RequestError("bad_request", "env " + std::to_string(j) +
+                                            "'s episode has ended: reset it before stepping");
     }
     for (int64_t k = 0; k < width; ++k) {
       float v;
@@ -541,8 +567,8 @@ void RequestHandlers::Step(Call& call) {
   }
   call.Defer(group_id, std::move(requests),
              [this, group_id](const WorkerReplyMap& replies, MsgpackMap& reply) {
-               const Group& g = groups_.at(group_id);
-               MergeReplies(g, replies, true, reply);
+               Group& g = groups_.at(group_id);
+               MergeReplies(g, replies, &g.ended, reply);
                env_steps_ += g.count;
              });
 }
@@ -635,11 +661,12 @@ void RequestHandlers::Close(Call& call) {
 
 void RequestHandlers::DropGroup(int64_t group_id) {
   auto it = groups_.find(group_id);
-  std::deque<std::pair<std::string, std::string>> queued = std::move(it->second.queued);
-  if (!it->second.lost) {  // a lost group's envs went with their worker
-    const std::string close = WorkerRequest("close", group_id).Bytes();
-    for (const auto& [slot, envs] : it->second.envs_of) workers_.Send(slot, 0, close);
-  }
+  std::deque<std::pair<std::string, std::string>> queued;
+  while (!it->second.queued.empty()) queued.push_back(PopQueued(it->second));
+  // Every slot, a lost group's too: its surviving workers still hold their parts (a
+  // replacement worker ignores a group it does not know).
+  const std::string close = WorkerRequest("close", group_id).Bytes();
+  for (const auto& [slot, envs] : it->second.envs_of) workers_.Send(slot, 0, close);
   groups_.erase(it);
   // Requests that waited behind the close find no group, once the close is answered.
   for (auto& entry : queued) orphans_.push_back(std::move(entry));
@@ -746,12 +773,23 @@ void RequestHandlers::Dispatch(const std::string& peer, const std::string& paylo
                                  std::to_string(it->second.queued.size()) +
                                  " requests waiting (--max-requests-queued-per-group)");
         }
+        const std::string connection = ConnectionOf(peer);
+        if (queued_request_bytes_[connection] + payload.size() >
+                limits_.max_queued_bytes_per_peer ||
+            total_queued_request_bytes_ + payload.size() > limits_.max_queued_bytes) {
+          throw RequestError("limit_exceeded",
+                             "the requests waiting behind running ones would pass "
+                             "--max-queued-bytes-per-peer or --max-queued-bytes: wait for "
+                             "the replies");
+        }
+        queued_request_bytes_[connection] += payload.size();
+        total_queued_request_bytes_ += payload.size();
         it->second.queued.emplace_back(peer, payload);
         return;
       }
     }
     if (op != "close" && connections_.queued_bytes) {
-      const size_t queued = connections_.queued_bytes(peer);
+      const size_t queued = connections_.queued_bytes(ConnectionOf(peer));
       const size_t total = connections_.total_queued_bytes();
       if (queued > limits_.max_queued_bytes_per_peer || total > limits_.max_queued_bytes) {
         throw RequestError("limit_exceeded",
@@ -804,7 +842,16 @@ void RequestHandlers::OnWorkerReply(int slot, uint64_t tag, const std::string& r
   if (it == jobs_.end() || !it->second.waiting.count(slot)) return;  // a closed or failed job
   it->second.waiting.erase(slot);
   it->second.replies[slot] = reply;
-  if (it->second.waiting.empty()) Complete(tag);
+  if (!it->second.waiting.empty()) return;
+  const int64_t group = it->second.group;
+  try {
+    Complete(tag);
+  } catch (const std::exception& error) {
+    // Only a failing reply sink can throw here; the group must not stay busy for ever.
+    spdlog::error("completing a request: {}", error.what());
+    jobs_.erase(tag);
+    Release(group);
+  }
 }
 
 void RequestHandlers::Complete(uint64_t tag) {
@@ -833,11 +880,7 @@ void RequestHandlers::Complete(uint64_t tag) {
     const bool partial = failed.size() < job.replies.size() || failed.count(-1);
     if (job.op == "make" && group != groups_.end()) {
       // A group that failed to be made is forgotten; the parts that were made are closed.
-      for (const auto& [slot, reply] : job.replies) {
-        if (!failed.count(slot)) workers_.Send(slot, 0, WorkerRequest("close", job.group).Bytes());
-      }
       group->second.busy = false;
-      group->second.lost = true;  // its parts are closed above
       DropGroup(job.group);
       group = groups_.end();
     } else if (partial && group != groups_.end()) {
@@ -870,9 +913,6 @@ void RequestHandlers::Fail(uint64_t tag, const std::string& code, const std::str
   if (group == groups_.end()) return;
   if (job.op == "make") {
     // The parts made on the other workers are closed (a worker without one ignores it).
-    const std::string close = WorkerRequest("close", job.group).Bytes();
-    for (const auto& [slot, envs] : group->second.envs_of) workers_.Send(slot, 0, close);
-    group->second.lost = true;
     group->second.busy = false;
     DropGroup(job.group);
     return RunOrphans();
@@ -888,8 +928,7 @@ void RequestHandlers::Release(int64_t group_id) {
   while (true) {
     it = groups_.find(group_id);
     if (it == groups_.end() || it->second.busy || it->second.queued.empty()) return;
-    auto [peer, payload] = std::move(it->second.queued.front());
-    it->second.queued.pop_front();
+    auto [peer, payload] = PopQueued(it->second);
     Dispatch(peer, payload);
   }
 }
@@ -921,7 +960,7 @@ void RequestHandlers::FailAll(const std::string& code, const std::string& messag
         sink_(peer, wire::ErrorReply(nullptr, code, message));
       }
     }
-    group.queued.clear();
+    while (!group.queued.empty()) PopQueued(group);
     group.busy = false;
   }
 }

@@ -40,6 +40,9 @@ class RequestHandlers {
     std::function<size_t(const std::string& peer)> queued_bytes;  // unread reply bytes
     std::function<size_t()> total_queued_bytes;
     std::function<int()> connections;
+    // The connection a peer key belongs to (the limits count per connection; the
+    // supervisor's keys also carry the reply framing). Default: the key itself.
+    std::function<std::string(const std::string& peer)> connection_of;
   };
 
   RequestHandlers(WorkerLink& workers, ServerLimits limits, DataRoots data_roots, ReplySink sink,
@@ -74,6 +77,7 @@ class RequestHandlers {
     std::vector<std::pair<int, int>> placement;  // env -> (worker slot, local index)
     std::map<int, std::vector<int>> envs_of;     // worker slot -> its envs (global indices)
     std::vector<bool> was_reset;                 // per env: stepping needs a first reset
+    std::vector<bool> ended;                     // per env: its last step ended the episode
     bool lost = false;
     std::string lost_reason;
     bool busy = false;  // a request of the group is with the workers
@@ -137,6 +141,9 @@ class RequestHandlers {
   void Stats(Call& call);
 
   Group& FindGroup(const MsgpackValue& request, int64_t* group_id);
+  std::string ConnectionOf(const std::string& peer) const;
+  // Takes the oldest request queued behind a group, releasing its bytes from the counts.
+  std::pair<std::string, std::string> PopQueued(Group& group);
   int64_t NewGroupHandle() const;
   // Refuses a make that would pass a limit on groups or envs.
   void CheckCapacity(const std::string& peer, int64_t count) const;
@@ -149,9 +156,10 @@ class RequestHandlers {
   void DropGroup(int64_t group_id);
   void RunOrphans();
   void Record(const std::string& op, std::chrono::steady_clock::time_point start);
-  // Adds the workers' merged obs/info(/step) replies to the client's reply.
-  static void MergeReplies(const Group& group, const WorkerReplyMap& replies, bool step,
-                           MsgpackMap& reply);
+  // Adds the workers' merged obs/info(/step) replies to the client's reply; after a step,
+  // `ended` gets which envs terminated or truncated.
+  static void MergeReplies(const Group& group, const WorkerReplyMap& replies,
+                           std::vector<bool>* ended, MsgpackMap& reply);
 
   WorkerLink& workers_;
   ServerLimits limits_;
@@ -168,6 +176,10 @@ class RequestHandlers {
   long requests_ = 0, errors_ = 0, env_steps_ = 0;
   std::map<std::string, long> errors_by_code_;
   std::map<std::string, Latency> latency_;
+  // Bytes of requests waiting behind their groups' running ones, per connection and in all
+  // (bounded like unread replies).
+  std::map<std::string, size_t> queued_request_bytes_;
+  size_t total_queued_request_bytes_ = 0;
 };
 
 }  // namespace barn

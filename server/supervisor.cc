@@ -70,7 +70,10 @@ Supervisor::Supervisor(ServerOptions options) : options_(std::move(options)), co
       },
       [this](int slot, const std::string& why) { handlers_->WorkerLost(slot, why); });
   RequestHandlers::ConnectionState state;
-  state.queued_bytes = [this](const std::string& peer) { return ledger_.queued(peer); };
+  state.queued_bytes = [this](const std::string& connection) { return ledger_.queued(connection); };
+  state.connection_of = [](const std::string& peer) {
+    return peer.substr(0, peer.empty() ? 0 : peer.size() - 1);  // the routing id
+  };
   state.total_queued_bytes = [this] { return ledger_.total(); };
   state.connections = [this] { return gate_ ? gate_->connections() : 0; };
   handlers_ = std::make_unique<RequestHandlers>(
@@ -88,7 +91,7 @@ Supervisor::~Supervisor() {
 void Supervisor::SendReply(const std::string& peer, std::string reply) {
   const bool req_style = !peer.empty() && peer.back() == '\1';
   const std::string routing_id = peer.substr(0, peer.empty() ? 0 : peer.size() - 1);
-  zmq::message_t message = ledger_.Message(peer, std::move(reply));
+  zmq::message_t message = ledger_.Message(routing_id, std::move(reply));
   // A peer that is gone, or whose queue is full, loses the reply (ROUTER drops it).
   if (!frontend_->send(zmq::buffer(routing_id),
                        zmq::send_flags::sndmore | zmq::send_flags::dontwait))
@@ -158,6 +161,9 @@ int Supervisor::Run() {
     } catch (const zmq::error_t& error) {
       if (error.num() != EINTR) throw;
     }
+    // A stop first: SIGINT from a terminal reaches the workers' process group too, and
+    // replacing them would answer "worker_lost" instead of "server_stopping".
+    if (g_stop) break;
     // Nothing here may end the server: a failure is logged and the loop serves on.
     try {
       gate_->Service();

@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -104,9 +105,11 @@ void WorkerPool::Start() {
     for (size_t slot = 0; slot < workers_.size(); ++slot) {
       int status = 0;
       if (workers_[slot].pid > 0 &&
-          waitpid(workers_[slot].pid, &status, WNOHANG) == workers_[slot].pid)
+          waitpid(workers_[slot].pid, &status, WNOHANG) == workers_[slot].pid) {
+        workers_[slot].pid = -1;  // reaped: Shutdown must not signal the number again
         throw std::runtime_error("worker " + workers_[slot].id + " " + ExitDescription(status) +
                                  " at start");
+      }
     }
     Service();
   }
@@ -148,6 +151,7 @@ void WorkerPool::StartWorker(int slot) {
     worker.retry_at = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     return;
   }
+  const pid_t supervisor = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     spdlog::error("fork for worker {} failed: {}; retrying in 1 s", worker.id,
@@ -159,7 +163,10 @@ void WorkerPool::StartWorker(int slot) {
     return;
   }
   if (pid == 0) {
-    // A fresh process image: ZeroMQ contexts must not cross a fork.
+    // Killed with the supervisor, even while blocked; a fresh process image (ZeroMQ
+    // contexts must not cross a fork).
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != supervisor) _exit(1);  // it died before the line above
     execl(options_.worker_executable.c_str(), "barn-server", "--worker", endpoint.c_str(),
           "--worker-id", worker.id.c_str(), static_cast<char*>(nullptr));
     _exit(127);
@@ -173,15 +180,21 @@ void WorkerPool::Flush(Worker& worker) {
   while (worker.socket && !worker.unsent.empty()) {
     const auto& [tag, payload] = worker.unsent.front();
     const std::string tag_bytes = TagBytes(tag);
-    std::array<zmq::const_buffer, 2> frames{zmq::buffer(tag_bytes), zmq::buffer(payload)};
-    zmq::send_multipart(*worker.socket, frames);
+    // Never blocks: a full queue keeps the rest for the next Service.
+    if (!worker.socket->send(zmq::buffer(tag_bytes),
+                             zmq::send_flags::sndmore | zmq::send_flags::dontwait))
+      return;
+    (void)worker.socket->send(zmq::buffer(payload), zmq::send_flags::none);
     worker.unsent.pop_front();
   }
 }
 
 void WorkerPool::Send(int slot, uint64_t tag, const std::string& payload) {
   Worker& worker = workers_.at(static_cast<size_t>(slot));
-  if (tag != 0) worker.outstanding[tag] = std::chrono::steady_clock::now();
+  if (tag != 0) {
+    if (worker.outstanding.empty()) worker.last_progress = std::chrono::steady_clock::now();
+    worker.outstanding[tag] = std::chrono::steady_clock::now();
+  }
   worker.unsent.emplace_back(tag, payload);
   Flush(worker);
 }
@@ -232,6 +245,7 @@ void WorkerPool::Service() {
       uint64_t tag;
       std::memcpy(&tag, frames[0].data(), sizeof tag);
       if (tag == 0 || !worker.outstanding.erase(tag)) continue;  // fire-and-forget closes
+      worker.last_progress = std::chrono::steady_clock::now();
       on_reply_(static_cast<int>(slot), tag, frames[1].to_string());
     }
   }
@@ -242,13 +256,11 @@ void WorkerPool::Service() {
     const int slot = static_cast<int>(i);
     Worker& worker = workers_[i];
     if (worker.pid <= 0) {
-      if (std::chrono::steady_clock::now() >= worker.retry_at) {
-        auto unsent = std::move(worker.unsent);
-        StartWorker(slot);
-        if (worker.pid <= 0) worker.unsent = std::move(unsent);
-      }
+      // Down since a failed start: try again; what was sent meanwhile goes to the new one.
+      if (std::chrono::steady_clock::now() >= worker.retry_at) StartWorker(slot);
       continue;
     }
+    Flush(worker);
     int status = 0;
     if (waitpid(worker.pid, &status, WNOHANG) == worker.pid) {
       worker.pid = -1;
@@ -262,14 +274,11 @@ void WorkerPool::Service() {
     } else if (worker.up && SecondsSince(worker.last_heartbeat) > options_.heartbeat_timeout) {
       why = "sent no heartbeat for " + std::to_string(SecondsSince(worker.last_heartbeat)) +
             " s (stopped or frozen)";
-    } else {
-      for (const auto& [tag, sent] : worker.outstanding) {
-        if (SecondsSince(sent) > options_.worker_timeout) {
-          why = "did not answer a request within the worker timeout of " +
-                std::to_string(options_.worker_timeout) + " s";
-          break;
-        }
-      }
+    } else if (!worker.outstanding.empty() &&
+               SecondsSince(worker.last_progress) > options_.worker_timeout) {
+      why = "answered none of its " + std::to_string(worker.outstanding.size()) +
+            " requests within the worker timeout of " + std::to_string(options_.worker_timeout) +
+            " s";
     }
     if (!why.empty()) {
       StopWorker(slot, true);

@@ -66,6 +66,9 @@ class WorkerPool : public WorkerLink {
     int generation = 0;
     std::unique_ptr<zmq::socket_t> socket, heartbeat;
     std::chrono::steady_clock::time_point started, last_heartbeat, retry_at;
+    // When it last replied, or began owing a reply: a worker owing replies that makes no
+    // progress for the worker timeout is hung (requests queued behind others' are not).
+    std::chrono::steady_clock::time_point last_progress;
     bool up = false;  // its first heartbeat came
     std::map<uint64_t, std::chrono::steady_clock::time_point> outstanding;  // tag -> sent
     std::deque<std::pair<uint64_t, std::string>> unsent;  // while it could not be started

@@ -9,8 +9,14 @@ namespace barn {
 
 int WorldSetCheck::WorldCount(const std::string& world_set,
                               const std::optional<std::string>& data_dir) {
-  const auto key = std::make_pair(world_set, data_dir.value_or(""));
-  if (auto it = checked_.find(key); it != checked_.end()) return it->second;
+  if (world_set.size() > kMaxWorldSetName) {
+    throw wire::RequestError("bad_config", "world_set of " + std::to_string(world_set.size()) +
+                                               " characters: at most " +
+                                               std::to_string(kMaxWorldSetName));
+  }
+  const std::string folder = data_dir.value_or("");
+  const auto key = std::make_pair(world_set, folder);
+  if (auto it = counts_.find(key); it != counts_.end()) return it->second;
   WorldSet set;
   try {
     set = WorldSet::Parse(world_set, data_dir);
@@ -20,15 +26,19 @@ int WorldSetCheck::WorldCount(const std::string& world_set,
   // Generated worlds are made from their seed and cannot be malformed; a dataset's files can.
   if (world_set.rfind("barn:", 0) == 0) {
     for (int i = 0; i < set.size(); ++i) {
+      const auto world = std::make_pair(folder, set.WorldId(i));
+      if (loaded_.count(world)) continue;
       try {
         set.Load(i);
+        loaded_.insert(world);
       } catch (const std::exception& error) {
         throw wire::RequestError("bad_config", "world set '" + world_set + "': " + set.WorldId(i) +
                                                    " does not load: " + error.what());
       }
     }
   }
-  checked_[key] = set.size();
+  if (counts_.size() >= 1024) counts_.clear();  // a bound; recounting is cheap
+  counts_[key] = set.size();
   return set.size();
 }
 

@@ -1,7 +1,8 @@
 // libFuzzer target: barn-server's request decoder and dispatcher with its workers in this
 // process (server/in_process_workers.h), so that a request goes all the way to the envs.
 // An input is a sequence of requests, each as [u16 little-endian length][msgpack bytes]
-// (what does not parse as that is one request), sent by two peers in turn; groups get
+// (what does not parse as that is one request; the single byte 0xc1 kills a worker), sent
+// by two peers in turn, the workers answering after some of them; groups get
 // handles 1, 2, 3, ... so that later requests can name what earlier ones made. Every input
 // starts from a fresh server with small limits. The seed corpus (tests/fuzz/corpus) is
 // made from the protocol vectors by tests/fuzz/make_corpus.py.
@@ -58,12 +59,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     handlers.OnWorkerReply(slot, tag, reply);
   });
   const std::vector<std::string> requests = SplitRequests(data, size);
+  size_t sent = 0;
   for (size_t k = 0; k < requests.size() && k < kMaxRequests; ++k) {
+    // The one byte 0xc1 (never valid msgpack) stands for a worker dying: its slot is
+    // replaced and reported lost while requests may be in flight.
+    if (requests[k] == "\xc1") {
+      workers.Replace(static_cast<int>(k % 2));
+      handlers.WorkerLost(static_cast<int>(k % 2), "killed by the fuzzer");
+      continue;
+    }
     handlers.Handle(k % 2 ? "peer-b" : "peer-a", requests[k]);
-    workers.Pump();
+    ++sent;
+    // The workers answer after some requests only, so that requests queue behind running
+    // ones, closes overtake, and losses find requests in flight.
+    if (requests[k].size() % 3 != 0) workers.Pump();
   }
+  workers.Pump();
   handlers.FailAll("server_stopping", "end of input");
   // Every request was answered exactly once, however it ended.
-  if (replies != std::min(requests.size(), kMaxRequests)) __builtin_trap();
+  if (replies != sent) __builtin_trap();
   return 0;
 }

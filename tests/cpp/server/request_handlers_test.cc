@@ -199,5 +199,41 @@ TEST(RequestHandlersTest, LimitsPerPeerAndInTotal) {
   EXPECT_EQ(Code(h.Call("c", Harness::Make(1))), "limit_exceeded");  // 5 > 4 in total
 }
 
+TEST(RequestHandlersTest, AnEndedEnvIsRefusedBeforeAnyEnvSteps) {
+  Harness h(2);
+  const int64_t group = h.MakeReset("a", 2);
+  // Compensation episodes are 5 steps: the fifth step ends both.
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(Code(h.Call("a", Harness::Step(group, 2))), "ok");
+  const MsgpackValue refused = h.Call("a", Harness::Step(group, 2));
+  EXPECT_EQ(Code(refused), "bad_request");
+  EXPECT_NE(refused.Get("error").Get("message").String().find("env 0's episode has ended"),
+            std::string::npos);
+  EXPECT_EQ(Code(h.Call("a", Harness::Op("reset", group))), "ok");
+  EXPECT_EQ(Code(h.Call("a", Harness::Step(group, 2))), "ok");  // the group is fine
+}
+
+TEST(RequestHandlersTest, ClosingALostGroupFreesItsPartsOnTheSurvivingWorkers) {
+  Harness h(2);
+  const int64_t group = h.MakeReset("a", 2);
+  EXPECT_EQ(h.workers().host(0).env_count(), 1);
+  h.workers().Replace(1);
+  h.handlers().WorkerLost(1, "was killed by signal 9");
+  EXPECT_EQ(Code(h.Call("a", Harness::Op("close", group))), "ok");
+  h.Pump();
+  EXPECT_EQ(h.workers().host(0).env_count(), 0);
+}
+
+TEST(RequestHandlersTest, RequestsWaitingBehindAGroupAreBoundedInBytes) {
+  ServerLimits limits;
+  limits.max_queued_bytes_per_peer = 100;  // one queued step of one env is about 60 bytes
+  Harness h(1, limits);
+  const int64_t group = h.MakeReset("a", 1);
+  for (int k = 0; k < 3; ++k) h.Send("a", Harness::Step(group, 1));
+  EXPECT_EQ(Code(h.Take("a")), "limit_exceeded");  // the third would pass 100 bytes
+  h.Pump();
+  EXPECT_EQ(Code(h.Take("a")), "ok");
+  EXPECT_EQ(Code(h.Take("a")), "ok");
+}
+
 }  // namespace
 }  // namespace barn
