@@ -43,6 +43,15 @@ class MsgpackValue {
   std::string path_;
 };
 
+// Unpacks one msgpack object from bytes that may be hostile. msgpack-c allocates a
+// container's elements when it reads the header, so a few bytes claiming 2^32 elements
+// would allocate tens of gigabytes: the bytes are first walked without allocating, and
+// refused (std::invalid_argument naming why) unless every container's elements are really
+// there, there are at most `max_objects` objects in all, and nesting stays within
+// `max_depth`.
+msgpack::object_handle UnpackUntrusted(const char* data, size_t size,
+                                       size_t max_objects = size_t{1} << 20, size_t max_depth = 64);
+
 // A float32 array: {"dtype": "float32", "shape": [..], "data": bin}. Throws naming the path
 // when the dtype, the shape or the byte count is wrong.
 std::vector<float> ReadFloat32Array(const MsgpackValue& value, std::vector<int64_t>* shape);

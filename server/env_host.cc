@@ -43,7 +43,7 @@ int EnvHost::env_count() const {
 std::string EnvHost::Handle(const std::string& request) {
   msgpack::object_handle handle;
   try {
-    handle = msgpack::unpack(request.data(), request.size());
+    handle = UnpackUntrusted(request.data(), request.size());
   } catch (const std::exception& error) {
     return wire::ErrorReply(nullptr, "bad_message",
                             std::string("not a msgpack message: ") + error.what());

@@ -736,7 +736,7 @@ void RequestHandlers::Dispatch(const std::string& peer, const std::string& paylo
   }
   msgpack::object_handle handle;
   try {
-    handle = msgpack::unpack(payload.data(), payload.size());
+    handle = UnpackUntrusted(payload.data(), payload.size());
   } catch (const std::exception& error) {
     return refuse(nullptr, "bad_message", std::string("not a msgpack message: ") + error.what());
   }

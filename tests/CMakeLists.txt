@@ -26,7 +26,7 @@ function(barn_add_tests folder library)
   endforeach()
 endfunction()
 
-barn_add_tests(common barn_common random_test npy_test image_test)
+barn_add_tests(common barn_common random_test npy_test image_test msgpack_value_test)
 barn_add_tests(worlds barn_worlds
   occupancy_grid_test sdf_world_file_test reference_path_test barn_dataset_test astar_path_test
   world_generator_test difficulty_metrics_align_test world_align_test world_set_test

@@ -93,7 +93,7 @@ Eigen::VectorXf Forward(const std::vector<DenseLayer>& layers, Eigen::VectorXf x
 Policy Policy::Parse(const std::string& bytes) {
   msgpack::object_handle handle;
   try {
-    handle = msgpack::unpack(bytes.data(), bytes.size());
+    handle = UnpackUntrusted(bytes.data(), bytes.size());
   } catch (const std::exception& error) {
     throw std::invalid_argument(std::string("policy: not msgpack data (") + error.what() + ")");
   }

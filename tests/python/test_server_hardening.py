@@ -76,6 +76,16 @@ def test_render_names_distinct_envs_and_its_reply_size_is_checked_before_work():
         client.close()
 
 
+# 1b. Found by the fuzzer: msgpack-c allocates a container's elements at its header, so 7
+#     bytes claiming 0xdddddddd elements made the server allocate about 90 GB.
+def test_a_few_bytes_claiming_billions_of_elements_are_refused(server, client):
+    reply = client.raw(b"\x91\xdd\xdd\xdd\xdd\xdd\x01")
+    assert reply["error"]["code"] == "bad_message"
+    assert "claims more elements" in reply["error"]["message"]
+    assert rss_mib(server.process.pid) < 200
+    client.ok(op="ping")
+
+
 # 2. No caps on groups or envs: 2,000 one-env groups took 1.3 GB per worker.
 def test_groups_and_envs_are_capped_per_connection_and_in_total():
     extra = ["--max-groups-per-connection", "3", "--max-envs-per-connection", "6",
