@@ -14,8 +14,10 @@ mkdir -p "$corpus"
 cp -n tests/fuzz/corpus/* "$corpus/"
 cd "$build/fuzz"
 # -rss_limit_mb: the envs of one input stay far below it; a leak or blow-up does not.
+# -timeout: an input (up to 16 requests on real envs, under ASan) takes seconds at most; on
+# a loaded CI machine the slowest seen took 23 s, so a hang is what passes 120 s.
 ASAN_OPTIONS=detect_leaks=1 ./request_handlers_fuzzer -max_total_time="$seconds" \
-  -rss_limit_mb=4096 -timeout=30 -print_final_stats=1 corpus 2>&1 | tee fuzz.log | grep -E "^#|DONE|ERROR|stat::" | tail -20
+  -rss_limit_mb=4096 -timeout=120 -print_final_stats=1 corpus 2>&1 | tee fuzz.log | grep -E "^#|DONE|ERROR|stat::" | tail -20
 status=${PIPESTATUS[0]}
 echo "fuzz: exit status $status (log: $build/fuzz/fuzz.log)"
 exit "$status"
