@@ -73,8 +73,16 @@ size_t FrameBytes() {
   return static_cast<size_t>(view.width_px()) * static_cast<size_t>(view.height_px()) * 3;
 }
 
-// The workers' replies to one request, unpacked once. Rows are gathered from them in the
-// order the client sees, each named by (worker slot, row in that worker's reply).
+// A field holding an array (copied into the reply).
+std::function<void(Packer&)> ArrayField(wire::Array array) {
+  return [a = std::move(array)](Packer& p) { wire::PackArray(p, a); };
+}
+
+}  // namespace
+
+// The workers' replies to one request, unpacked once: whether each succeeded, and rows
+// gathered from them in the order the client sees, each named by (worker slot, row in that
+// worker's reply).
 class WorkerReplies {
  public:
   using SlotRows = std::vector<std::pair<int, int64_t>>;
@@ -82,7 +90,27 @@ class WorkerReplies {
   explicit WorkerReplies(const std::map<int, std::string>& replies) {
     for (const auto& [slot, reply] : replies) {
       index_of_slot_[slot] = static_cast<int>(handles_.size());
-      handles_.push_back(msgpack::unpack(reply.data(), reply.size()));
+      try {
+        handles_.push_back(msgpack::unpack(reply.data(), reply.size()));
+      } catch (const std::exception& error) {
+        handles_.emplace_back();
+        unreadable_[slot] = error.what();
+      }
+    }
+  }
+
+  // A worker's error reply as (code, message); nullopt for a success.
+  std::optional<std::pair<std::string, std::string>> Error(int slot) const {
+    if (auto it = unreadable_.find(slot); it != unreadable_.end())
+      return std::make_pair(std::string("internal"), "unreadable worker reply: " + it->second);
+    try {
+      const MsgpackValue value(handles_[static_cast<size_t>(index_of_slot_.at(slot))].get(), "");
+      if (value.Get("ok").Bool()) return std::nullopt;
+      const MsgpackValue error = value.Get("error");
+      return std::make_pair(error.Get("code").String(), error.Get("message").String());
+    } catch (const std::exception& error) {
+      return std::make_pair(std::string("internal"),
+                            std::string("unreadable worker reply: ") + error.what());
     }
   }
 
@@ -125,28 +153,8 @@ class WorkerReplies {
 
   std::vector<msgpack::object_handle> handles_;
   std::map<int, int> index_of_slot_;
+  std::map<int, std::string> unreadable_;  // slot -> why its reply did not unpack
 };
-
-// A field holding an array (copied into the reply).
-std::function<void(Packer&)> ArrayField(wire::Array array) {
-  return [a = std::move(array)](Packer& p) { wire::PackArray(p, a); };
-}
-
-// A worker's error reply as (code, message); nullopt for a success.
-std::optional<std::pair<std::string, std::string>> WorkerError(const std::string& reply) {
-  try {
-    const msgpack::object_handle handle = msgpack::unpack(reply.data(), reply.size());
-    const MsgpackValue value(handle.get(), "");
-    if (value.Get("ok").Bool()) return std::nullopt;
-    const MsgpackValue error = value.Get("error");
-    return std::make_pair(error.Get("code").String(), error.Get("message").String());
-  } catch (const std::exception& error) {
-    return std::make_pair(std::string("internal"),
-                          std::string("unreadable worker reply: ") + error.what());
-  }
-}
-
-}  // namespace
 
 const std::vector<RequestHandlers::Op>& RequestHandlers::Ops() {
   static const std::vector<Op> ops = {
@@ -385,16 +393,15 @@ void RequestHandlers::Make(Call& call) {
   groups_[group_id] = std::move(group);
   call.Defer(
       group_id, std::move(requests),
-      [group_id, count, spec](const WorkerReplyMap&, MsgpackMap& reply) {
+      [group_id, count, spec](const WorkerReplies&, MsgpackMap& reply) {
         reply.AddValue("group", group_id).AddValue("count", count).Add("spec", [spec](Packer& p) {
           wire::PackSpec(p, spec);
         });
       });
 }
 
-void RequestHandlers::MergeReplies(const Group& group, const WorkerReplyMap& replies,
+void RequestHandlers::MergeReplies(const Group& group, const WorkerReplies& parts,
                                    std::vector<bool>* ended, MsgpackMap& reply) {
-  const WorkerReplies parts(replies);
   const WorkerReplies::SlotRows rows(group.placement.begin(), group.placement.end());
   MsgpackMap obs;
   for (const ArraySpec& spec : group.spec.observation)
@@ -509,7 +516,7 @@ void RequestHandlers::Reset(Call& call) {
     requests[slot] = worker_request.Bytes();
   }
   call.Defer(group_id, std::move(requests),
-             [this, group_id, mask](const WorkerReplyMap& replies, MsgpackMap& reply) {
+             [this, group_id, mask](const WorkerReplies& replies, MsgpackMap& reply) {
                Group& g = groups_.at(group_id);
                MergeReplies(g, replies, nullptr, reply);
                for (size_t j = 0; j < mask.size(); ++j) {
@@ -566,7 +573,7 @@ void RequestHandlers::Step(Call& call) {
             .Bytes();
   }
   call.Defer(group_id, std::move(requests),
-             [this, group_id](const WorkerReplyMap& replies, MsgpackMap& reply) {
+             [this, group_id](const WorkerReplies& replies, MsgpackMap& reply) {
                Group& g = groups_.at(group_id);
                MergeReplies(g, replies, &g.ended, reply);
                env_steps_ += g.count;
@@ -595,7 +602,7 @@ void RequestHandlers::LoadPolicy(Call& call) {
                  })
             .Bytes();
   }
-  call.Defer(group_id, std::move(requests), [](const WorkerReplyMap&, MsgpackMap&) {});
+  call.Defer(group_id, std::move(requests), [](const WorkerReplies&, MsgpackMap&) {});
 }
 
 void RequestHandlers::Render(Call& call) {
@@ -645,10 +652,10 @@ void RequestHandlers::Render(Call& call) {
   WorkerReplyMap requests;
   for (const auto& [slot, locals] : locals_of)
     requests[slot] = WorkerRequest("render", group_id).AddValue("envs", locals).Bytes();
-  call.Defer(
-      group_id, std::move(requests), [slot_rows](const WorkerReplyMap& replies, MsgpackMap& reply) {
-        reply.Add("frames", ArrayField(WorkerReplies(replies).Gather("", "frames", slot_rows)));
-      });
+  call.Defer(group_id, std::move(requests),
+             [slot_rows](const WorkerReplies& replies, MsgpackMap& reply) {
+               reply.Add("frames", ArrayField(replies.Gather("", "frames", slot_rows)));
+             });
 }
 
 void RequestHandlers::Close(Call& call) {
@@ -857,9 +864,10 @@ void RequestHandlers::OnWorkerReply(int slot, uint64_t tag, const std::string& r
 void RequestHandlers::Complete(uint64_t tag) {
   Job job = std::move(jobs_.at(tag));
   jobs_.erase(tag);
+  const WorkerReplies replies(job.replies);  // each reply unpacked once, for all uses
   std::map<int, std::pair<std::string, std::string>> failed;
   for (const auto& [slot, reply] : job.replies) {
-    if (auto error = WorkerError(reply)) failed[slot] = *error;
+    if (auto error = replies.Error(slot)) failed[slot] = *error;
   }
   const msgpack::object* id = job.id ? &job.id->get() : nullptr;
   auto group = groups_.find(job.group);
@@ -869,7 +877,7 @@ void RequestHandlers::Complete(uint64_t tag) {
     reply.AddValue("ok", true);
     if (id) reply.Add("id", [id](Packer& p) { p.pack(*id); });
     try {
-      job.finish(job.replies, reply);
+      job.finish(replies, reply);
       answer = reply.Bytes();
     } catch (const std::exception& error) {
       failed[-1] = {"internal", std::string("merging the workers' replies: ") + error.what()};

@@ -31,6 +31,8 @@
 
 namespace barn {
 
+class WorkerReplies;  // the workers' replies to one request, unpacked (request_handlers.cc)
+
 class RequestHandlers {
  public:
   // Where replies go: the peer's routing id and the reply bytes.
@@ -92,7 +94,7 @@ class RequestHandlers {
   };
   using WorkerReplyMap = std::map<int, std::string>;
   // Builds a successful reply from the workers' replies (after "ok"/"id"); may throw.
-  using Finish = std::function<void(const WorkerReplyMap& replies, MsgpackMap& reply)>;
+  using Finish = std::function<void(const WorkerReplies& replies, MsgpackMap& reply)>;
   // One request being handled: what an op's handler sees and what it leaves behind.
   struct Call {
     const std::string& peer;
@@ -158,7 +160,7 @@ class RequestHandlers {
   void Record(const std::string& op, std::chrono::steady_clock::time_point start);
   // Adds the workers' merged obs/info(/step) replies to the client's reply; after a step,
   // `ended` gets which envs terminated or truncated.
-  static void MergeReplies(const Group& group, const WorkerReplyMap& replies,
+  static void MergeReplies(const Group& group, const WorkerReplies& replies,
                            std::vector<bool>* ended, MsgpackMap& reply);
 
   WorkerLink& workers_;
