@@ -109,6 +109,7 @@ barn_add_library(barn_episode envs/episode
 barn_add_library(barn_faces envs/faces
   SOURCES env_spec.cc env_face.cc face_observations.cc policy.cc frozen_policies.cc
           tuning_spec.cc tuning_face.cc compensation_spec.cc compensation_face.cc face_registry.cc
+          episode_policies.cc
   DEPENDS barn_episode Eigen3::Eigen msgpackc-cxx)
 # The env server: wire format, a worker's env host, the limits, the request handlers and
 # the workers they reach (processes or in-process), the connection gate, the supervisor.
@@ -121,7 +122,10 @@ barn_add_library(barn_server server
 add_executable(barn-worlds worlds/barn_worlds_main.cc)
 target_link_libraries(barn-worlds PRIVATE barn_worlds)
 add_executable(barn-eval envs/episode/barn_eval_main.cc)
-target_link_libraries(barn-eval PRIVATE barn_episode)
+target_link_libraries(barn-eval PRIVATE barn_faces)
+# Runs a frozen policy on recorded inputs (the exporter's PyTorch-vs-C++ check).
+add_executable(barn-policy envs/faces/barn_policy_main.cc)
+target_link_libraries(barn-policy PRIVATE barn_faces)
 add_executable(barn-server server/barn_server_main.cc)
 target_link_libraries(barn-server PRIVATE barn_server)
 

@@ -44,7 +44,7 @@ barn_add_tests(envs/episode barn_episode
   evaluation_deterministic_test episode_render_test dwa_episode_test navigation_config_test)
 barn_add_tests(envs/faces barn_faces
   env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test
-  face_registry_test)
+  face_registry_test episode_policies_test)
 barn_add_tests(server barn_server
   wire_test env_host_test curve_auth_test request_handlers_test data_roots_test reply_ledger_test
   connection_gate_test)

@@ -1,7 +1,8 @@
 // barn-eval: headless BARN evaluation of the navigation stack over a world set.
 //   barn-eval --out FILE [--worlds SET] [--profile gazebo|ideal] [--planner teb|dwa]
 //             [--teb profile|teb-defaults]
-//             [--controller fc10|fc50] [--param NAME=VALUE ...] [--runs N] [--jobs J]
+//             [--controller fc10|fc50|rc50] [--param NAME=VALUE ...] [--runs N] [--jobs J]
+//             [--tuning-policy FILE] [--compensation-policy FILE]
 //             [--seed S] [--data DIR] [--no-noise] [--drive skid|ideal] [--latency SECONDS]
 //             [--render DIR] [--quiet] [--diagnostics]
 //   barn-eval --list-params [--planner teb|dwa]
@@ -15,6 +16,7 @@
 
 #include "common/command_line.h"
 #include "envs/episode/evaluation.h"
+#include "envs/faces/episode_policies.h"
 #include "worlds/barn_dataset.h"
 
 namespace barn {
@@ -49,12 +51,20 @@ std::pair<std::string, double> ParseAssignment(const std::string& assignment,
 }
 
 int Run(EvaluationOptions options, const std::string& out, const std::string& data_dir,
-        const std::vector<std::string>& assignments, bool quiet) {
+        const std::vector<std::string>& assignments, const std::string& tuning_policy,
+        const std::string& compensation_policy, bool quiet) {
   for (const std::string& assignment : assignments)
     options.params.push_back(ParseAssignment(assignment, options.config.planner));
-  if (options.config.controller == ControllerKind::kRc50)
-    throw UsageError("controller rc50 needs a compensation policy; barn-eval runs fc10 and fc50");
   if (out.empty()) throw UsageError("--out FILE is required");
+  try {
+    options.prepare_episode =
+        LoadEpisodePolicies(tuning_policy, compensation_policy, options.config);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());
+  }
+  if (!tuning_policy.empty()) options.policies.emplace_back("tuning", tuning_policy);
+  if (!compensation_policy.empty())
+    options.policies.emplace_back("compensation", compensation_policy);
   options.data_dir = BarnDataDirFromEnvironment(data_dir);
   // Fail before hours of work, not after, and leave no empty report behind on failure.
   const bool existed = std::filesystem::exists(out);
@@ -81,6 +91,8 @@ int Run(EvaluationOptions options, const std::string& out, const std::string& da
       options.world_set.c_str(), ProfileName(options.config.profile),
       LocalPlannerName(options.config.planner), ControllerName(options.config.controller),
       s.episodes, report.worlds.size(), options.runs);
+  for (const auto& [role, file] : options.policies)
+    std::printf("%s policy %s\n", role.c_str(), file.c_str());
   std::printf("%-16s %8s\n", "metric", "value");
   std::printf("%-16s %8.3f\n", "success", s.success);
   std::printf("%-16s %8.3f\n", "collision", s.collision);
@@ -105,7 +117,7 @@ int main(int argc, char** argv) {
       "barn-eval"};
   EvaluationOptions options;
   options.jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
-  std::string out, data_dir, controller = "fc10", drive = "skid", profile = "gazebo";
+  std::string out, data_dir, controller, drive = "skid", profile = "gazebo";
   std::string teb = "profile", planner = "teb";
   std::vector<std::string> assignments;
   bool quiet = false, list_params = false, no_noise = false;
@@ -131,7 +143,9 @@ int main(int argc, char** argv) {
                  "defaults, what BARN's dyna_barn launch loads)")
       ->capture_default_str()
       ->check(CLI::IsMember({"profile", "teb-defaults"}));
-  app.add_option("--controller", controller, "fc10 or fc50")
+  app.add_option("--controller", controller,
+                 "fc10, fc50, or rc50 (fc50 plus a compensation policy's feedback; the default "
+                 "with --compensation-policy)")
       ->capture_default_str()
       ->check(CLI::IsMember({"fc10", "fc50", "rc50"}));
   app.add_option("--param", assignments, "NAME=VALUE: a navigation parameter (see --list-params)");
@@ -153,6 +167,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--render", options.render_dir, "one PNG per world into this folder");
   app.add_flag("--quiet", quiet, "no progress lines");
+  std::string tuning_policy, compensation_policy;
+  app.add_option("--tuning-policy", tuning_policy,
+                 "a frozen tuning policy (proto/POLICY.md) setting the planner's parameters at "
+                 "1 Hz");
+  app.add_option("--compensation-policy", compensation_policy,
+                 "a frozen compensation policy adding feedback at 50 Hz (controller rc50)");
   app.add_flag("--diagnostics", options.diagnostics,
                "each run also records what the stack did (planner failures, recoveries, ...)");
   app.add_flag("--list-params", list_params,
@@ -168,11 +188,12 @@ int main(int argc, char** argv) {
     options.config = ProfileConfig(ParseProfile(profile), local_planner);
     if (teb == "teb-defaults") options.config.teb = TebDefaultParams();
     options.teb = teb;
+    if (controller.empty()) controller = compensation_policy.empty() ? "fc10" : "rc50";
     options.config.controller = ParseController(controller);
     options.config.laser_noise = !no_noise;
     options.config.planner_latency = latency;
     options.config.robot.drive =
         drive == "ideal" ? DriveKind::kIdealUnicycle : DriveKind::kSkidSteer;
-    return Run(options, out, data_dir, assignments, quiet);
+    return Run(options, out, data_dir, assignments, tuning_policy, compensation_policy, quiet);
   });
 }

@@ -136,6 +136,7 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
   std::vector<CollisionEvent> collisions;
   for (int run = 0; run < options.runs; ++run) {
     NavigationEpisode episode(world, config, EpisodeSeed(options.seed, position, run));
+    if (options.prepare_episode) options.prepare_episode(episode);
     episode.RunToEnd();
     const EpisodeResult& result = episode.result();
     const PipelineCounters& c = episode.counters();
@@ -343,6 +344,8 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
   Json params = Json::object();
   for (const ParameterInfo& p : NavigationParameters(config.planner))
     params[p.name] = ReportNumber(GetNavigationParameter(config, p.name));
+  Json policies = Json::object();
+  for (const auto& [role, file] : options.policies) policies[role] = file;
   const Json settings = {
       {"worlds", options.world_set},
       {"profile", ProfileName(options.config.profile)},
@@ -354,7 +357,8 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
       {"laser_noise", options.config.laser_noise},
       {"planner_latency", ReportNumber(options.config.planner_latency)},
       {"drive", options.config.robot.drive == DriveKind::kSkidSteer ? "skid" : "ideal"},
-      {"params", std::move(params)}};
+      {"params", std::move(params)},
+      {"policies", std::move(policies)}};
   const Json out = {{"worlds", std::move(worlds)}, {"summary", summary}, {"config", settings}};
   return out.dump(2) + "\n";
 }

@@ -29,6 +29,11 @@ struct EvaluationOptions {
   uint64_t seed = 0;
   std::string render_dir;    // one PNG per world when non-empty
   bool diagnostics = false;  // the report carries each run's RunDiagnostics
+  // Called on every episode before it runs: frozen policies install themselves with it
+  // (barn-eval --tuning-policy / --compensation-policy). Runs in the worker processes.
+  std::function<void(NavigationEpisode&)> prepare_episode;
+  // What prepare_episode installs, for the report: role ("tuning", "compensation") -> file.
+  std::vector<std::pair<std::string, std::string>> policies;
 };
 
 // What the stack did in a run (barn-eval --diagnostics).

@@ -122,3 +122,64 @@ def test_unwritable_output_fails_before_work(barn_eval, tmp_path):
     result = run(barn_eval, "--out", tmp_path / "missing" / "dir" / "r.json", check=False)
     assert result.returncode == 1
     assert "cannot open for writing" in result.stderr
+
+
+def tuning_policy_bytes(action):
+    """A frozen tuning policy with a constant output: max_vel_x at `action` in [0.2, 2.0]."""
+    import msgpack
+    import numpy as np
+    from barn_raw_client import array
+
+    return msgpack.packb({
+        "format": "barn-gym-policy", "version": 1, "face": "tuning",
+        "face_config": {"tuned_params": ["max_vel_x"], "param_low": [0.2], "param_high": [2.0]},
+        "inputs": [{"key": "obs:scan", "size": 720}],
+        "layers": [{"weight": array(np.zeros((1, 720), "<f4")), "bias": array(np.asarray([action], "<f4")),
+                    "activation": "linear"}],
+    }, use_bin_type=True)
+
+
+def test_frozen_policies_drive_the_evaluation(barn_eval, tmp_path):
+    from barn_raw_client import policy_bytes
+
+    tuning, compensation = tmp_path / "tuning.msgpack", tmp_path / "compensation.msgpack"
+    tuning.write_bytes(tuning_policy_bytes(1.0))  # 2 m/s
+    compensation.write_bytes(policy_bytes(dw=0.3))
+    common = ["--worlds", "gen:3:2", "--runs", 1, "--jobs", 2]
+    run(barn_eval, *common, "--out", tmp_path / "a.json")
+    plain = json.loads((tmp_path / "a.json").read_text())
+    run(barn_eval, *common, "--tuning-policy", tuning, "--out", tmp_path / "b.json")
+    tuned = json.loads((tmp_path / "b.json").read_text())
+    assert tuned["config"]["policies"] == {"tuning": str(tuning)}
+    assert tuned["config"]["controller"] == "fc10"
+    assert plain["config"]["policies"] == {}
+    # 2 m/s instead of the default 0.5 m/s: the successful runs finish sooner.
+    assert tuned["summary"]["time"] < plain["summary"]["time"]
+    result = run(barn_eval, *common, "--tuning-policy", tuning, "--compensation-policy", compensation,
+                 "--out", tmp_path / "c.json")
+    both = json.loads((tmp_path / "c.json").read_text())
+    assert both["config"]["controller"] == "rc50"  # the default with a compensation policy
+    assert both["config"]["policies"] == {"tuning": str(tuning), "compensation": str(compensation)}
+    assert both["worlds"] != tuned["worlds"]
+    assert f"compensation policy {compensation}" in result.stdout
+
+
+def test_policy_misfits_are_named(barn_eval, tmp_path):
+    from barn_raw_client import policy_bytes
+
+    compensation = tmp_path / "compensation.msgpack"
+    compensation.write_bytes(policy_bytes())
+    garbage = tmp_path / "garbage.msgpack"
+    garbage.write_bytes(b"\x93not a policy")
+    out = tmp_path / "x.json"
+    cases = [
+        (["--compensation-policy", compensation, "--controller", "fc10"], "drives controller rc50, not fc10"),
+        (["--tuning-policy", compensation], f"tuning policy {compensation}: it was trained on the compensation"),
+        (["--tuning-policy", tmp_path / "missing.msgpack"], f"tuning policy {tmp_path / 'missing.msgpack'}"),
+        (["--compensation-policy", garbage], f"compensation policy {garbage}"),
+    ]
+    for args, needle in cases:
+        result = run(barn_eval, "--out", out, *args, check=False)
+        assert result.returncode == 2, (args, result.stderr)
+        assert needle in result.stderr, (args, result.stderr)
+        assert not out.exists()
