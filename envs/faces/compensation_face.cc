@@ -79,7 +79,8 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
   const long steps = std::lround(spec_.step_seconds / episode_->config().robot.physics_step);
   episode_->FinishStep();  // the controller tick that applies this feedback
   for (long i = 1; i < steps && !episode_->done(); ++i) episode_->Step();
-  const Pose2 pose = RelativeTo(window_.start_pose, episode_->robot_pose());
+  // In the planning frame, as the waypoints (see StartTrackingWindow).
+  const Pose2 pose = RelativeTo(window_.start_pose, episode_->estimated_pose());
   const Pose2& target = window_.waypoints[window_.step];
   const double error = std::hypot(pose.x - target.x, pose.y - target.y);
   ++window_.step;

@@ -79,7 +79,8 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
        -100,
        100,
        "m, m, rad",
-       "planned poses at 0.02 .. 0.1 s after the plan, relative to the episode's start pose"},
+       "planned poses at 0.02 .. 0.1 s after the plan, relative to the episode's start pose "
+       "(planning frame: the localisation estimate)"},
       {"obs:step",
        DType::kFloat32,
        {1},
@@ -93,7 +94,7 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
        -100,
        100,
        "m, m, rad",
-       "pose relative to the episode's start pose"},
+       "estimated pose relative to the episode's start pose (planning frame)"},
       {"obs:velocity", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "measured v and w"},
       {"obs:feedforward", DType::kFloat32, {2}, -10, 10, "m/s, rad/s", "the planner's command now"},
   };

@@ -26,7 +26,10 @@ Pose2 RelativeTo(const Pose2& origin, const Pose2& pose) {
 TrackingWindow StartTrackingWindow(const NavigationEpisode& episode, int steps,
                                    double step_seconds) {
   TrackingWindow window;
-  window.start_pose = episode.robot_pose();
+  // The band lives in the frame the stack plans in (the localisation estimate's): the
+  // window's poses are taken there too, so that drift of the estimate does not show up
+  // as tracking error (the episode's own tracking error is measured the same way).
+  window.start_pose = episode.estimated_pose();
   const TimedElasticBand* band = episode.band();
   const double since_plan = episode.time() - episode.plan_time();
   for (int j = 1; j <= steps; ++j) {
@@ -48,7 +51,7 @@ std::map<std::string, std::vector<float>> CompensationObservation(const Navigati
     waypoints.push_back(static_cast<float>(w.yaw));
   }
   obs["obs:step"] = {static_cast<float>(window.step)};
-  const Pose2 pose = RelativeTo(window.start_pose, episode.robot_pose());
+  const Pose2 pose = RelativeTo(window.start_pose, episode.estimated_pose());
   obs["obs:pose"] = {static_cast<float>(pose.x), static_cast<float>(pose.y),
                      static_cast<float>(pose.yaw)};
   const BodyTwist twist = episode.robot_twist();

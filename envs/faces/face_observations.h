@@ -17,7 +17,7 @@ Pose2 RelativeTo(const Pose2& origin, const Pose2& pose);
 
 // One 0.1 s tracking episode of the compensation face.
 struct TrackingWindow {
-  Pose2 start_pose;
+  Pose2 start_pose;  // the estimated pose (the planning frame's) at the window's start
   std::vector<Pose2>
       waypoints;  // band poses at (j + 1) * step_seconds after now, in the start frame
   int step = 0;

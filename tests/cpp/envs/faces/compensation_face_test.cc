@@ -68,7 +68,7 @@ TEST(CompensationFaceTest, WaypointsInterpolateTheBandInTheStartFrame) {
   }
   const TimedElasticBand* band = face.episode()->band();
   ASSERT_NE(band, nullptr);
-  const Pose2 start = face.episode()->robot_pose();
+  const Pose2 start = face.episode()->estimated_pose();  // the band's (planning) frame
   ASSERT_EQ(obs[1].size(), 15u);
   for (int j = 0; j < 5; ++j) {
     const Pose2 p = band->PoseAtTime(0.02 * (j + 1));
@@ -80,6 +80,33 @@ TEST(CompensationFaceTest, WaypointsInterpolateTheBandInTheStartFrame) {
   // Moving at some speed, the waypoints advance along the way.
   EXPECT_GT(obs[1][12], obs[1][0]);
   EXPECT_NEAR(obs[3][0], 0.0f, 1e-6);  // the pose relative to the start is zero at a reset
+}
+
+// The gazebo profile localises by odometry + EKF, whose estimate drifts from the true pose.
+// The band is planned in the estimate's frame, so the window is too: its first waypoint
+// stays 0.02 s of motion (at most 2 m/s x 0.02 s) from the robot however far the estimate
+// has drifted, and the tracking error stays small under zero feedback.
+TEST(CompensationFaceTest, WindowsLiveInThePlanningFrameWhenTheEstimateDrifts) {
+  CompensationFace face({{"world_set", std::string("gen:0:6")}});
+  Observation obs;
+  Info info;
+  face.Reset(1, {ResetOptions{1}}, &obs, &info);
+  double max_drift = 0, max_first_waypoint = 0, max_error = 0;
+  for (int window = 0; window < 2000; ++window) {  // over several navigation episodes
+    max_first_waypoint =
+        std::max(max_first_waypoint, std::hypot(double{obs[1][0]}, double{obs[1][1]}));
+    for (int s = 0; s < 5; ++s) {
+      const StepOutcome out = face.Step({0.0f, 0.0f}, &obs, &info);
+      max_error = std::max(max_error, out.reward / -10.0);
+      if (out.terminated || out.truncated) break;
+    }
+    const Pose2 truth = face.episode()->robot_pose(), estimate = face.episode()->estimated_pose();
+    max_drift = std::max(max_drift, std::hypot(truth.x - estimate.x, truth.y - estimate.y));
+    face.Reset(std::nullopt, {}, &obs, &info);
+  }
+  EXPECT_GT(max_drift, 0.05);  // the estimate did drift (else this test shows nothing)
+  EXPECT_LT(max_first_waypoint, 0.045);
+  EXPECT_LT(max_error, 0.06);
 }
 
 TEST(CompensationFaceTest, ZeroFeedbackIsTheFeedforwardController) {
