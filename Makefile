@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc)
 CMAKE ?= cmake
 VENV_PYTHON := .venv/bin/python
 
-.PHONY: setup configure build test test-cpp test-python test-sanitize fuzz bench demo lint format clean
+.PHONY: setup configure build test test-cpp test-python test-sanitize fuzz bench demo train lint format clean
 
 # Set-up runs once, and again only when what it installs changes (the stamp is older than
 # the script or a requirements list); `make setup` forces it.
@@ -61,6 +61,11 @@ bench: build
 
 demo: build
 	./scripts/demo.sh $(BUILD_DIR)
+
+# The seed paper's method at paper scale (configs/paper.toml, BARN's worlds; SEEDS=0,1,2 for
+# Table I as mean ± std over three seeds).
+train: build
+	./scripts/train.sh $(BUILD_DIR)
 
 lint: $(SETUP_STAMP)
 	./scripts/lint.sh

@@ -2,9 +2,11 @@
 # The main job on the embedded default worlds (no dataset needed):
 #  1. a headless evaluation of the default navigation stack (gazebo profile, TEB, fc10) over the
 #     50 default worlds: summary table, JSON report and one picture per world;
-#  2. a short train-and-evaluate run through the Python client: TD3 (stable-baselines3)
-#     tunes the TEB parameters at 1 Hz on barn_gym/Tuning-v0 (auto-started barn-server),
-#     then the trained policy and the default parameters are evaluated on 10 default worlds.
+#  2. the seed paper's method end to end on a few minutes' budget (barn-train with
+#     client_py/barn_gym/configs/demo.toml): the scan VAE, TD3 parameter tuning (PT), the RL
+#     compensation controller (RC), PT again over RC (2PT), each policy exported and checked
+#     against the engine's inference, then Table I through barn-eval on generated worlds
+#     none of the stages trained on.
 # Everything lands in out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,8 +21,10 @@ echo "== headless evaluation: default stack (gazebo profile, TEB, fc10), 50 defa
 "$build/bin/barn-eval" --worlds default --controller fc10 --out "$out/eval_default.json" \
   --render "$out/render" --quiet
 echo
-echo "== train and evaluate: TD3 tuning the planner on barn_gym/Tuning-v0 =="
-BARN_SERVER="$build/bin/barn-server" .venv/bin/python -m barn_gym.train --face tuning \
-  --steps "${DEMO_TRAIN_STEPS:-1500}" --world-set default --eval-worlds 0:10 --out "$out/train"
+echo "== the seed paper's method: VAE -> PT -> RC -> 2PT -> Table I (barn-train demo.toml) =="
+# --force: a demo starts from scratch each time (barn-train --resume continues a run instead).
+BARN_SERVER="$build/bin/barn-server" .venv/bin/barn-train client_py/barn_gym/configs/demo.toml \
+  --out "$out/train" --force
 echo
-echo "demo: report $out/eval_default.json, pictures in $out/render/, training in $out/train/"
+echo "demo: report $out/eval_default.json, pictures in $out/render/, training in $out/train/" \
+  "(Table I: $out/train/eval/table1.md and .png; learning curves: $out/train/*/curve.png)"

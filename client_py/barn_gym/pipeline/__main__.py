@@ -1,0 +1,3 @@
+from barn_gym.pipeline.cli import main
+
+main()

@@ -1,0 +1,165 @@
+"""barn-train: runs the seed paper's stages in order, each into DIR/<stage>/, skipping a
+stage that is already done (its stage.json exists) unless --force. With --seeds the whole
+pipeline runs once per seed into DIR/seed-<S>/ and DIR/table1.{md,json,png} reports every
+Table I cell as mean ± std over the seeds."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import pathlib
+import shutil
+import sys
+import time
+from collections.abc import Sequence
+from typing import Any
+
+from barn_gym.pipeline import config as cfg
+
+SAVED_CONFIG = "config.toml"
+
+
+def parse_stages(text: str) -> list[str]:
+    stages = [s.strip() for s in text.split(",") if s.strip()]
+    unknown = [s for s in stages if s not in cfg.STAGES]
+    if unknown or not stages:
+        raise cfg.ConfigError(f"--stages: unknown stage {unknown[0]!r} (stages: {','.join(cfg.STAGES)})"
+                              if unknown else "--stages: no stage named")
+    return [s for s in cfg.STAGES if s in stages]  # always in the method's order
+
+
+def parse_seeds(text: str) -> list[int]:
+    try:
+        seeds = [int(s) for s in text.split(",") if s.strip()]
+    except ValueError:
+        raise cfg.ConfigError(f"--seeds: expected comma-separated whole numbers, got {text!r}") from None
+    if not seeds or len(set(seeds)) != len(seeds) or min(seeds) < 0:
+        raise cfg.ConfigError(f"--seeds: expected distinct non-negative seeds, got {text!r}")
+    return seeds
+
+
+def prepare_folder(root: pathlib.Path, config: dict[str, Any], resume: bool, force: bool) -> None:
+    """A new run folder, or an earlier run's with the same config when resuming; refuses to
+    mix the artefacts of two configs."""
+    saved = root / SAVED_CONFIG
+    text = cfg.to_toml(config)
+    if saved.exists():
+        if saved.read_text() != text and not force:
+            raise cfg.ConfigError(f"{root} holds a run of another config ({saved}); use a new --out, "
+                                  "or --force to redo its stages with this config")
+        if not resume and not force:
+            raise cfg.ConfigError(f"{root} holds an earlier run: --resume to continue it (finished stages are "
+                                  "skipped), --force to redo the stages")
+    elif root.exists() and any(root.iterdir()) and not force:
+        raise cfg.ConfigError(f"{root} exists and is not a barn-train run folder; choose another --out")
+    root.mkdir(parents=True, exist_ok=True)
+    saved.write_text(text)
+
+
+def run_pipeline(root: pathlib.Path, config: dict[str, Any], stages: list[str], seed: int,
+                 force: bool) -> dict[str, Any]:
+    from barn_gym.pipeline.stages import RUNNERS, stage_done
+
+    records = {}
+    for stage in stages:
+        folder = root / stage
+        if stage_done(folder) and not force:
+            print(f"barn-train: {stage} is done ({folder / 'stage.json'}): skipped", file=sys.stderr, flush=True)
+            records[stage] = json.loads((folder / "stage.json").read_text())
+            continue
+        if folder.exists():
+            shutil.rmtree(folder)  # a half-finished or forced stage starts clean
+        print(f"barn-train: {stage} (seed {seed}) -> {folder}", file=sys.stderr, flush=True)
+        records[stage] = RUNNERS[stage](root, config, seed)
+        print(f"barn-train: {stage} done in {records[stage]['seconds']:.0f} s", file=sys.stderr, flush=True)
+    summary = stage_summary(records, seed)
+    (root / "stages.txt").write_text(summary + "\n")
+    print(summary, flush=True)
+    return records
+
+
+def stage_summary(records: dict[str, dict[str, Any]], seed: int) -> str:
+    """One line per stage: wall time, steps and rates, the checks."""
+    lines = [f"seed {seed}: {'stage':<5} {'wall s':>8} {'env steps':>10} {'env st/s':>9} {'grad steps':>10} "
+             f"{'grad st/s':>9}  check / figure"]
+    for stage, r in records.items():
+        if stage == "vae":
+            note = (f"held-out RMSE {r['held_out_rmse_m']:.4f} m over {r['held_out_scans']} scans; "
+                    f"encoder |PyTorch - C++| {r['encoder_check_max_abs_difference']:.1e}")
+            lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {r['scans']:>10} {'':>9} {'':>10} {'':>9}  "
+                         + note)
+        elif stage == "eval":
+            lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {'':>10} {'':>9} {'':>10} {'':>9}  Table I")
+        else:
+            lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {r['env_steps']:>10} "
+                         f"{r['env_steps_per_second']:>9.0f} {r['gradient_steps']:>10} "
+                         f"{r['gradient_steps_per_second']:>9.0f}  policy |PyTorch - C++| "
+                         f"{r['policy_check_max_abs_difference']:.1e} on {r['policy_check_inputs']} inputs")
+    return "\n".join(lines)
+
+
+def aggregate(out: pathlib.Path, config: dict[str, Any], seeds: list[int]) -> None:
+    from barn_gym.pipeline.table1 import combine, markdown, write_table
+
+    per_seed = []
+    for seed in seeds:
+        rows = out / f"seed-{seed}" / "eval" / "rows.json"
+        if not rows.is_file():
+            return  # eval did not run for every seed: no combined table
+        per_seed.append(json.loads(rows.read_text()))
+    table = combine(per_seed, config["run"], config["eval"], seeds)
+    write_table(table, out)
+    print(f"\nTable I over seeds {', '.join(map(str, seeds))} (mean ± std):\n{markdown(table)}", flush=True)
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="barn-train", description=__doc__.split("\n\n")[0])
+    parser.add_argument("config", help="the TOML config (e.g. the package's configs/demo.toml or paper.toml, "
+                        "or 'demo' / 'paper' for those)")
+    parser.add_argument("--out", default="out/train", help="the run folder")
+    parser.add_argument("--stages", default=",".join(cfg.STAGES), help="comma-separated subset of "
+                        f"{','.join(cfg.STAGES)} (run in that order)")
+    seeds = parser.add_mutually_exclusive_group()
+    seeds.add_argument("--seed", type=int, default=0, help="the run's seed")
+    seeds.add_argument("--seeds", help="comma-separated seeds: the pipeline once per seed, Table I as mean ± std")
+    parser.add_argument("--resume", action="store_true", help="continue the run in --out, skipping finished stages")
+    parser.add_argument("--force", action="store_true", help="redo the selected stages even where they are done")
+    args = parser.parse_args(argv)
+    try:
+        path = cfg.builtin(args.config) if args.config in ("demo", "paper") else pathlib.Path(args.config)
+        config = cfg.load(path)
+        stages = parse_stages(args.stages)
+        seed_list = parse_seeds(args.seeds) if args.seeds else [args.seed]
+        if args.seed < 0:
+            raise cfg.ConfigError(f"--seed: expected a non-negative seed, got {args.seed}")
+        out = pathlib.Path(args.out)
+        prepare_folder(out, config, args.resume, args.force)
+    except cfg.ConfigError as error:
+        raise SystemExit(f"barn-train: {error}") from error
+    import torch
+
+    torch.set_num_threads(config["run"]["torch_threads"])
+    if config["run"]["data_dir"]:
+        os.environ.setdefault("BARN_DATA_DIR", config["run"]["data_dir"])
+    from barn_gym.errors import BarnGymError
+    from barn_gym.pipeline.policy_check import PolicyMismatch
+    from barn_gym.pipeline.stages import StageInputMissing
+
+    start = time.perf_counter()
+    try:
+        if args.seeds:
+            for seed in seed_list:
+                root = out / f"seed-{seed}"
+                prepare_folder(root, config, True, args.force)
+                run_pipeline(root, config, stages, seed, args.force)
+            aggregate(out, config, seed_list)
+        else:
+            run_pipeline(out, config, stages, args.seed, args.force)
+    except (BarnGymError, PolicyMismatch, StageInputMissing, cfg.ConfigError, ValueError, RuntimeError) as error:
+        raise SystemExit(f"barn-train: {error}") from error
+    print(f"barn-train: done in {time.perf_counter() - start:.0f} s; artefacts in {out}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,188 @@
+"""barn-train's configuration: a TOML file of sections [run], [vae], [pt], [rc], [pt2] and
+[eval], every key with a default here, checked before any work starts.
+
+A key that is not known, a value of the wrong type or out of its range raises ConfigError
+naming `section.key`, what it got and what it takes. The defaults are the paper-scale run's
+choices; `configs/paper.toml` and `configs/demo.toml` set what differs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+import sys
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib  # type: ignore[import-not-found, unused-ignore]
+
+
+class ConfigError(ValueError):
+    """A bad barn-train config: names the key and what is wrong with it."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Key:
+    default: Any
+    help: str
+    low: float | None = None   # numbers: inclusive bounds
+    high: float | None = None
+    choices: tuple[str, ...] | None = None
+
+
+
+TD3_KEYS: dict[str, Key] = {
+    "algo": Key("sb3", "the TD3 implementation: sb3 (stable-baselines3) or torchrl", choices=("sb3", "torchrl")),
+    "steps": Key(20000, "env steps of the stage (all envs together)", low=1),
+    "envs": Key(8, "server-side envs stepped as one batch", low=1, high=256),
+    "learning_starts": Key(1000, "env steps with random actions before learning", low=0),
+    "gradient_steps_ratio": Key(0.25, "gradient steps per env step (the learner's share of the time)",
+                                low=1e-3, high=16.0),
+    "batch_size": Key(256, "minibatch size", low=1, high=65536),
+    "buffer_size": Key(200000, "replay buffer capacity (transitions)", low=1),
+    "net": Key([256, 256], "hidden layer widths of actor and critics"),
+    "learning_rate": Key(1e-3, "Adam learning rate of actor and critics", low=1e-7, high=1.0),
+    "gamma": Key(0.99, "discount factor", low=0.0, high=1.0),
+    "tau": Key(0.005, "target network soft-update rate", low=0.0, high=1.0),
+    "action_noise": Key(0.1, "std of the Gaussian exploration noise, in action units ([-1, 1])", low=0.0, high=2.0),
+    "policy_delay": Key(2, "critic updates per actor update (TD3)", low=1, high=100),
+    "target_noise": Key(0.2, "std of the target policy smoothing noise", low=0.0, high=2.0),
+    "target_noise_clip": Key(0.5, "clip of the target policy smoothing noise", low=0.0, high=2.0),
+    "observe": Key([], "extra observation keys besides the scan latent (tuning face: goal, velocity, params)"),
+}
+
+SCHEMA: dict[str, dict[str, Key]] = {
+    "run": {
+        "profile": Key("gazebo", "simulator profile (gazebo: BARN-in-Gazebo fidelity; ideal)",
+                       choices=("gazebo", "ideal")),
+        "planner": Key("teb", "the local planner the paper tunes", choices=("teb",)),
+        "world_set": Key("barn:train", "worlds the policies train on (see barn-worlds)"),
+        "data_dir": Key("", "the BARN dataset (default $BARN_DATA_DIR)"),
+        "workers": Key(2, "barn-server worker processes", low=1, high=256),
+        "torch_threads": Key(1, "torch intra-op threads of the learner", low=1, high=256),
+        "laser_noise": Key(True, "Gaussian laser noise in training and evaluation"),
+    },
+    "vae": {
+        "scans": Key(20000, "laser scans to collect (the default stack driving)", low=1),
+        "world_sets": Key(["barn:train", "gen:10000:200"], "world sets the scans come from (an equal share each)"),
+        "envs": Key(16, "envs collecting at once", low=1, high=256),
+        "latent": Key(32, "size of the local scene vector (the VAE latent)", low=1, high=720),
+        "hidden": Key([256], "hidden layer widths of the encoder (the decoder mirrors them)"),
+        "epochs": Key(30, "passes over the training scans", low=1),
+        "batch_size": Key(256, "minibatch size", low=1, high=65536),
+        "learning_rate": Key(1e-3, "Adam learning rate", low=1e-7, high=1.0),
+        "beta": Key(1.0, "weight of the KL term (1: the VAE of Kingma & Welling)", low=0.0, high=100.0),
+        "held_out": Key(0.1, "share of the scans kept out of training for the reconstruction error",
+                        low=0.01, high=0.5),
+    },
+    "pt": dict(TD3_KEYS),
+    "rc": dict(TD3_KEYS),
+    "pt2": dict(TD3_KEYS),
+    "eval": {
+        "world_set": Key("barn:test", "worlds of Table I"),
+        "runs": Key(10, "runs per world (the BARN challenge runs 10)", low=1, high=1000),
+        "jobs": Key(2, "barn-eval worker processes", low=1, high=256),
+    },
+}
+STAGES = ("vae", "pt", "rc", "pt2", "eval")
+TD3_STAGES = ("pt", "rc", "pt2")
+OBSERVE_KEYS = {"pt": ("goal", "velocity", "params"), "pt2": ("goal", "velocity", "params"), "rc": ()}
+
+
+def _check_value(where: str, key: Key, value: Any) -> Any:
+    default = key.default
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where}: expected true or false, got {value!r}")
+        return value
+    if isinstance(default, (int, float)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where}: expected a number, got {value!r}")
+        if isinstance(default, int) and not isinstance(value, int):
+            raise ConfigError(f"{where}: expected a whole number, got {value!r}")
+        if (key.low is not None and value < key.low) or (key.high is not None and value > key.high):
+            raise ConfigError(f"{where}: {value!r} is outside [{key.low}, {key.high}]")
+        return type(default)(value)
+    if isinstance(default, str):
+        if not isinstance(value, str):
+            raise ConfigError(f"{where}: expected a string, got {value!r}")
+        if key.choices and value not in key.choices:
+            raise ConfigError(f"{where}: {value!r} is not one of {', '.join(key.choices)}")
+        return value
+    if isinstance(default, list):
+        if not isinstance(value, list):
+            raise ConfigError(f"{where}: expected a list, got {value!r}")
+        if default and isinstance(default[0], int) or where.endswith((".net", ".hidden")):
+            if not value or any(isinstance(v, bool) or not isinstance(v, int) or v < 1 or v > 65536 for v in value):
+                raise ConfigError(f"{where}: expected a non-empty list of layer widths (1..65536), got {value!r}")
+        elif any(not isinstance(v, str) for v in value):
+            raise ConfigError(f"{where}: expected a list of strings, got {value!r}")
+        return list(value)
+    raise AssertionError(f"no check for {where}")  # pragma: no cover
+
+
+def from_dict(raw: dict[str, Any], source: str = "config") -> dict[str, dict[str, Any]]:
+    """The checked config with every default filled in; raises ConfigError."""
+    unknown = sorted(set(raw) - set(SCHEMA))
+    if unknown:
+        raise ConfigError(f"{source}: unknown section [{unknown[0]}] (known: {', '.join(SCHEMA)})")
+    config: dict[str, dict[str, Any]] = {}
+    for section, keys in SCHEMA.items():
+        given = raw.get(section, {})
+        if not isinstance(given, dict):
+            raise ConfigError(f"{source}: [{section}] must be a table, got {given!r}")
+        bad = sorted(set(given) - set(keys))
+        if bad:
+            raise ConfigError(f"{source}: unknown key {section}.{bad[0]} (known: {', '.join(sorted(keys))})")
+        config[section] = {name: _check_value(f"{source}: {section}.{name}", key, given.get(name, key.default))
+                           for name, key in keys.items()}
+    for stage in TD3_STAGES:
+        for name in config[stage]["observe"]:
+            if name not in OBSERVE_KEYS[stage]:
+                known = ", ".join(OBSERVE_KEYS[stage]) or "none"
+                raise ConfigError(f"{source}: {stage}.observe: unknown key {name!r} (known: {known})")
+        if config[stage]["algo"] == "torchrl" and stage != "pt":
+            raise ConfigError(f"{source}: {stage}.algo: torchrl trains the pt stage only; use sb3")
+    if config["pt2"]["observe"] != config["pt"]["observe"]:
+        raise ConfigError(f"{source}: pt2.observe must equal pt.observe (pt2 starts from the pt weights)")
+    if config["pt2"]["net"] != config["pt"]["net"]:
+        raise ConfigError(f"{source}: pt2.net must equal pt.net (pt2 starts from the pt weights)")
+    if not config["vae"]["world_sets"]:
+        raise ConfigError(f"{source}: vae.world_sets must name at least one world set")
+    return config
+
+
+def load(path: str | pathlib.Path) -> dict[str, dict[str, Any]]:
+    path = pathlib.Path(path)
+    try:
+        raw = tomllib.loads(path.read_text())
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot read ({error.strerror})") from error
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"{path}: not valid TOML ({error})") from error
+    return from_dict(raw, str(path))
+
+
+def to_toml(config: dict[str, dict[str, Any]]) -> str:
+    """The full config (defaults included) as TOML, saved beside a run's artefacts."""
+    def value(v: Any) -> str:
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        if isinstance(v, list):
+            return "[" + ", ".join(value(x) for x in v) + "]"
+        return repr(v)
+    lines = []
+    for section, values in config.items():
+        lines.append(f"[{section}]")
+        lines += [f"{k} = {value(v)}" for k, v in values.items()]
+        lines.append("")
+    return "\n".join(lines)
+
+
+def builtin(name: str) -> pathlib.Path:
+    """A config shipped with the package (configs/paper.toml, configs/demo.toml)."""
+    return pathlib.Path(__file__).resolve().parents[1] / "configs" / f"{name}.toml"

@@ -1,0 +1,84 @@
+"""PNG charts (matplotlib, Agg): a stage's learning curve and the Table I chart."""
+
+from __future__ import annotations
+
+import csv
+import pathlib
+from typing import Any
+
+import numpy as np
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def rolling(values: list[float], window: int) -> np.ndarray:
+    x = np.asarray(values, float)
+    if len(x) == 0:
+        return x
+    window = max(1, min(window, len(x)))
+    c = np.cumsum(np.insert(x, 0, 0.0))
+    head = c[1:window] / np.arange(1, window)
+    return np.concatenate([head, (c[window:] - c[:-window]) / window])
+
+
+def write_curve(rows: list[dict[str, Any]], path: pathlib.Path) -> None:
+    """A stage's finished episodes as CSV (env_steps, return, then the outcome columns)."""
+    fields = sorted({k for r in rows for k in r}, key=lambda k: (k != "env_steps", k != "return", k))
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields or ["env_steps", "return"])
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def learning_curve(curve_csv: pathlib.Path, png: pathlib.Path, title: str) -> None:
+    """Episode return (and success where the face reports it) over env steps, rolling mean
+    over 20 episodes."""
+    with open(curve_csv) as f:
+        rows = list(csv.DictReader(f))
+    plt = _pyplot()
+    has_success = bool(rows) and "success" in rows[0]
+    fig, axes = plt.subplots(1, 2 if has_success else 1, figsize=(10 if has_success else 5.5, 3.6))
+    axes = np.atleast_1d(axes)
+    steps = [int(r["env_steps"]) for r in rows]
+    axes[0].plot(steps, [float(r["return"]) for r in rows], ".", alpha=0.25, ms=3, color="tab:blue")
+    axes[0].plot(steps, rolling([float(r["return"]) for r in rows], 20), color="tab:blue")
+    axes[0].set(xlabel="env steps", ylabel="episode return", title=f"{title}: return")
+    if has_success:
+        axes[1].plot(steps, rolling([float(r["success"]) for r in rows], 20), color="tab:green")
+        axes[1].set(xlabel="env steps", ylabel="success (rolling 20)", ylim=(-0.02, 1.02), title=f"{title}: success")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
+def table_chart(table: dict[str, Any], png: pathlib.Path) -> None:
+    """Success rate and completion time per Table I row, measured beside the paper's."""
+    plt = _pyplot()
+    rows = table["rows"]
+    names = [r["method"] for r in rows]
+    x = np.arange(len(rows))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for ax, key, label, scale in ((axes[0], "success", "success rate (%)", 100.0),
+                                  (axes[1], "time", "completion time (s)", 1.0)):
+        mean = [r["measured"][key]["mean"] * scale for r in rows]
+        std = [r["measured"][key]["std"] * scale for r in rows]
+        paper = [r["paper"][key] * (1.0 if key == "time" else 1.0) for r in rows]
+        ax.bar(x - 0.2, mean, 0.4, yerr=std, capsize=3, label="barn-gym (measured)", color="tab:blue")
+        ax.bar(x + 0.2, paper, 0.4, label="paper (Gazebo)", color="tab:gray")
+        ax.set_xticks(x, names)
+        ax.set(ylabel=label)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(loc="lower right", fontsize=8)
+    fig.suptitle(f"Table I on {table['world_set']} ({table['profile']} profile, {table['seeds_count']} seed(s))")
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,142 @@
+"""barn-train end to end on a tiny budget: every stage, its artefacts and checks, resuming,
+forcing, missing earlier stages, bad configs, seeds, and the torchrl pt stage."""
+
+import json
+
+import pytest
+from client_helpers import SMALL_WORLDS
+
+from barn_gym.pipeline import cli
+
+TINY = f"""
+[run]
+world_set = "{SMALL_WORLDS}"
+workers = 2
+[vae]
+scans = 120
+world_sets = ["{SMALL_WORLDS}", "gen:500:2"]
+envs = 4
+latent = 4
+hidden = [16]
+epochs = 2
+batch_size = 32
+[pt]
+steps = 48
+envs = 4
+learning_starts = 16
+batch_size = 16
+net = [16]
+[rc]
+steps = 80
+envs = 4
+learning_starts = 40
+batch_size = 16
+net = [16]
+[pt2]
+steps = 32
+envs = 4
+learning_starts = 8
+batch_size = 16
+net = [16]
+[eval]
+world_set = "gen:20000:2"
+runs = 1
+jobs = 2
+"""
+
+
+@pytest.fixture
+def tiny(tmp_path):
+    path = tmp_path / "tiny.toml"
+    path.write_text(TINY)
+    return path
+
+
+def stage_record(root, stage):
+    return json.loads((root / stage / "stage.json").read_text())
+
+
+def test_two_seeds_run_every_stage_and_report_table_i_as_mean_and_std(tiny, tmp_path, capsys):
+    out = tmp_path / "run"
+    cli.main([str(tiny), "--out", str(out), "--seeds", "0,1"])
+    for seed in (0, 1):
+        root = out / f"seed-{seed}"
+        assert stage_record(root, "vae")["encoder_check_max_abs_difference"] <= 1e-5
+        assert stage_record(root, "vae")["held_out_rmse_m"] > 0
+        for stage in ("pt", "rc", "pt2"):
+            record = stage_record(root, stage)
+            assert record["env_steps"] >= 32 and record["gradient_steps"] > 0
+            assert record["policy_check_max_abs_difference"] <= 1e-5
+            assert record["policy_check_inputs"] > 0
+            assert (root / stage / "policy.msgpack").stat().st_size > 0
+            assert (root / stage / "curve.png").read_bytes()[:4] == b"\x89PNG"
+            assert any((root / stage / "tb").iterdir())  # TensorBoard events
+        rows = json.loads((root / "eval" / "rows.json").read_text())
+        assert list(rows) == ["TEB+FC", "PT+FC", "PT+RC", "2PT+RC"]
+        # The rows ran what they say: the evaluation reports name the frozen policies.
+        report = json.loads((root / "eval" / "2PT_RC.json").read_text())
+        assert report["config"]["controller"] == "rc50"
+        assert report["config"]["policies"]["tuning"].endswith("pt2/policy.msgpack")
+        assert json.loads((root / "eval" / "TEB_FC.json").read_text())["config"]["policies"] == {}
+    table = json.loads((out / "table1.json").read_text())
+    assert table["seeds"] == [0, 1]
+    assert [r["method"] for r in table["rows"]] == ["TEB+FC", "PT+FC", "PT+RC", "2PT+RC"]
+    assert all(len(r["measured"]["success"]["per_seed"]) == 2 for r in table["rows"])
+    assert "±" in (out / "table1.md").read_text()
+    assert (out / "table1.png").read_bytes()[:4] == b"\x89PNG"
+    assert "Table I over seeds 0, 1" in capsys.readouterr().out
+
+
+def test_resume_skips_finished_stages_and_force_redoes_them(tiny, tmp_path, capsys):
+    out = tmp_path / "run"
+    cli.main([str(tiny), "--out", str(out), "--stages", "vae,pt"])
+    first = (out / "pt" / "stage.json").stat().st_mtime_ns
+    with pytest.raises(SystemExit, match="holds an earlier run: --resume"):
+        cli.main([str(tiny), "--out", str(out), "--stages", "vae,pt"])
+    capsys.readouterr()
+    cli.main([str(tiny), "--out", str(out), "--stages", "vae,pt", "--resume"])
+    err = capsys.readouterr().err
+    assert "vae is done" in err and "pt is done" in err
+    assert (out / "pt" / "stage.json").stat().st_mtime_ns == first
+    cli.main([str(tiny), "--out", str(out), "--stages", "pt", "--force"])
+    assert (out / "pt" / "stage.json").stat().st_mtime_ns != first
+    # Another config in the same folder is refused.
+    other = tmp_path / "other.toml"
+    other.write_text(TINY.replace("steps = 48", "steps = 64"))
+    with pytest.raises(SystemExit, match="holds a run of another config"):
+        cli.main([str(other), "--out", str(out), "--resume"])
+
+
+def test_a_stage_without_its_earlier_stages_fails_naming_them(tiny, tmp_path):
+    with pytest.raises(SystemExit, match="needs the vae stage's vae.pt"):
+        cli.main([str(tiny), "--out", str(tmp_path / "a"), "--stages", "pt"])
+    with pytest.raises(SystemExit, match="needs the pt stage's policy.msgpack"):
+        cli.main([str(tiny), "--out", str(tmp_path / "b"), "--stages", "eval"])
+
+
+@pytest.mark.parametrize("text, args, named", [
+    ("[pt]\nstepz = 3\n", [], "unknown key pt.stepz"),
+    ("[eval]\nruns = 0\n", [], "eval.runs: 0 is outside"),
+    ("", ["--stages", "vae,ppo"], "--stages: unknown stage 'ppo'"),
+    ("", ["--seeds", "0,x"], "--seeds: expected comma-separated whole numbers"),
+    ("", ["--seeds", "1,1"], "--seeds: expected distinct"),
+])
+def test_a_bad_config_or_argument_fails_before_any_work(tmp_path, text, args, named):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    out = tmp_path / "never"
+    with pytest.raises(SystemExit, match=named):
+        cli.main([str(path), "--out", str(out), *args])
+    assert not out.exists()
+
+
+def test_the_torchrl_trainer_runs_the_pt_stage(tiny, tmp_path):
+    path = tmp_path / "torchrl.toml"
+    path.write_text(TINY.replace("[pt]\n", '[pt]\nalgo = "torchrl"\n'))
+    out = tmp_path / "run"
+    cli.main([str(path), "--out", str(out), "--stages", "vae,pt"])
+    record = stage_record(out, "pt")
+    assert record["algo"] == "torchrl"
+    assert record["gradient_steps"] > 0 and record["episodes"] >= 0
+    assert record["policy_check_max_abs_difference"] <= 1e-5
+    assert (out / "pt" / "torchrl_td3.pt").is_file()

@@ -1,0 +1,62 @@
+"""barn_gym.pipeline.config: defaults filled in, every bad key or value named."""
+
+import pytest
+
+from barn_gym.pipeline import config as cfg
+
+
+def test_an_empty_config_takes_every_default():
+    config = cfg.from_dict({})
+    assert set(config) == set(cfg.SCHEMA)
+    assert config["pt"]["steps"] == cfg.TD3_KEYS["steps"].default
+    assert config["eval"]["world_set"] == "barn:test"
+
+
+@pytest.mark.parametrize("name", ["demo", "paper"])
+def test_the_shipped_configs_load(name):
+    config = cfg.load(cfg.builtin(name))
+    assert config["run"]["planner"] == "teb"
+    assert config["pt2"]["net"] == config["pt"]["net"]
+
+
+@pytest.mark.parametrize("raw, named", [
+    ({"ppo": {}}, "unknown section [ppo]"),
+    ({"pt": {"stepz": 3}}, "unknown key pt.stepz"),
+    ({"pt": {"steps": "many"}}, "pt.steps: expected a number"),
+    ({"pt": {"steps": 1.5}}, "pt.steps: expected a whole number"),
+    ({"pt": {"steps": 0}}, "pt.steps: 0 is outside"),
+    ({"rc": {"gamma": 1.5}}, "rc.gamma: 1.5 is outside"),
+    ({"run": {"profile": "mujoco"}}, "run.profile: 'mujoco' is not one of gazebo, ideal"),
+    ({"run": {"laser_noise": 1}}, "run.laser_noise: expected true or false"),
+    ({"vae": {"hidden": []}}, "vae.hidden: expected a non-empty list of layer widths"),
+    ({"pt": {"net": [64, 0]}}, "pt.net: expected a non-empty list of layer widths"),
+    ({"pt": {"observe": ["lidar"]}, "pt2": {"observe": ["lidar"]}}, "pt.observe: unknown key 'lidar'"),
+    ({"rc": {"observe": ["goal"]}}, "rc.observe: unknown key 'goal' (known: none)"),
+    ({"pt": {"observe": ["goal"]}}, "pt2.observe must equal pt.observe"),
+    ({"pt": {"net": [32]}}, "pt2.net must equal pt.net"),
+    ({"rc": {"algo": "torchrl"}}, "rc.algo: torchrl trains the pt stage only"),
+    ({"vae": {"world_sets": []}}, "vae.world_sets must name at least one world set"),
+    ({"eval": "barn:test"}, "[eval] must be a table"),
+])
+def test_a_bad_key_or_value_is_named(raw, named):
+    with pytest.raises(cfg.ConfigError) as error:
+        cfg.from_dict(raw, "my.toml")
+    assert named in str(error.value)
+    assert str(error.value).startswith("my.toml: ")
+
+
+def test_bad_files_are_named(tmp_path):
+    with pytest.raises(cfg.ConfigError, match="cannot read"):
+        cfg.load(tmp_path / "missing.toml")
+    broken = tmp_path / "broken.toml"
+    broken.write_text("[pt\nsteps = 3\n")
+    with pytest.raises(cfg.ConfigError, match="broken.toml: not valid TOML"):
+        cfg.load(broken)
+
+
+def test_the_saved_config_reads_back_the_same():
+    config = cfg.from_dict({"pt": {"steps": 123, "observe": ["goal"]}, "pt2": {"observe": ["goal"]},
+                            "run": {"data_dir": 'a "quoted" \\ path'}})
+    import tomllib
+
+    assert cfg.from_dict(tomllib.loads(cfg.to_toml(config))) == config
