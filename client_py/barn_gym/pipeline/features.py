@@ -127,12 +127,20 @@ class FeatureEncoder:
 
 class FeatureVecEnv(VecEnvWrapper):
     """An SB3 VecEnv whose observations are the FeatureEncoder's vectors. Keeps the last
-    raw observations (for recording the exporter's check inputs)."""
+    raw observations (for recording the exporter's check inputs).
 
-    def __init__(self, venv: VecEnv, features: FeatureEncoder) -> None:
+    `fixed_length_episodes`: every episode end is terminal for the learner (no bootstrap
+    from the final observation). The paper formulates the controller as a fixed-length MDP
+    of 5 steps with the time step in the state; the compensation face reports the end of a
+    0.1 s window as a truncation (the navigation goes on), but the window's final state
+    (step 5) is one the policy never acts in, so a critic bootstrapping from it reads a
+    value it was never trained on."""
+
+    def __init__(self, venv: VecEnv, features: FeatureEncoder, fixed_length_episodes: bool = False) -> None:
         import gymnasium as gym
 
         self.features = features
+        self.fixed_length_episodes = fixed_length_episodes
         space = gym.spaces.Box(-np.inf, np.inf, (features.size,), np.float32)
         super().__init__(venv, observation_space=space)
         self.last_raw: dict[str, Array] | None = None
@@ -148,6 +156,8 @@ class FeatureVecEnv(VecEnvWrapper):
         assert isinstance(obs, dict)
         self.last_raw = obs
         for info in infos:
+            if self.fixed_length_episodes and "TimeLimit.truncated" in info:
+                info["TimeLimit.truncated"] = False
             if "terminal_observation" in info:
                 terminal = {k: v[None] for k, v in info["terminal_observation"].items()}
                 info["terminal_observation"] = self.features(terminal)[0]

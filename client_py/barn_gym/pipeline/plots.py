@@ -38,21 +38,28 @@ def write_curve(rows: list[dict[str, Any]], path: pathlib.Path) -> None:
 
 
 def learning_curve(curve_csv: pathlib.Path, png: pathlib.Path, title: str) -> None:
-    """Episode return (and success where the face reports it) over env steps, rolling mean
-    over 20 episodes."""
+    """Episode return over env steps (every episode, and a rolling mean over 1 % of them,
+    at least 20), beside the rolling success rate (tuning face) or collision rate (the
+    compensation face's 0.1 s tracking episodes, which rarely end a navigation)."""
     with open(curve_csv) as f:
         rows = list(csv.DictReader(f))
     plt = _pyplot()
-    has_success = bool(rows) and "success" in rows[0]
-    fig, axes = plt.subplots(1, 2 if has_success else 1, figsize=(10 if has_success else 5.5, 3.6))
+    compensation = bool(rows) and "navigation_done" in rows[0]
+    outcome = "collision" if compensation else "success"
+    has_outcome = bool(rows) and outcome in rows[0]
+    window = max(20, len(rows) // 100)
+    fig, axes = plt.subplots(1, 2 if has_outcome else 1, figsize=(10 if has_outcome else 5.5, 3.6))
     axes = np.atleast_1d(axes)
     steps = [int(r["env_steps"]) for r in rows]
-    axes[0].plot(steps, [float(r["return"]) for r in rows], ".", alpha=0.25, ms=3, color="tab:blue")
-    axes[0].plot(steps, rolling([float(r["return"]) for r in rows], 20), color="tab:blue")
+    returns = [float(r["return"]) for r in rows]
+    axes[0].plot(steps, returns, ".", alpha=0.15, ms=2, color="tab:blue")
+    axes[0].plot(steps, rolling(returns, window), color="black", lw=1.2, label=f"mean of {window}")
     axes[0].set(xlabel="env steps", ylabel="episode return", title=f"{title}: return")
-    if has_success:
-        axes[1].plot(steps, rolling([float(r["success"]) for r in rows], 20), color="tab:green")
-        axes[1].set(xlabel="env steps", ylabel="success (rolling 20)", ylim=(-0.02, 1.02), title=f"{title}: success")
+    axes[0].legend(loc="lower right", fontsize=8)
+    if has_outcome:
+        axes[1].plot(steps, rolling([float(r[outcome]) for r in rows], window), color="tab:green")
+        axes[1].set(xlabel="env steps", ylabel=f"{outcome} (mean of {window})", ylim=(-0.02, 1.02),
+                    title=f"{title}: {outcome}")
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.tight_layout()

@@ -201,7 +201,9 @@ def _td3_stage(root: pathlib.Path, config: dict[str, Any], stage: str, seed: int
         if abs(float(fc["laser_clip"]) - laser_clip) > 1e-9:
             raise ValueError(f"the face clips the laser at {fc['laser_clip']} m, the VAE was trained at {laser_clip} m")
         features = feat.FeatureEncoder(inputs, encoder)
-        venv = feat.FeatureVecEnv(raw_env, features)
+        # The controller's 0.1 s windows are the paper's fixed-length episodes (see
+        # FeatureVecEnv); the tuning face's 100 s limit is a real truncation.
+        venv = feat.FeatureVecEnv(raw_env, features, fixed_length_episodes=env_id == COMPENSATION_ID)
         actor: torch.nn.Sequential
         if settings["algo"] == "torchrl":
             from barn_gym.pipeline.torchrl_td3 import train_torchrl_td3
