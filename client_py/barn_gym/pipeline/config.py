@@ -65,7 +65,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "laser_noise": Key(True, "Gaussian laser noise in training and evaluation"),
     },
     "vae": {
-        "scans": Key(20000, "laser scans to collect (the default stack driving)", low=1),
+        "scans": Key(20000, "laser scans to collect (the default stack driving; at least 2: one held out)",
+                     low=2),
         "world_sets": Key(["barn:train", "gen:10000:200"], "world sets the scans come from (an equal share each)"),
         "envs": Key(16, "envs collecting at once", low=1, high=256),
         "latent": Key(32, "size of the local scene vector (the VAE latent)", low=1, high=720),

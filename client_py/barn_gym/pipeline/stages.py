@@ -85,6 +85,8 @@ def collect_scans(config: dict[str, Any], seed: int) -> np.ndarray:
     scans: list[np.ndarray] = []
     progress = bar(vae["scans"], "vae: collecting scans", "scan")
     for world_set, share in zip(sets, shares, strict=True):
+        if share == 0:
+            continue  # fewer scans than world sets: the last sets give none
         kwargs = env_kwargs(run, world_set)
         venv = gym.make_vec(TUNING_ID, num_envs=min(vae["envs"], share), **kwargs)
         try:

@@ -107,6 +107,15 @@ def test_resume_skips_finished_stages_and_force_redoes_them(tiny, tmp_path, caps
         cli.main([str(other), "--out", str(out), "--resume"])
 
 
+def test_fewer_scans_than_world_sets_still_collect(tmp_path):
+    path = tmp_path / "few.toml"
+    path.write_text(TINY.replace("scans = 120", "scans = 3").replace(
+        f'world_sets = ["{SMALL_WORLDS}", "gen:500:2"]', 'world_sets = ["gen:1:1", "gen:2:1", "gen:3:1", "gen:4:1"]'))
+    cli.main([str(path), "--out", str(tmp_path / "run"), "--stages", "vae"])
+    record = stage_record(tmp_path / "run", "vae")
+    assert record["scans"] == 3 and record["train_scans"] == 2 and record["held_out_scans"] == 1
+
+
 def test_a_stage_without_its_earlier_stages_fails_naming_them(tiny, tmp_path):
     with pytest.raises(SystemExit, match="needs the vae stage's vae.pt"):
         cli.main([str(tiny), "--out", str(tmp_path / "a"), "--stages", "pt"])

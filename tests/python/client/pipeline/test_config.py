@@ -25,6 +25,7 @@ def test_the_shipped_configs_load(name):
     ({"pt": {"steps": "many"}}, "pt.steps: expected a number"),
     ({"pt": {"steps": 1.5}}, "pt.steps: expected a whole number"),
     ({"pt": {"steps": 0}}, "pt.steps: 0 is outside"),
+    ({"vae": {"scans": 1}}, "vae.scans: 1 is outside"),
     ({"rc": {"gamma": 1.5}}, "rc.gamma: 1.5 is outside"),
     ({"run": {"profile": "mujoco"}}, "run.profile: 'mujoco' is not one of gazebo, ideal"),
     ({"run": {"laser_noise": 1}}, "run.laser_noise: expected true or false"),
