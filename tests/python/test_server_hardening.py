@@ -173,29 +173,31 @@ def test_a_connection_flood_is_refused_and_a_worker_can_still_be_replaced():
         limits = main.ok(op="hello")["limits"]
         assert limits["max_connections"] == 200 - 64 - 16  # room kept for the workers
         pids = main.ok(op="stats")["worker_pids"]
+        # The flood's own context, destroyed however the test ends: a context left to the
+        # garbage collector with open sockets blocks the interpreter's exit in term().
         context = zmq.Context()
-        flood = []
-        for _ in range(400):
-            s = context.socket(zmq.DEALER)
-            s.setsockopt(zmq.LINGER, 0)
-            s.connect(server.endpoint)
-            with contextlib.suppress(zmq.Again):
-                s.send(msgpack.packb({"op": "ping"}), zmq.NOBLOCK)
-            flood.append(s)
-        time.sleep(1.0)
-        os.kill(pids[0], signal.SIGKILL)
-        deadline = time.monotonic() + 20
-        replaced = False
-        while time.monotonic() < deadline and not replaced:
-            time.sleep(0.5)
-            replaced = main.ok(op="stats")["worker_pids"][0] not in (pids[0], -1)
-        assert server.process.poll() is None, "the server died"
-        assert replaced, "the killed worker was not replaced under the flood"
-        answered = sum(1 for s in flood if s.poll(10))
-        assert 0 < answered <= limits["max_connections"]
-        for s in flood:
-            s.close()
-        context.term()
+        try:
+            flood = []
+            for _ in range(400):
+                s = context.socket(zmq.DEALER)
+                s.setsockopt(zmq.LINGER, 0)
+                s.connect(server.endpoint)
+                with contextlib.suppress(zmq.Again):
+                    s.send(msgpack.packb({"op": "ping"}), zmq.NOBLOCK)
+                flood.append(s)
+            time.sleep(1.0)
+            os.kill(pids[0], signal.SIGKILL)
+            deadline = time.monotonic() + 20
+            replaced = False
+            while time.monotonic() < deadline and not replaced:
+                time.sleep(0.5)
+                replaced = main.ok(op="stats")["worker_pids"][0] not in (pids[0], -1)
+            assert server.process.poll() is None, "the server died"
+            assert replaced, "the killed worker was not replaced under the flood"
+            answered = sum(1 for s in flood if s.poll(10))
+            assert 0 < answered <= limits["max_connections"]
+        finally:
+            context.destroy(linger=0)
         time.sleep(0.5)
         fresh = Client(server.endpoint)
         group = one_env_group(fresh, count=2)
