@@ -34,11 +34,7 @@ void CompensationFace::LoadPolicy(const std::string& role, std::shared_ptr<const
         "the compensation face takes a 'tuning' policy (the tuner above it), not '" + role + "'");
   }
   auto tuner = std::make_shared<FrozenTuner>(std::move(policy));
-  if (tuner->planner() != nav_.planner) {
-    throw std::invalid_argument(std::string("the tuning policy tunes planner ") +
-                                LocalPlannerName(tuner->planner()) + ", this face runs " +
-                                LocalPlannerName(nav_.planner));
-  }
+  tuner->RequirePlanner(nav_.planner);
   tuner_ = std::move(tuner);
 }
 

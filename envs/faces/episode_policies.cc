@@ -10,16 +10,20 @@
 namespace barn {
 namespace {
 
-// The frozen `Layer` (FrozenTuner or FrozenCompensator) of the policy file at `path`; any
-// failure (unreadable, malformed, trained on another face, inputs that do not fit) as
-// std::invalid_argument "<role> policy <path>: <why>".
+// The frozen `Layer` (FrozenTuner or FrozenCompensator) of the policy file at `path`,
+// passed to `check`; any failure (unreadable, malformed, trained on another face, inputs
+// that do not fit, what `check` refuses) as std::invalid_argument "<role> policy <path>:
+// <why>".
 template <typename Layer>
-std::shared_ptr<Layer> ReadFrozen(const std::string& path, const std::string& role) {
+std::shared_ptr<Layer> ReadFrozen(const std::string& path, const std::string& role,
+                                  const std::function<void(const Layer&)>& check) {
   try {
     auto policy = std::make_shared<const Policy>(Policy::Parse(ReadFileBytes(path)));
     if (policy->face() != role)
       throw std::invalid_argument("it was trained on the " + policy->face() + " face");
-    return std::make_shared<Layer>(std::move(policy));
+    auto layer = std::make_shared<Layer>(std::move(policy));
+    check(*layer);
+    return layer;
   } catch (const std::exception& error) {
     throw std::invalid_argument(role + " policy " + path + ": " + error.what());
   }
@@ -33,19 +37,17 @@ std::function<void(NavigationEpisode&)> LoadEpisodePolicies(const std::string& t
   std::shared_ptr<FrozenTuner> tuner;
   std::shared_ptr<FrozenCompensator> compensator;
   if (!tuning_file.empty()) {
-    tuner = ReadFrozen<FrozenTuner>(tuning_file, "tuning");
-    if (tuner->planner() != config.planner) {
-      throw std::invalid_argument("tuning policy " + tuning_file + ": it tunes planner " +
-                                  LocalPlannerName(tuner->planner()) + ", the evaluation runs " +
-                                  LocalPlannerName(config.planner));
-    }
+    tuner = ReadFrozen<FrozenTuner>(tuning_file, "tuning", [&config](const FrozenTuner& t) {
+      t.RequirePlanner(config.planner);
+    });
   }
   if (!compensation_file.empty()) {
     if (config.controller != ControllerKind::kRc50) {
       throw std::invalid_argument("a compensation policy drives controller rc50, not " +
                                   std::string(ControllerName(config.controller)));
     }
-    compensator = ReadFrozen<FrozenCompensator>(compensation_file, "compensation");
+    compensator = ReadFrozen<FrozenCompensator>(compensation_file, "compensation",
+                                                [](const FrozenCompensator&) {});
   } else if (config.controller == ControllerKind::kRc50) {
     throw std::invalid_argument("controller rc50 needs a compensation policy");
   }

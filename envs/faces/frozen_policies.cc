@@ -101,6 +101,13 @@ FrozenTuner::FrozenTuner(std::shared_ptr<const Policy> policy) : policy_(std::mo
   CheckFiniteOutput(*policy_);
 }
 
+void FrozenTuner::RequirePlanner(LocalPlannerKind planner) const {
+  if (planner_ != planner) {
+    throw std::invalid_argument(std::string("the tuning policy tunes planner ") +
+                                LocalPlannerName(planner_) + ", not " + LocalPlannerName(planner));
+  }
+}
+
 void FrozenTuner::operator()(NavigationEpisode& episode) const {
   if (episode.scan().empty()) return;  // before the first scan there is nothing to act on
   const std::vector<float> action =

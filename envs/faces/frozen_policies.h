@@ -41,6 +41,8 @@ class FrozenTuner {
   void operator()(NavigationEpisode& episode) const;
   // The planner whose parameters the policy tunes (its face_config's).
   LocalPlannerKind planner() const { return planner_; }
+  // Throws std::invalid_argument when the policy tunes another planner than `planner`.
+  void RequirePlanner(LocalPlannerKind planner) const;
 
  private:
   std::shared_ptr<const Policy> policy_;

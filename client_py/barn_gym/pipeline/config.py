@@ -115,7 +115,7 @@ def _check_value(where: str, key: Key, value: Any) -> Any:
     if isinstance(default, list):
         if not isinstance(value, list):
             raise ConfigError(f"{where}: expected a list, got {value!r}")
-        if default and isinstance(default[0], int) or where.endswith((".net", ".hidden")):
+        if default and isinstance(default[0], int):  # layer widths (net, hidden)
             if not value or any(isinstance(v, bool) or not isinstance(v, int) or v < 1 or v > 65536 for v in value):
                 raise ConfigError(f"{where}: expected a non-empty list of layer widths (1..65536), got {value!r}")
         elif any(not isinstance(v, str) for v in value):

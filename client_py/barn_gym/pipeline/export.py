@@ -11,6 +11,7 @@ import numpy as np
 from torch import nn
 
 from barn_gym.pipeline.features import InputSpec
+from barn_gym.wire import pack_array
 
 ACTIVATIONS: dict[type[nn.Module], str] = {
     nn.ReLU: "relu", nn.Tanh: "tanh", nn.Sigmoid: "sigmoid", nn.ELU: "elu", nn.Identity: "linear",
@@ -18,8 +19,8 @@ ACTIVATIONS: dict[type[nn.Module], str] = {
 
 
 def array(a: Any) -> dict[str, Any]:
-    a = np.ascontiguousarray(a, dtype="<f4")
-    return {"dtype": "float32", "shape": list(a.shape), "data": a.tobytes()}
+    """A float32 array in the wire form (every array of a policy file is float32)."""
+    return pack_array(np.asarray(a, np.float32))
 
 
 def dense_layers(network: nn.Sequential) -> list[dict[str, Any]]:

@@ -78,7 +78,7 @@ def table_chart(table: dict[str, Any], png: pathlib.Path) -> None:
                                   (axes[1], "time", "completion time (s)", 1.0)):
         mean = [r["measured"][key]["mean"] * scale for r in rows]
         std = [r["measured"][key]["std"] * scale for r in rows]
-        paper = [r["paper"][key] * (1.0 if key == "time" else 1.0) for r in rows]
+        paper = [r["paper"][key] for r in rows]  # already in % and s
         ax.bar(x - 0.2, mean, 0.4, yerr=std, capsize=3, label="barn-gym (measured)", color="tab:blue")
         ax.bar(x + 0.2, paper, 0.4, label="paper (Gazebo)", color="tab:gray")
         ax.set_xticks(x, names)

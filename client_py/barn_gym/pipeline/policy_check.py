@@ -18,8 +18,8 @@ import msgpack
 import numpy as np
 
 from barn_gym._types import Array
-from barn_gym.pipeline.export import array
 from barn_gym.pipeline.tools import find_tool
+from barn_gym.wire import pack_array, unpack_array
 
 TOLERANCE = 1e-5
 CHECK_INPUTS = 256  # raw observations recorded for the check
@@ -35,16 +35,15 @@ def engine_outputs(policy: bytes, inputs: dict[str, Array]) -> Array:
         root = pathlib.Path(folder)
         (root / "policy.msgpack").write_bytes(policy)
         # The client names observations without the "obs:" of the face's (and the file's) keys.
-        batch = {(k if k.startswith("obs:") else f"obs:{k}"): array(np.asarray(v, np.float32).reshape(len(v), -1))
-                 for k, v in inputs.items()}
+        batch = {(k if k.startswith("obs:") else f"obs:{k}"):
+                 pack_array(np.asarray(v, np.float32).reshape(len(v), -1)) for k, v in inputs.items()}
         (root / "inputs.msgpack").write_bytes(msgpack.packb(batch, use_bin_type=True))
         result = subprocess.run([str(find_tool("barn-policy")), str(root / "policy.msgpack"),
                                  "--inputs", str(root / "inputs.msgpack"), "--out", str(root / "out.msgpack")],
                                 capture_output=True, text=True)
         if result.returncode != 0:
             raise PolicyMismatch(f"barn-policy refused the exported policy: {result.stderr.strip()}")
-        out = msgpack.unpackb((root / "out.msgpack").read_bytes(), raw=False)
-        return np.frombuffer(out["data"], "<f4").reshape(out["shape"])
+        return unpack_array(msgpack.unpackb((root / "out.msgpack").read_bytes(), raw=False))
 
 
 Forward = Callable[[dict[str, Array]], Array]
@@ -55,22 +54,26 @@ def max_difference(a: Array, b: Array) -> float:
     return float(difference.max()) if difference.size else 0.0
 
 
-def check_policy(policy: bytes, inputs: dict[str, Array], torch_forward: Forward, what: str) -> float:
-    """The max abs difference between PyTorch (`torch_forward`, the float64 reference) and
-    the engine on `inputs`; raises PolicyMismatch naming it (and where) when it exceeds
-    TOLERANCE."""
-    expected = np.asarray(torch_forward(inputs), np.float64)
-    got = engine_outputs(policy, inputs)
+def check_outputs(got: Array, reference: Array, what: str) -> float:
+    """The max abs difference between the engine's outputs and the reference's; raises
+    PolicyMismatch naming it (and where) when it exceeds TOLERANCE."""
+    expected = np.asarray(reference, np.float64)
     if got.shape != expected.shape:
         raise PolicyMismatch(f"{what}: the engine gives outputs of shape {got.shape}, PyTorch {expected.shape}")
     difference = np.abs(got.astype(np.float64) - expected)
-    worst = max_difference(got, expected)
+    worst = float(difference.max()) if difference.size else 0.0
     if not np.isfinite(worst) or worst > TOLERANCE:
         row, column = np.unravel_index(int(np.nanargmax(difference)), difference.shape)
         raise PolicyMismatch(f"{what}: PyTorch and the C++ inference differ by {worst:.3g} (> {TOLERANCE:g}) "
                              f"at input {row}, output {column} (PyTorch {expected[row, column]:.7g}, "
                              f"C++ {got[row, column]:.7g})")
     return worst
+
+
+def check_policy(policy: bytes, inputs: dict[str, Array], torch_forward: Forward, what: str) -> float:
+    """check_outputs of the engine on `inputs` against `torch_forward` (the float64
+    reference)."""
+    return check_outputs(engine_outputs(policy, inputs), torch_forward(inputs), what)
 
 
 class InputReservoir:

@@ -34,7 +34,7 @@ from barn_gym.pipeline.envs import (
     make_env,
 )
 from barn_gym.pipeline.export import input_entry, policy_bytes
-from barn_gym.pipeline.policy_check import check_policy, engine_outputs, max_difference
+from barn_gym.pipeline.policy_check import check_outputs, check_policy, engine_outputs, max_difference
 from barn_gym.pipeline.progress import TensorBoard, bar, log_line
 
 DONE = "stage.json"
@@ -229,8 +229,9 @@ def _td3_stage(root: pathlib.Path, config: dict[str, Any], stage: str, seed: int
     def float32_forward(obs: dict[str, Any]) -> np.ndarray:
         return actor(torch.from_numpy(features(obs))).numpy()
 
-    difference = check_policy(data, check_inputs, exact_forward, f"{stage} policy")
-    float32_difference = max_difference(engine_outputs(data, check_inputs), float32_forward(check_inputs))
+    got = engine_outputs(data, check_inputs)
+    difference = check_outputs(got, exact_forward(check_inputs), f"{stage} policy")
+    float32_difference = max_difference(got, float32_forward(check_inputs))
     (folder / "policy.msgpack").write_bytes(data)
     np.savez_compressed(folder / "check_inputs.npz", **check_inputs)  # type: ignore[arg-type]
     from barn_gym.pipeline.plots import learning_curve
