@@ -124,9 +124,24 @@ class TebGraph {
     int index[11];
     double jacobian[2][11];
     for (const Edge& e : edges_) {
-      const int dim = teb::EvaluateEdgeJacobian(e, vars, context_, r, w, jacobian);
+      const int all = teb::EvaluateEdgeJacobian(e, vars, context_, r, w, jacobian);
       const int m = teb::EdgeVariables(e, vars, index);
-      for (int d = 0; d < dim; ++d) total += w[d] * r[d] * r[d];
+      for (int d = 0; d < all; ++d) total += w[d] * r[d] * r[d];
+      // A component whose Jacobian row is exactly zero (a penalty inside its bounds: a
+      // third of TEB's terms) adds only zeros to g and H, which leave them bit for bit as
+      // they are: it is dropped before the m x m products. A NaN row is kept (NaN != 0).
+      int dim = 0;
+      for (int d = 0; d < all; ++d) {
+        bool zero = true;
+        for (int a = 0; a < m; ++a) zero = zero && jacobian[d][a] == 0;
+        if (zero) continue;
+        if (dim != d) {
+          r[dim] = r[d], w[dim] = w[d];
+          for (int a = 0; a < m; ++a) jacobian[dim][a] = jacobian[d][a];
+        }
+        ++dim;
+      }
+      if (dim == 0) continue;
       for (int a = 0; a < m; ++a) {
         double ga = 0;
         for (int d = 0; d < dim; ++d) ga += jacobian[d][a] * w[d] * r[d];
