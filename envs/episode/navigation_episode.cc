@@ -157,17 +157,20 @@ void NavigationEpisode::BeginStep() {
   }
   if (k % laser_every_ == 0) {
     ++counters_.laser_scans;
+    scan_pose_ = physics_->robot_pose();
     if (config_.laser_noise)
-      laser_->ScanWithNoise(physics_->robot_pose(), random_, scan_);
+      laser_->DrawNoise(random_, scan_noise_);
     else
-      laser_->Scan(physics_->robot_pose(), scan_);
+      scan_noise_.clear();
+    has_scan_ = true;
+    scan_cast_ = false;
   }
   if (ekf_ && k % localization_every_ == 0) UpdateLocalization();
   if (move_base_) {
     // move_base: the costmap at its rate, the planner thread when due, the control cycle
     // (blocked while a recovery runs), the rotate recovery at its rate.
     ApplyChangedParameters();
-    if (k % costmap_every_ == 0 && !scan_.empty()) UpdateCostmap();
+    if (k % costmap_every_ == 0 && has_scan_) UpdateCostmap();
     if (move_base_->state() != MoveBaseState::kAborted && move_base_->PlannerDue(time())) {
       const bool got_plan = PlanGlobally();
       if (move_base_->PlannerFinished(got_plan, time())) PublishZero();
@@ -267,10 +270,19 @@ void NavigationEpisode::ApplyChangedParameters() {
   changed_targets_.clear();
 }
 
+const std::vector<float>& NavigationEpisode::scan() const {
+  if (!scan_cast_) {
+    laser_->Scan(scan_pose_, scan_);
+    laser_->AddNoise(scan_noise_, scan_);
+    scan_cast_ = true;
+  }
+  return scan_;
+}
+
 void NavigationEpisode::UpdateCostmap() {
   // The rolling local costmap moves first, then takes the scan (costmap_2d's updateMap).
   if (local_window_) local_window_->Follow({estimated_pose().x, estimated_pose().y});
-  costmap_->UpdateFromScan(config_.laser.SensorPose(estimated_pose()), config_.laser, scan_);
+  costmap_->UpdateFromScan(config_.laser.SensorPose(estimated_pose()), config_.laser, scan());
 }
 
 void NavigationEpisode::UpdateLocalization() {
@@ -399,7 +411,7 @@ void NavigationEpisode::RunPlanner() {
   ApplyChangedParameters();
   // Costmaps from the latest scan.
   const long k = counters_.physics_steps;
-  if (k % costmap_every_ == 0 && !scan_.empty()) UpdateCostmap();
+  if (k % costmap_every_ == 0 && has_scan_) UpdateCostmap();
   // Global plan: at the planner frequency, or (the ideal loop) once per replan period and
   // whenever the path ahead is blocked.
   if (config_.fidelity.ros_rates) {
@@ -519,7 +531,7 @@ void NavigationEpisode::RunController(bool new_plan) {
         context.twist = estimated_twist();
         context.feedforward_linear = v;
         context.feedforward_angular = w;
-        context.scan = &scan_;
+        context.scan = &scan();
         double dv = 0, dw = 0;
         feedback_->Feedback(context, &dv, &dw);
         v = std::clamp(v + dv, -config_.robot.max_linear_velocity,

@@ -120,7 +120,9 @@ class NavigationEpisode {
   BodyTwist estimated_twist() const;
   // move_base's state (kControlling when move_base is off).
   MoveBaseState move_base_state() const;
-  const std::vector<float>& scan() const { return scan_; }
+  // The latest scan (empty before the first). Cast when first read: under fc10 and fc50
+  // four of five 50 Hz scans are never read, and their rays are not cast.
+  const std::vector<float>& scan() const;
   const std::vector<Point2>& global_plan() const { return global_plan_; }
   // The current plan's trajectory: TEB's band, or DWA's chosen rollout as a band.
   const TimedElasticBand* band() const { return has_band_ ? &band_ : nullptr; }
@@ -196,7 +198,14 @@ class NavigationEpisode {
        replan_every_ = 0, costmap_every_ = 0, localization_every_ = 0, global_every_ = 0,
        rotate_every_ = 0;
   long rotate_start_step_ = 0;
-  std::vector<float> scan_;
+  // The latest scan, cast lazily: the pose it is taken from and its noise draws are fixed
+  // when it is taken (so the noise stream advances as if every scan were cast), its rays
+  // cast by scan() when something reads it.
+  mutable std::vector<float> scan_;
+  mutable bool scan_cast_ = true;
+  bool has_scan_ = false;
+  Pose2 scan_pose_;
+  std::vector<double> scan_noise_;
   std::vector<Point2> global_plan_;
   long last_global_plan_step_ = -1;
   struct PendingPlan {

@@ -184,10 +184,25 @@ void LaserScanner::IntersectWalls(double sensor_x, double sensor_y, double yaw, 
 void LaserScanner::ScanWithNoise(const Pose2& robot_pose, Random& random,
                                  std::vector<float>& ranges) const {
   Scan(robot_pose, ranges);
+  thread_local std::vector<double> normals;
+  DrawNoise(random, normals);
+  AddNoise(normals, ranges);
+}
+
+void LaserScanner::DrawNoise(Random& random, std::vector<double>& normals) const {
+  normals.clear();
   if (params_.noise_stddev == 0) return;
-  for (float& range : ranges) {
-    const double noisy = range + params_.noise_stddev * random.Normal();
-    range = static_cast<float>(std::clamp(noisy, params_.range_min, params_.range_max));
+  normals.resize(static_cast<size_t>(params_.beams));
+  for (double& normal : normals) normal = random.Normal();
+}
+
+void LaserScanner::AddNoise(const std::vector<double>& normals, std::vector<float>& ranges) const {
+  if (normals.empty()) return;
+  if (normals.size() != ranges.size())
+    throw std::logic_error("laser: noise drawn for another number of beams");  // an invariant
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    const double noisy = ranges[i] + params_.noise_stddev * normals[i];
+    ranges[i] = static_cast<float>(std::clamp(noisy, params_.range_min, params_.range_max));
   }
 }
 

@@ -25,6 +25,12 @@ class LaserScanner {
   void Scan(const Pose2& robot_pose, std::vector<float>& ranges) const;
   // The same plus N(0, noise_stddev) per beam drawn from `random`, clipped to the limits.
   void ScanWithNoise(const Pose2& robot_pose, Random& random, std::vector<float>& ranges) const;
+  // ScanWithNoise in two halves, for a scan that may never be read: DrawNoise takes the
+  // beams' normal draws from `random` (the stream advances exactly as ScanWithNoise
+  // advances it; `normals` is empty when noise_stddev is 0), AddNoise applies them to the
+  // exact ranges. Scan + DrawNoise + AddNoise gives ScanWithNoise's ranges bit for bit.
+  void DrawNoise(Random& random, std::vector<double>& normals) const;
+  void AddNoise(const std::vector<double>& normals, std::vector<float>& ranges) const;
 
  private:
   // Per-scan working data of one cylinder that the beams in [first, last] may hit.

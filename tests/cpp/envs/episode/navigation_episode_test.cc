@@ -31,6 +31,26 @@ TEST(NavigationEpisodeTest, CallsPerSimulatedSecondAreExact) {
   EXPECT_DOUBLE_EQ(episode.time(), 3.0);
 }
 
+TEST(NavigationEpisodeTest, ScansCastWhenReadAreTheScansTakenThen) {
+  // Scans are cast when first read, from the pose and noise of the moment they were
+  // taken: reading every scan at once, or only the last one long after, gives one run.
+  const NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  World world = OpenWorld({0, 50});
+  for (int k = 1; k <= 8; ++k) world.cylinders.push_back({{k % 2 ? 1.2 : -1.2, 0.8 * k}, 0.15});
+  NavigationEpisode eager(world, config, 7), lazy(world, config, 7);
+  std::vector<float> taken;
+  for (int step = 0; step < 607; ++step) {
+    eager.Step();
+    taken = eager.scan();
+    lazy.Step();
+  }
+  EXPECT_EQ(eager.counters().laser_scans, 152);
+  EXPECT_GT(eager.robot_pose().y, 0.5);  // under way: a scan from a later pose would differ
+  EXPECT_EQ(lazy.scan(), taken);  // the scan of step 604 (no costmap update), read 2 steps on
+  EXPECT_EQ(lazy.robot_pose().x, eager.robot_pose().x);
+  EXPECT_EQ(lazy.robot_pose().y, eager.robot_pose().y);
+}
+
 TEST(NavigationEpisodeTest, OtherRatesAreHonouredAndBadRatesRejected) {
   NavigationConfig config = ProfileConfig(Profile::kIdeal);
   config.planner_rate = 20;

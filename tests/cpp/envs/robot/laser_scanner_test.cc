@@ -138,6 +138,34 @@ TEST(LaserScannerTest, NoiseIsSeededAndClipped) {
   EXPECT_NEAR(std::sqrt(sum2 / hits), 0.01, 0.004);
 }
 
+TEST(LaserScannerTest, NoiseDrawnApartGivesTheSameScanAndStream) {
+  World world;
+  world.cylinders.push_back({{1.0, 0.3}, 0.2});
+  LaserParams params;
+  params.noise_stddev = 0.02;
+  const LaserScanner scanner(world, params);
+  Random together(9), apart(9);
+  std::vector<float> expected, ranges;
+  std::vector<double> normals;
+  scanner.ScanWithNoise({0.1, -0.2, 0.4}, together, expected);
+  scanner.DrawNoise(apart, normals);
+  ASSERT_EQ(normals.size(), static_cast<size_t>(params.beams));
+  scanner.Scan({0.1, -0.2, 0.4}, ranges);
+  scanner.AddNoise(normals, ranges);
+  EXPECT_EQ(ranges, expected);
+  EXPECT_EQ(together.Normal(), apart.Normal());  // both streams advanced alike
+  // Without noise nothing is drawn and the exact ranges stay.
+  params.noise_stddev = 0;
+  const LaserScanner exact(world, params);
+  exact.DrawNoise(apart, normals);
+  EXPECT_TRUE(normals.empty());
+  std::vector<float> clean;
+  exact.Scan({0, 0, 0}, clean);
+  ranges = clean;
+  exact.AddNoise(normals, ranges);
+  EXPECT_EQ(ranges, clean);
+}
+
 TEST(LaserScannerTest, BadParametersAreRejected) {
   LaserParams params;
   params.beams = 1;
