@@ -14,13 +14,14 @@ class OpenList {
  public:
   struct Entry {
     double f;        // cost so far plus heuristic
-    uint64_t order;  // insertion order: ties go to the earlier entry
+    double g;        // the cost so far it was pushed with
+    uint32_t order;  // insertion order: ties go to the earlier entry (a search pushes at
+                     // most 8 entries per cell, far below 2^32)
     int cell;
-    double g;  // the cost so far it was pushed with
   };
   bool empty() const { return heap_.empty(); }
   void Push(double f, int cell, double g) {
-    heap_.push_back({f, next_order_++, cell, g});
+    heap_.push_back({f, g, next_order_++, cell});
     size_t at = heap_.size() - 1;
     while (at > 0) {
       const size_t parent = (at - 1) / 4;
@@ -54,7 +55,7 @@ class OpenList {
     return a.f < b.f || (a.f == b.f && a.order < b.order);
   }
   std::vector<Entry> heap_;
-  uint64_t next_order_ = 0;
+  uint32_t next_order_ = 0;
 };
 
 }  // namespace
@@ -63,19 +64,22 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
                                                               int start_y, int goal_x, int goal_y,
                                                               const GlobalPlannerParams& params) {
   const int nx = costmap.size_x(), ny = costmap.size_y();
-  auto blocked = [&](int x, int y) { return costmap.Cost(x, y) >= kCostInscribed; };
-  if (blocked(goal_x, goal_y)) return std::nullopt;
+  // One inflation update, then the raw array (Cost() checks for one on every call).
+  const uint8_t* costs = costmap.costs();
+  if (costs[static_cast<size_t>(goal_y) * nx + goal_x] >= kCostInscribed) return std::nullopt;
   const size_t cells = static_cast<size_t>(nx) * ny;
-  // Per-search arrays are reused between calls of one thread: the costmap is large and
-  // move_base replans up to 20 times a second.
-  thread_local std::vector<double> cost;
-  thread_local std::vector<int> parent;
-  thread_local std::vector<uint32_t> visit;  // search id that touched the cell
+  // Per-search state of a cell in one record (one cache line touched per neighbour), reused
+  // between calls of one thread: the costmap is large and move_base replans up to 20 times
+  // a second.
+  struct CellState {
+    double cost;     // cost so far
+    int parent;      // cell it was reached from, -1 at the start
+    uint32_t visit;  // search id that touched the cell
+  };
+  thread_local std::vector<CellState> state;
   thread_local uint32_t search = 0;
-  if (visit.size() != cells) {
-    cost.assign(cells, 0);
-    parent.assign(cells, -1);
-    visit.assign(cells, 0);
+  if (state.size() != cells) {
+    state.assign(cells, CellState{0, -1, 0});
     search = 0;
   }
   ++search;
@@ -95,47 +99,51 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
   auto heuristic = [&](int x, int y) {
     return distance[static_cast<size_t>(std::abs(y - goal_y)) * nx + std::abs(x - goal_x)];
   };
+  // Costs in units of neutral_cost: a free straight step costs 1, so Euclidean distance in
+  // cells never overestimates. Each step's cost, length * (1 + factor * cell cost), comes
+  // from a table made per search: the same expression, evaluated once per cost value.
+  const double factor = params.cost_factor / params.neutral_cost;
+  double step_cost[2][kCostInscribed];
+  for (int c = 0; c < kCostInscribed; ++c) {
+    step_cost[0][c] = 1.0 * (1.0 + factor * c);
+    step_cost[1][c] = std::sqrt(2.0) * (1.0 + factor * c);
+  }
   OpenList open;
   const int start = index(start_x, start_y), goal = index(goal_x, goal_y);
-  visit[start] = search;
-  cost[start] = 0;
-  parent[start] = -1;
+  state[start] = {0, -1, search};
   open.Push(heuristic(start_x, start_y), start, 0.0);
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  // Costs in units of neutral_cost: a free straight step costs 1, so Euclidean distance in
-  // cells never overestimates.
-  const double factor = params.cost_factor / params.neutral_cost;
   bool found = false;
   while (!open.empty()) {
     const OpenList::Entry entry = open.Pop();
     const int current = entry.cell;
-    if (entry.g > cost[current] + 1e-9) continue;  // stale: a cheaper way was found since
+    const double current_cost = state[current].cost;
+    if (entry.g > current_cost + 1e-9) continue;  // stale: a cheaper way was found since
     const int x = current % nx, y = current / nx;
     if (current == goal) {
       found = true;
       break;
     }
+    // Bounds are checked only for cells on the grid's border.
+    const bool inside = x > 0 && y > 0 && x + 1 < nx && y + 1 < ny;
     for (int k = 0; k < 8; ++k) {
       const int tx = x + kDx[k], ty = y + kDy[k];
-      if (tx < 0 || ty < 0 || tx >= nx || ty >= ny) continue;
-      const uint8_t cell_cost = costmap.Cost(tx, ty);
-      if (cell_cost >= kCostInscribed) continue;
-      const double length = k < 4 ? 1.0 : std::sqrt(2.0);
-      const double step = length * (1.0 + factor * cell_cost);
+      if (!inside && (tx < 0 || ty < 0 || tx >= nx || ty >= ny)) continue;
       const int next = index(tx, ty);
-      const double candidate = cost[current] + step;
-      if (visit[next] != search || candidate < cost[next]) {
-        visit[next] = search;
-        cost[next] = candidate;
-        parent[next] = current;
+      const uint8_t cell_cost = costs[next];
+      if (cell_cost >= kCostInscribed) continue;
+      const double candidate = current_cost + step_cost[k < 4 ? 0 : 1][cell_cost];
+      CellState& target = state[next];
+      if (target.visit != search || candidate < target.cost) {
+        target = {candidate, current, search};
         open.Push(candidate + heuristic(tx, ty), next, candidate);
       }
     }
   }
   if (!found) return std::nullopt;
   std::vector<std::pair<int, int>> path;
-  for (int c = goal; c >= 0; c = parent[c]) path.emplace_back(c % nx, c / nx);
+  for (int c = goal; c >= 0; c = state[c].parent) path.emplace_back(c % nx, c / nx);
   std::reverse(path.begin(), path.end());
   return path;
 }
