@@ -106,5 +106,44 @@ TEST(HSignatureTest, EqualsTebsFormula) {
   }
 }
 
+// Paths that wind around obstacles (the per-segment angle wraps), that run along the
+// obstacles' row (points with dy = 0 exactly, where atan2 is at +-pi) and that pass through
+// an obstacle (its segments skipped, as TEB skips them) all give TEB's value, and each
+// winding is its own class.
+TEST(HSignatureTest, WindingsAndPointsOnObstaclesGiveTebsValue) {
+  const std::vector<Point2> obstacles{{2, 0}, {2.5, 0.0}, {1.0, 1.0}, {3.2, -0.7}};
+  auto spiral = [](double turns) {
+    std::vector<Point2> path{{0, 0}};
+    const int steps = static_cast<int>(24 * turns);
+    for (int k = 1; k < steps; ++k) {
+      const double angle = M_PI - 2 * M_PI * turns * k / steps;  // clockwise from the left
+      const double radius = 1.1 + 0.1 * std::sin(k);             // around (2, 0) and (2.5, 0) only
+      path.push_back({2 + radius * std::cos(angle), radius * std::sin(angle)});
+    }
+    path.push_back({4, 0});
+    return path;
+  };
+  const HSignatureContext context(obstacles, {0, 0}, {4, 0}, 1.0);
+  std::vector<std::vector<Point2>> paths{
+      spiral(1.5),
+      spiral(2.5),
+      spiral(0.5),
+      // along the obstacles' row: points with dy = 0 exactly, left and right of them
+      {{0, 0}, {1, 0}, {1.5, 0}, {2, 0.5}, {2.25, 0}, {2.25, -0.5}, {3, 0}, {4, 0}},
+      // through the obstacle at (2, 0)
+      {{0, 0}, {1, -0.5}, {2, 0}, {3, 0.5}, {4, 0}}};
+  std::vector<HSignature> values;
+  for (const std::vector<Point2>& path : paths) {
+    long double magnitude;
+    const HSignature expected = TebHSignature(path, obstacles, 1.0, &magnitude);
+    const HSignature fast = context.Of(path);
+    ASSERT_TRUE(ValidHSignature(fast));
+    EXPECT_LT(std::abs(fast - expected), 1e-12L * magnitude) << values.size();
+    values.push_back(fast);
+  }
+  EXPECT_FALSE(SameHomotopyClass(values[0], values[1], 0.1));  // one more turn
+  EXPECT_FALSE(SameHomotopyClass(values[0], values[2], 0.1));
+}
+
 }  // namespace
 }  // namespace barn
