@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "envs/planning/banded_cholesky.h"
+#include "envs/planning/point_buckets.h"
 #include "envs/planning/teb_edges.h"
 
 namespace barn {
@@ -23,10 +24,28 @@ const double kCosStep = std::cos(kJacobianStep), kSinStep = std::sin(kJacobianSt
 constexpr int kMaxLmRetries = 10;
 constexpr double kConvergedGradient = 1e-9;  // cost units per variable unit
 
+// The largest distance from the pose to a point of TEB's footprint model: a point's
+// distance to the footprint is at least its distance to the pose less this.
+double FootprintCircumradius(const TebParams& params) {
+  switch (params.footprint) {
+    case FootprintModel::kPoint:
+      return 0;
+    case FootprintModel::kCircle:
+      return params.footprint_radius;
+    case FootprintModel::kRectangle:
+      return Norm(params.footprint_half_length, params.footprint_half_width);
+  }
+  return 0;
+}
+
 class TebGraph {
  public:
-  TebGraph(const TebProblem& problem, const TebParams& params, double obstacle_multiplier)
-      : problem_(problem), params_(params), context_{problem, params, obstacle_multiplier} {}
+  TebGraph(const TebProblem& problem, const TebParams& params, double obstacle_multiplier,
+           const PointBuckets* buckets)
+      : problem_(problem),
+        params_(params),
+        context_{problem, params, obstacle_multiplier},
+        buckets_(buckets) {}
 
   void Build(const Variables& vars) {
     edges_.clear();
@@ -159,31 +178,44 @@ class TebGraph {
  private:
   // For poses 1..n-2: keep obstacles closer than force_inclusion x min_obstacle_dist, drop
   // those beyond cutoff x min_obstacle_dist, else keep the nearest on the left and right.
+  // Only the obstacles in the buckets around each pose are looked at; the edges come out
+  // in the order a pass over every obstacle gives (forced ones by index, then left, right;
+  // ties to the lower index), so the optimisation is the same bit for bit.
   void AssociateObstacles(const Variables& vars) {
     obstacle_edges_ = 0;
     const double force =
         params_.obstacle_association_force_inclusion_factor * params_.min_obstacle_dist;
     const double cutoff = params_.obstacle_association_cutoff_factor * params_.min_obstacle_dist;
+    const double reach = cutoff + 0.5;  // the box a pose's obstacles are looked for in
+    // No point farther than this from the pose lies within `cutoff` of the footprint (the
+    // footprint's circumradius, with a margin far above the distances' rounding).
+    const double bound = cutoff + FootprintCircumradius(params_) + 1e-6;
+    std::vector<int>& forced = forced_scratch_;
     for (int i = 1; i + 1 < vars.n(); ++i) {
       const Pose2 pose = vars.PoseAt(i);
       const double hx = std::cos(pose.yaw), hy = std::sin(pose.yaw);
       int left = -1, right = -1;
       double left_d = std::numeric_limits<double>::infinity(), right_d = left_d;
-      for (int o = 0; o < static_cast<int>(problem_.obstacles.size()); ++o) {
-        const Point2 q = problem_.obstacles[o];
-        // Cheap reject before the footprint distance.
-        if (std::abs(q.x - pose.x) > cutoff + 0.5 || std::abs(q.y - pose.y) > cutoff + 0.5)
-          continue;
-        const double d = FootprintDistance(params_, pose, vars.Cos(i), vars.Sin(i), q);
-        if (d < force) {
-          edges_.push_back({EdgeKind::kObstacle, i, o});
-          ++obstacle_edges_;
-          continue;
-        }
-        if (d > cutoff) continue;
-        const bool on_left = hx * (q.y - pose.y) - hy * (q.x - pose.x) > 0;
-        if (on_left && d < left_d) left_d = d, left = o;
-        if (!on_left && d < right_d) right_d = d, right = o;
+      forced.clear();
+      buckets_->ForEachNear(
+          {pose.x - reach, pose.y - reach}, {pose.x + reach, pose.y + reach}, [&](int o, Point2 q) {
+            // Cheap rejects before the footprint distance.
+            if (std::abs(q.x - pose.x) > reach || std::abs(q.y - pose.y) > reach) return;
+            if (Norm(q.x - pose.x, q.y - pose.y) > bound) return;
+            const double d = FootprintDistance(params_, pose, vars.Cos(i), vars.Sin(i), q);
+            if (d < force) {
+              forced.push_back(o);
+              return;
+            }
+            if (d > cutoff) return;
+            const bool on_left = hx * (q.y - pose.y) - hy * (q.x - pose.x) > 0;
+            if (on_left && (d < left_d || (d == left_d && o < left))) left_d = d, left = o;
+            if (!on_left && (d < right_d || (d == right_d && o < right))) right_d = d, right = o;
+          });
+      std::sort(forced.begin(), forced.end());
+      for (int o : forced) {
+        edges_.push_back({EdgeKind::kObstacle, i, o});
+        ++obstacle_edges_;
       }
       for (int o : {left, right}) {
         if (o >= 0) {
@@ -212,9 +244,14 @@ class TebGraph {
   const TebProblem& problem_;
   const TebParams& params_;
   EdgeContext context_;
+  const PointBuckets* buckets_;  // over problem_.obstacles
   std::vector<Edge> edges_;
+  std::vector<int> forced_scratch_;
   int obstacle_edges_ = 0;
 };
+
+// Buckets for the association's boxes: a cell about a box's half-width.
+constexpr double kObstacleBucketSize = 0.5;  // m
 
 }  // namespace
 
@@ -231,13 +268,14 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
                               const TebParams& params, double* damping,
                               const TebSelectionCost* selection) {
   TebOptimizerStats stats;
+  const PointBuckets buckets(problem.obstacles, kObstacleBucketSize);
   double multiplier = 1.0;
   double lambda = damping && *damping > 0 ? *damping : -1;
   for (int outer = 0; outer < params.no_outer_iterations; ++outer) {
     band.AutoResize(params);
     if (band.size() < 3) break;
     Variables vars(band);
-    TebGraph graph(problem, params, multiplier);
+    TebGraph graph(problem, params, multiplier, &buckets);
     graph.Build(vars);
     stats.obstacle_edges = graph.obstacle_edges();
     const int count = static_cast<int>(vars.x().size());
@@ -309,7 +347,8 @@ double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,
                         const TebParams& params) {
   if (band.size() < 3) return 0;
   Variables vars(band);
-  TebGraph graph(problem, params, 1.0);
+  const PointBuckets buckets(problem.obstacles, kObstacleBucketSize);
+  TebGraph graph(problem, params, 1.0, &buckets);
   graph.Build(vars);
   return graph.MaxJacobianError(vars);
 }

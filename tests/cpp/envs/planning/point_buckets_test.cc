@@ -1,0 +1,64 @@
+#include "envs/planning/point_buckets.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "common/random.h"
+
+namespace barn {
+namespace {
+
+std::vector<int> Visited(const PointBuckets& buckets, Point2 min, Point2 max) {
+  std::vector<int> seen;
+  buckets.ForEachNear(min, max, [&](int index, Point2) { seen.push_back(index); });
+  return seen;
+}
+
+// Every point inside a box is visited exactly once, with its own coordinates, for boxes
+// inside, across and beyond the grid.
+TEST(PointBucketsTest, VisitsEveryPointInTheBoxOnce) {
+  Random random(3);
+  std::vector<Point2> points;
+  for (int k = 0; k < 400; ++k) points.push_back({6 * random.Uniform() - 1, 4 * random.Uniform()});
+  points.push_back(points[7]);  // a duplicate is its own entry
+  const PointBuckets buckets(points, 0.5);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Point2 center{10 * random.Uniform() - 3, 8 * random.Uniform() - 2};
+    const double half = 2 * random.Uniform();
+    const Point2 min{center.x - half, center.y - half}, max{center.x + half, center.y + half};
+    std::vector<int> count(points.size(), 0);
+    buckets.ForEachNear(min, max, [&](int index, Point2 p) {
+      ASSERT_GE(index, 0);
+      ASSERT_LT(index, static_cast<int>(points.size()));
+      EXPECT_EQ(p.x, points[static_cast<size_t>(index)].x);
+      EXPECT_EQ(p.y, points[static_cast<size_t>(index)].y);
+      ++count[static_cast<size_t>(index)];
+    });
+    for (size_t i = 0; i < points.size(); ++i) {
+      EXPECT_LE(count[i], 1);
+      const bool inside = points[i].x >= min.x && points[i].x <= max.x && points[i].y >= min.y &&
+                          points[i].y <= max.y;
+      if (inside) {
+        EXPECT_EQ(count[i], 1) << "point " << i << " trial " << trial;
+      }
+    }
+  }
+}
+
+TEST(PointBucketsTest, FewOrNoPointsAndBadInput) {
+  EXPECT_TRUE(Visited(PointBuckets({}, 0.5), {-1, -1}, {1, 1}).empty());
+  const PointBuckets one({{2, 3}}, 0.5);
+  EXPECT_EQ(Visited(one, {1, 2}, {3, 4}), std::vector<int>{0});
+  // A box with a NaN corner visits a subset, without failing.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_LE(Visited(one, {nan, 2}, {3, nan}).size(), 1u);
+  EXPECT_THROW(PointBuckets({{0, 0}}, 0), std::invalid_argument);
+  EXPECT_THROW(PointBuckets({{0, nan}}, 0.5), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace barn
