@@ -209,6 +209,30 @@ SegmentDerivatives Segment(const Variables& vars, int i, int slot, int dt_slot) 
   return out;
 }
 
+// Segment i's velocities with its first pose in `slot` and time step in `dt_slot`, taken
+// from `segments` (every segment's, computed once at slot 0 for one evaluation of the
+// band: a segment is read by its velocity edge and two acceleration edges) when given,
+// else computed. The values are Segment's own, bit for bit.
+template <bool kJacobian>
+SegmentDerivatives SegmentOf(const Variables& vars, int i, int slot, int dt_slot,
+                             const SegmentDerivatives* segments) {
+  if (!segments) return Segment<kJacobian>(vars, i, slot, dt_slot);
+  const SegmentDerivatives& at_zero = segments[i];
+  if (!kJacobian || (slot == 0 && dt_slot == 0)) return at_zero;
+  SegmentDerivatives out;
+  out.v = at_zero.v;
+  out.w = at_zero.w;
+  for (int s = 0; s < 2; ++s) {
+    for (int k = 0; k < 3; ++k) {
+      out.dv.pose[slot + s][k] = at_zero.dv.pose[s][k];
+      out.dw.pose[slot + s][k] = at_zero.dw.pose[s][k];
+    }
+  }
+  out.dv.dt[dt_slot] = at_zero.dv.dt[0];
+  out.dw.dt[dt_slot] = at_zero.dw.dt[0];
+  return out;
+}
+
 // Signed distance from TEB's footprint model at `pose` (heading cosine c, sine s) to
 // `point` (negative inside), and with kJacobian its gradient with respect to the pose.
 template <bool kJacobian>
@@ -267,12 +291,12 @@ struct EdgeContext {
 // Returns the number of components.
 template <bool kJacobian>
 int EvaluateEdge(const Edge& e, const Variables& vars, const EdgeContext& context, double r[2],
-                 double w[2], LocalGradient grad[2]) {
+                 double w[2], LocalGradient grad[2], const SegmentDerivatives* segments = nullptr) {
   const TebParams& p = context.params;
   const double eps = p.penalty_epsilon;
   switch (e.kind) {
     case EdgeKind::kVelocity: {
-      const SegmentDerivatives s = Segment<kJacobian>(vars, e.i, 0, 0);
+      const SegmentDerivatives s = SegmentOf<kJacobian>(vars, e.i, 0, 0, segments);
       r[0] = PenaltyBoundToInterval(s.v, -p.max_vel_x_backwards, p.max_vel_x, eps);
       r[1] = PenaltyBoundToInterval(s.w, p.max_vel_theta, eps);
       if constexpr (kJacobian) {
@@ -286,8 +310,8 @@ int EvaluateEdge(const Edge& e, const Variables& vars, const EdgeContext& contex
       return 2;
     }
     case EdgeKind::kAcceleration: {
-      const SegmentDerivatives s1 = Segment<kJacobian>(vars, e.i, 0, 0);
-      const SegmentDerivatives s2 = Segment<kJacobian>(vars, e.i + 1, 1, 1);
+      const SegmentDerivatives s1 = SegmentOf<kJacobian>(vars, e.i, 0, 0, segments);
+      const SegmentDerivatives s2 = SegmentOf<kJacobian>(vars, e.i + 1, 1, 1, segments);
       const double dt1 = vars.Dt(e.i), dt2 = vars.Dt(e.i + 1), sum = dt1 + dt2;
       const double a = 2 * (s2.v - s1.v) / sum, alpha = 2 * (s2.w - s1.w) / sum;
       r[0] = PenaltyBoundToInterval(a, p.acc_lim_x, eps);
@@ -315,7 +339,7 @@ int EvaluateEdge(const Edge& e, const Variables& vars, const EdgeContext& contex
     case EdgeKind::kAccelerationGoal: {
       // start: a = (v - v_measured) / dt; goal: a = (0 - v) / dt.
       const bool start = e.kind == EdgeKind::kAccelerationStart;
-      const SegmentDerivatives s = Segment<kJacobian>(vars, e.i, 0, 0);
+      const SegmentDerivatives s = SegmentOf<kJacobian>(vars, e.i, 0, 0, segments);
       const double dt = vars.Dt(e.i);
       const double a =
           start ? (s.v - context.problem.start_linear_velocity) / dt : (0.0 - s.v) / dt;
@@ -486,9 +510,10 @@ inline int EdgeVariables(const Edge& e, const Variables& vars, int out[11]) {
 
 // The residual, weights and Jacobian (rows = components, columns in EdgeVariables order).
 inline int EvaluateEdgeJacobian(const Edge& e, const Variables& vars, const EdgeContext& context,
-                                double r[2], double w[2], double jacobian[2][11]) {
+                                double r[2], double w[2], double jacobian[2][11],
+                                const SegmentDerivatives* segments = nullptr) {
   LocalGradient grad[2];
-  const int dim = EvaluateEdge<true>(e, vars, context, r, w, grad);
+  const int dim = EvaluateEdge<true>(e, vars, context, r, w, grad, segments);
   int poses = 0, dts = 0;
   EdgeSpan(e.kind, &poses, &dts);
   for (int d = 0; d < dim; ++d) {

@@ -76,10 +76,12 @@ class TebGraph {
   }
 
   double Cost(const Variables& vars) const {
+    ComputeSegments<false>(vars);
     double total = 0;
     double r[2], w[2];
+    LocalGradient unused[2];
     for (const Edge& e : edges_) {
-      const int dim = Residual(e, vars, r, w);
+      const int dim = teb::EvaluateEdge<false>(e, vars, context_, r, w, unused, segments_.data());
       for (int d = 0; d < dim; ++d) total += w[d] * r[d] * r[d];
     }
     return total;
@@ -142,8 +144,10 @@ class TebGraph {
     double r[2], w[2];
     int index[11];
     double jacobian[2][11];
+    ComputeSegments<true>(vars);
     for (const Edge& e : edges_) {
-      const int all = teb::EvaluateEdgeJacobian(e, vars, context_, r, w, jacobian);
+      const int all =
+          teb::EvaluateEdgeJacobian(e, vars, context_, r, w, jacobian, segments_.data());
       const int m = teb::EdgeVariables(e, vars, index);
       for (int d = 0; d < all; ++d) total += w[d] * r[d] * r[d];
       // A component whose Jacobian row is exactly zero (a penalty inside its bounds: a
@@ -176,6 +180,15 @@ class TebGraph {
   }
 
  private:
+  // Every segment's velocities (and with kJacobian their gradients) at the current
+  // variables, for the edges that share them.
+  template <bool kJacobian>
+  void ComputeSegments(const Variables& vars) const {
+    segments_.resize(static_cast<size_t>(std::max(vars.n() - 1, 0)));
+    for (int i = 0; i + 1 < vars.n(); ++i)
+      segments_[static_cast<size_t>(i)] = teb::Segment<kJacobian>(vars, i, 0, 0);
+  }
+
   // For poses 1..n-2: keep obstacles closer than force_inclusion x min_obstacle_dist, drop
   // those beyond cutoff x min_obstacle_dist, else keep the nearest on the left and right.
   // Only the obstacles in the buckets around each pose are looked at; the edges come out
@@ -247,6 +260,7 @@ class TebGraph {
   const PointBuckets* buckets_;  // over problem_.obstacles
   std::vector<Edge> edges_;
   std::vector<int> forced_scratch_;
+  mutable std::vector<teb::SegmentDerivatives> segments_;  // scratch of Cost and Linearize
   int obstacle_edges_ = 0;
 };
 
