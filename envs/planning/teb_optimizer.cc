@@ -165,13 +165,28 @@ class TebGraph {
         ++dim;
       }
       if (dim == 0) continue;
+      // Likewise a column that is zero in every row (a variable the residual does not move
+      // here): only the other columns are accumulated. The weighted rows J_d w_d are formed
+      // once; (J_da w_d) J_db is the product the normal equations take, in their order.
+      double weighted[2][11];
+      int columns[11], nonzero = 0;
       for (int a = 0; a < m; ++a) {
+        bool zero = true;
+        for (int d = 0; d < dim; ++d) {
+          weighted[d][a] = jacobian[d][a] * w[d];
+          zero = zero && jacobian[d][a] == 0;
+        }
+        if (!zero) columns[nonzero++] = a;
+      }
+      for (int ia = 0; ia < nonzero; ++ia) {
+        const int a = columns[ia];
         double ga = 0;
-        for (int d = 0; d < dim; ++d) ga += jacobian[d][a] * w[d] * r[d];
+        for (int d = 0; d < dim; ++d) ga += weighted[d][a] * r[d];
         g[index[a]] += ga;
-        for (int b = 0; b <= a; ++b) {
+        for (int ib = 0; ib <= ia; ++ib) {
+          const int b = columns[ib];
           double hab = 0;
-          for (int d = 0; d < dim; ++d) hab += jacobian[d][a] * w[d] * jacobian[d][b];
+          for (int d = 0; d < dim; ++d) hab += weighted[d][a] * jacobian[d][b];
           if (hab != 0) h.AddSymmetric(index[a], index[b], hab);
         }
       }
