@@ -37,9 +37,10 @@ uint8_t Costmap::CostAt(double x, double y) const {
 }
 
 void Costmap::BuildKernel() {
-  kernel_.clear();
   const double res = params_.resolution;
   kernel_radius_cells_ = static_cast<int>(std::ceil(params_.inflation_radius / res));
+  const int width = 2 * kernel_radius_cells_ + 1;
+  kernel_.assign(static_cast<size_t>(width) * width, 0);
   const double inscribed = params_.InscribedRadius();
   for (int dy = -kernel_radius_cells_; dy <= kernel_radius_cells_; ++dy) {
     for (int dx = -kernel_radius_cells_; dx <= kernel_radius_cells_; ++dx) {
@@ -56,7 +57,8 @@ void Costmap::BuildKernel() {
       } else {
         continue;
       }
-      if (cost > 0) kernel_.push_back({dx, dy, cost});
+      kernel_[static_cast<size_t>(dy + kernel_radius_cells_) * width + dx + kernel_radius_cells_] =
+          cost;
     }
   }
 }
@@ -83,14 +85,33 @@ void Costmap::UpdateInflation() const {
   const int y0 = std::max(0, dirty_min_y_ - r), y1 = std::min(size_y_ - 1, dirty_max_y_ + r);
   for (int y = y0; y <= y1; ++y)
     std::fill(&cost_[Index(x0, y)], &cost_[Index(x1, y)] + 1, kCostFree);
-  for (int y = std::max(0, y0 - r); y <= std::min(size_y_ - 1, y1 + r); ++y) {
-    for (int x = std::max(0, x0 - r); x <= std::min(size_x_ - 1, x1 + r); ++x) {
-      if (!obstacle_[Index(x, y)]) continue;
-      for (const KernelCell& k : kernel_) {
-        const int tx = x + k.dx, ty = y + k.dy;
-        if (tx < x0 || ty < y0 || tx > x1 || ty > y1) continue;
-        uint8_t& cost = cost_[Index(tx, ty)];
-        cost = std::max(cost, k.cost);
+  // Each lethal cell near the region raises the costs its kernel covers inside the region
+  // (the maximum over the lethal cells, whatever their order), one kernel row at a time.
+  const int width = 2 * r + 1;
+  auto inflate_from = [&](int x, int y) {
+    const int first_x = std::max(x - r, x0), last_x = std::min(x + r, x1);
+    for (int ty = std::max(y - r, y0); ty <= std::min(y + r, y1); ++ty) {
+      const uint8_t* kernel_row =
+          &kernel_[static_cast<size_t>(ty - y + r) * width + (first_x - x + r)];
+      uint8_t* cost_row = &cost_[Index(first_x, ty)];
+      for (int k = 0; k <= last_x - first_x; ++k)
+        cost_row[k] = std::max(cost_row[k], kernel_row[k]);
+    }
+  };
+  const int sx0 = std::max(0, x0 - r), sx1 = std::min(size_x_ - 1, x1 + r);
+  const int sy0 = std::max(0, y0 - r), sy1 = std::min(size_y_ - 1, y1 + r);
+  // The lethal cells near the region: from the list of lethal cells when it is the shorter
+  // walk, else by scanning the region's cells.
+  const long area = static_cast<long>(sx1 - sx0 + 1) * (sy1 - sy0 + 1);
+  if (static_cast<long>(lethal_cells_.size()) < area) {
+    for (int index : lethal_cells_) {
+      const int x = index % size_x_, y = index / size_x_;
+      if (x >= sx0 && x <= sx1 && y >= sy0 && y <= sy1) inflate_from(x, y);
+    }
+  } else {
+    for (int y = sy0; y <= sy1; ++y) {
+      for (int x = sx0; x <= sx1; ++x) {
+        if (obstacle_[Index(x, y)]) inflate_from(x, y);
       }
     }
   }

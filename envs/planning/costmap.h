@@ -92,12 +92,10 @@ class Costmap {
   mutable int dirty_min_x_ = 0, dirty_min_y_ = 0, dirty_max_x_ = -1, dirty_max_y_ = -1;
   std::vector<int> lethal_cells_;  // indices of lethal cells; position kept in lethal_slot_
   std::vector<int> lethal_slot_;   // index -> position in lethal_cells_, or -1
-  // Inflation kernel: cell offsets within inflation_radius and their cost.
-  struct KernelCell {
-    int dx, dy;
-    uint8_t cost;
-  };
-  std::vector<KernelCell> kernel_;
+  // Inflation kernel: the cost at every offset (dx, dy), |dx|, |dy| <= kernel_radius_cells_,
+  // row-major from (-r, -r); 0 beyond inflation_radius. Dense so that inflating applies it
+  // a row at a time (a byte-wise max over contiguous cells, which vectorises).
+  std::vector<uint8_t> kernel_;
   std::vector<double> beam_cos_, beam_sin_;  // sensor-frame beam directions
   double beam_angle_min_ = 0, beam_increment_ = 0;
   std::vector<int> hit_cell_, clear_;  // scratch of UpdateFromScan

@@ -96,8 +96,12 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
     }
     distance_nx = nx, distance_ny = ny;
   }
+  // Plain pointers into the thread-local arrays: the loop below would otherwise reach
+  // them through the thread's TLS block on every access.
+  CellState* const cell_state = state.data();
+  const double* const distances = distance.data();
   auto heuristic = [&](int x, int y) {
-    return distance[static_cast<size_t>(std::abs(y - goal_y)) * nx + std::abs(x - goal_x)];
+    return distances[static_cast<size_t>(std::abs(y - goal_y)) * nx + std::abs(x - goal_x)];
   };
   // Costs in units of neutral_cost: a free straight step costs 1, so Euclidean distance in
   // cells never overestimates. Each step's cost, length * (1 + factor * cell cost), comes
@@ -110,7 +114,7 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
   }
   OpenList open;
   const int start = index(start_x, start_y), goal = index(goal_x, goal_y);
-  state[start] = {0, -1, search};
+  cell_state[start] = {0, -1, search};
   open.Push(heuristic(start_x, start_y), start, 0.0);
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
@@ -118,7 +122,7 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
   while (!open.empty()) {
     const OpenList::Entry entry = open.Pop();
     const int current = entry.cell;
-    const double current_cost = state[current].cost;
+    const double current_cost = cell_state[current].cost;
     if (entry.g > current_cost + 1e-9) continue;  // stale: a cheaper way was found since
     const int x = current % nx, y = current / nx;
     if (current == goal) {
@@ -134,7 +138,7 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
       const uint8_t cell_cost = costs[next];
       if (cell_cost >= kCostInscribed) continue;
       const double candidate = current_cost + step_cost[k < 4 ? 0 : 1][cell_cost];
-      CellState& target = state[next];
+      CellState& target = cell_state[next];
       if (target.visit != search || candidate < target.cost) {
         target = {candidate, current, search};
         open.Push(candidate + heuristic(tx, ty), next, candidate);
@@ -143,7 +147,7 @@ std::optional<std::vector<std::pair<int, int>>> PlanOnCostmap(const Costmap& cos
   }
   if (!found) return std::nullopt;
   std::vector<std::pair<int, int>> path;
-  for (int c = goal; c >= 0; c = state[c].parent) path.emplace_back(c % nx, c / nx);
+  for (int c = goal; c >= 0; c = cell_state[c].parent) path.emplace_back(c % nx, c / nx);
   std::reverse(path.begin(), path.end());
   return path;
 }
