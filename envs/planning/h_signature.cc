@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace barn {
 namespace {
@@ -66,6 +67,11 @@ HSignatureContext::HSignatureContext(const std::vector<Point2>& obstacles, Point
 
 HSignatureContext::PointTerms HSignatureContext::TermsOf(Point2 point) const {
   PointTerms terms;
+  TermsInto(point, terms);
+  return terms;
+}
+
+void HSignatureContext::TermsInto(Point2 point, PointTerms& terms) const {
   terms.log_distance.resize(obstacles_.size());
   terms.angle.resize(obstacles_.size());
   for (size_t l = 0; l < obstacles_.size(); ++l) {
@@ -76,7 +82,6 @@ HSignatureContext::PointTerms HSignatureContext::TermsOf(Point2 point) const {
     terms.log_distance[l] = std::log(std::sqrt(dx * dx + dy * dy));
     terms.angle[l] = std::atan2(dy, dx);
   }
-  return terms;
 }
 
 HSignature HSignatureContext::Segment(const PointTerms& from, const PointTerms& to) const {
@@ -100,11 +105,13 @@ HSignature HSignatureContext::Segment(const PointTerms& from, const PointTerms& 
 HSignature HSignatureContext::Of(const std::vector<Point2>& path) const {
   HSignature h(0, 0);
   if (obstacles_.empty() || path.size() < 2) return h;
-  PointTerms from = TermsOf(path[0]);
+  // Two buffers, swapped point by point (no allocation per point).
+  thread_local PointTerms from, to;
+  TermsInto(path[0], from);
   for (size_t k = 1; k < path.size(); ++k) {
-    PointTerms to = TermsOf(path[k]);
+    TermsInto(path[k], to);
     h += Segment(from, to);
-    from = std::move(to);
+    std::swap(from, to);
   }
   return h;
 }

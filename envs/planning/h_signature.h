@@ -35,6 +35,7 @@ class HSignatureContext {
     std::vector<double> angle;         // rad
   };
   PointTerms TermsOf(Point2 point) const;
+  void TermsInto(Point2 point, PointTerms& terms) const;  // the same into `terms`
   HSignature Segment(const PointTerms& from, const PointTerms& to) const;
 
  private:

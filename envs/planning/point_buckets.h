@@ -19,14 +19,25 @@ class PointBuckets {
   // particular order.
   template <typename Visit>
   void ForEachNear(Point2 min, Point2 max, Visit&& visit) const {
-    if (points_.empty()) return;
+    AnyNear(min, max, [&](int index, Point2 point) {
+      visit(index, point);
+      return false;
+    });
+  }
+  // The same, stopping at the first point for which found(index, point) is true; returns
+  // whether there was one.
+  template <typename Found>
+  bool AnyNear(Point2 min, Point2 max, Found&& found) const {
+    if (points_.empty()) return false;
     const int x0 = Column(min.x), x1 = Column(max.x), y0 = Row(min.y), y1 = Row(max.y);
     for (int y = y0; y <= y1; ++y) {
       const int first = offsets_[static_cast<size_t>(y * columns_ + x0)];
       const int last = offsets_[static_cast<size_t>(y * columns_ + x1 + 1)];
-      for (int k = first; k < last; ++k)
-        visit(indices_[static_cast<size_t>(k)], points_[static_cast<size_t>(k)]);
+      for (int k = first; k < last; ++k) {
+        if (found(indices_[static_cast<size_t>(k)], points_[static_cast<size_t>(k)])) return true;
+      }
     }
+    return false;
   }
 
  private:

@@ -3,7 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "envs/planning/point_buckets.h"
+
 namespace barn {
+namespace {
+
+constexpr double kRoadmapBucketSize = 0.5;  // m, the obstacles' grid for the edge checks
+
+}  // namespace
 
 bool SegmentWithin(Point2 a, Point2 b, Point2 point, double distance) {
   const double dx = b.x - a.x, dy = b.y - a.y, length2 = dx * dx + dy * dy;
@@ -72,6 +79,7 @@ Roadmap SampleRoadmap(Point2 start, Point2 goal, const std::vector<Point2>& obst
   graph.vertices.push_back(goal);
   const int n = static_cast<int>(graph.vertices.size());
   graph.neighbours.resize(static_cast<size_t>(n));
+  const PointBuckets buckets(obstacles, kRoadmapBucketSize);
   for (int i = 0; i + 1 < n; ++i) {  // no edges out of the goal
     for (int j = 0; j < n; ++j) {
       if (i == j) continue;
@@ -79,19 +87,16 @@ Roadmap SampleRoadmap(Point2 start, Point2 goal, const std::vector<Point2>& obst
                    b = graph.vertices[static_cast<size_t>(j)];
       const double ex = b.x - a.x, ey = b.y - a.y, edge = std::hypot(ex, ey);
       if (edge <= 0 || (ex * ux + ey * uy) / edge <= params.obstacle_heading_threshold) continue;
-      bool clear = true;
-      // Only obstacles inside the edge's box grown by the distance can be that close.
+      // Only obstacles inside the edge's box grown by the distance can be that close (and
+      // whether any is does not depend on the order they are looked at in).
       const double d = params.min_obstacle_dist;
       const double min_x = std::min(a.x, b.x) - d, max_x = std::max(a.x, b.x) + d;
       const double min_y = std::min(a.y, b.y) - d, max_y = std::max(a.y, b.y) + d;
-      for (const Point2& o : obstacles) {
-        if (o.x < min_x || o.x > max_x || o.y < min_y || o.y > max_y) continue;
-        if (SegmentWithin(a, b, o, d)) {
-          clear = false;
-          break;
-        }
-      }
-      if (clear) graph.neighbours[static_cast<size_t>(i)].push_back(j);
+      const bool blocked = buckets.AnyNear({min_x, min_y}, {max_x, max_y}, [&](int, Point2 o) {
+        if (o.x < min_x || o.x > max_x || o.y < min_y || o.y > max_y) return false;
+        return SegmentWithin(a, b, o, d);
+      });
+      if (!blocked) graph.neighbours[static_cast<size_t>(i)].push_back(j);
     }
   }
   return graph;

@@ -49,6 +49,15 @@ TEST(PointBucketsTest, VisitsEveryPointInTheBoxOnce) {
   }
 }
 
+TEST(PointBucketsTest, AnyNearStopsAtTheFirstFind) {
+  const PointBuckets buckets({{0, 0}, {0.1, 0}, {3, 3}}, 0.5);
+  int calls = 0;
+  EXPECT_TRUE(buckets.AnyNear({-1, -1}, {1, 1}, [&](int, Point2) { return ++calls > 0; }));
+  EXPECT_EQ(calls, 1);
+  EXPECT_FALSE(buckets.AnyNear({-1, -1}, {1, 1}, [&](int index, Point2) { return index == 2; }));
+  EXPECT_TRUE(buckets.AnyNear({2, 2}, {4, 4}, [&](int index, Point2) { return index == 2; }));
+}
+
 TEST(PointBucketsTest, FewOrNoPointsAndBadInput) {
   EXPECT_TRUE(Visited(PointBuckets({}, 0.5), {-1, -1}, {1, 1}).empty());
   const PointBuckets one({{2, 3}}, 0.5);
