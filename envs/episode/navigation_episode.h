@@ -121,7 +121,9 @@ class NavigationEpisode {
   // move_base's state (kControlling when move_base is off).
   MoveBaseState move_base_state() const;
   // The latest scan (empty before the first). Cast when first read: under fc10 and fc50
-  // four of five 50 Hz scans are never read, and their rays are not cast.
+  // four of five 50 Hz scans are never read, and their rays are not cast. The reference
+  // holds the scan of the moment of the call (ask again after a step); not for two threads
+  // at once (the cast fills a cache).
   const std::vector<float>& scan() const;
   const std::vector<Point2>& global_plan() const { return global_plan_; }
   // The current plan's trajectory: TEB's band, or DWA's chosen rollout as a band.

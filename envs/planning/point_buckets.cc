@@ -2,39 +2,55 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace barn {
 
 PointBuckets::PointBuckets(const std::vector<Point2>& points, double cell_size)
     : cell_size_(cell_size) {
-  if (!(cell_size > 0)) throw std::invalid_argument("point buckets: cell_size must be > 0");
-  if (points.empty()) return;
-  double max_x = points[0].x, max_y = points[0].y;
-  min_x_ = max_x, min_y_ = max_y;
+  if (!(cell_size > 0) || !std::isfinite(cell_size))
+    throw std::invalid_argument("point buckets: cell_size must be a positive finite number");
+  // Points that are not finite lie in no box (a pass over every point would keep none of
+  // them either); they are left out.
+  bool any = false;
+  double max_x = 0, max_y = 0;
   for (const Point2& p : points) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y))
-      throw std::invalid_argument("point buckets: a point is not finite");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    if (!any) min_x_ = max_x = p.x, min_y_ = max_y = p.y, any = true;
     min_x_ = std::min(min_x_, p.x), max_x = std::max(max_x, p.x);
     min_y_ = std::min(min_y_, p.y), max_y = std::max(max_y, p.y);
   }
-  // A grid over the points' bounding box; a query box beyond it is clamped to its edge
-  // cells, which is where every point it could hold lies.
-  columns_ = static_cast<int>(std::min((max_x - min_x_) / cell_size_, 1e4)) + 1;
-  rows_ = static_cast<int>(std::min((max_y - min_y_) / cell_size_, 1e4)) + 1;
+  if (!any) return;
+  // A grid over the points' bounding box, at most kMaxCells a side (widely spread points
+  // get larger cells); a query box beyond it is clamped to its edge cells, which is where
+  // every point it could hold lies.
+  constexpr double kMaxCells = 1024;
+  const double extent_x = max_x - min_x_, extent_y = max_y - min_y_;
+  if (std::isfinite(extent_x) && std::isfinite(extent_y)) {
+    cell_size_ = std::max({cell_size_, extent_x / kMaxCells, extent_y / kMaxCells});
+    columns_ = std::min(static_cast<int>(extent_x / cell_size_), 1023) + 1;
+    rows_ = std::min(static_cast<int>(extent_y / cell_size_), 1023) + 1;
+  } else {  // spread beyond a double's range: one cell
+    cell_size_ = std::numeric_limits<double>::infinity();
+    columns_ = rows_ = 1;
+  }
   // A counting sort by cell, stable: within a cell the points keep their order.
   const size_t cells = static_cast<size_t>(columns_) * rows_;
   offsets_.assign(cells + 1, 0);
-  std::vector<int> cell_of(points.size());
+  std::vector<int> cell_of(points.size(), -1);
   for (size_t i = 0; i < points.size(); ++i) {
+    if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y)) continue;
     cell_of[i] = Row(points[i].y) * columns_ + Column(points[i].x);
     ++offsets_[static_cast<size_t>(cell_of[i]) + 1];
   }
   for (size_t c = 0; c < cells; ++c) offsets_[c + 1] += offsets_[c];
   std::vector<int> next(offsets_.begin(), offsets_.end() - 1);
-  indices_.resize(points.size());
-  points_.resize(points.size());
+  const size_t kept = static_cast<size_t>(offsets_[cells]);
+  indices_.resize(kept);
+  points_.resize(kept);
   for (size_t i = 0; i < points.size(); ++i) {
+    if (cell_of[i] < 0) continue;
     const int slot = next[static_cast<size_t>(cell_of[i])]++;
     indices_[static_cast<size_t>(slot)] = static_cast<int>(i);
     points_[static_cast<size_t>(slot)] = points[i];

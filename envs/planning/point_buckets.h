@@ -11,7 +11,8 @@ namespace barn {
 
 class PointBuckets {
  public:
-  // `cell_size` in m (> 0). Keeps its own copy of the points.
+  // `cell_size` in m (> 0; larger when the points spread over more than 1024 cells a
+  // side). Keeps its own copy of the points; points that are not finite are left out.
   PointBuckets(const std::vector<Point2>& points, double cell_size);
 
   // Calls visit(index, point) for every point inside the axis-aligned box [min, max], and

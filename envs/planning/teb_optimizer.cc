@@ -22,6 +22,7 @@ constexpr int kBandwidth = 10;          // see Variables: an acceleration edge s
 constexpr double kJacobianStep = 1e-6;  // forward differences
 const double kCosStep = std::cos(kJacobianStep), kSinStep = std::sin(kJacobianStep);
 constexpr int kMaxLmRetries = 10;
+constexpr double kQueryMargin = 1e-3;        // m, see AssociateObstacles
 constexpr double kConvergedGradient = 1e-9;  // cost units per variable unit
 
 // The largest distance from the pose to a point of TEB's footprint model: a point's
@@ -68,6 +69,13 @@ class TebGraph {
   }
 
   int obstacle_edges() const { return obstacle_edges_; }
+  std::vector<std::pair<int, int>> ObstacleEdges() const {
+    std::vector<std::pair<int, int>> out;
+    for (const Edge& e : edges_) {
+      if (e.kind == EdgeKind::kObstacle) out.emplace_back(e.i, e.other);
+    }
+    return out;
+  }
 
   // Residual (up to 2 components) and its weights for one edge at the current variables.
   int Residual(const Edge& e, const Variables& vars, double r[2], double w[2]) const {
@@ -152,7 +160,8 @@ class TebGraph {
       for (int d = 0; d < all; ++d) total += w[d] * r[d] * r[d];
       // A component whose Jacobian row is exactly zero (a penalty inside its bounds: a
       // third of TEB's terms) adds only zeros to g and H, which leave them bit for bit as
-      // they are: it is dropped before the m x m products. A NaN row is kept (NaN != 0).
+      // they are (g and H start at +0 and +0 + -0 = +0; the residuals and weights are
+      // finite): it is dropped before the m x m products. A NaN row is kept (NaN != 0).
       int dim = 0;
       for (int d = 0; d < all; ++d) {
         bool zero = true;
@@ -215,9 +224,13 @@ class TebGraph {
         params_.obstacle_association_force_inclusion_factor * params_.min_obstacle_dist;
     const double cutoff = params_.obstacle_association_cutoff_factor * params_.min_obstacle_dist;
     const double reach = cutoff + 0.5;  // the box a pose's obstacles are looked for in
-    // No point farther than this from the pose lies within `cutoff` of the footprint (the
-    // footprint's circumradius, with a margin far above the distances' rounding).
-    const double bound = cutoff + FootprintCircumradius(params_) + 1e-6;
+    // No point farther than this from the pose lies within `cutoff` or `force` of the
+    // footprint (the footprint's circumradius, with a margin far above the distances'
+    // rounding): beyond it a point is neither forced in nor a nearest candidate.
+    const double bound = std::max(cutoff, force) + FootprintCircumradius(params_) + 1e-6;
+    // The buckets are asked for a slightly larger box than the exact test below keeps, so
+    // that no point the test would keep sits in a cell the query's rounding left out.
+    const double query = reach + kQueryMargin;
     std::vector<int>& forced = forced_scratch_;
     for (int i = 1; i + 1 < vars.n(); ++i) {
       const Pose2 pose = vars.PoseAt(i);
@@ -226,7 +239,7 @@ class TebGraph {
       double left_d = std::numeric_limits<double>::infinity(), right_d = left_d;
       forced.clear();
       buckets_->ForEachNear(
-          {pose.x - reach, pose.y - reach}, {pose.x + reach, pose.y + reach}, [&](int o, Point2 q) {
+          {pose.x - query, pose.y - query}, {pose.x + query, pose.y + query}, [&](int o, Point2 q) {
             // Cheap rejects before the footprint distance.
             if (std::abs(q.x - pose.x) > reach || std::abs(q.y - pose.y) > reach) return;
             if (Norm(q.x - pose.x, q.y - pose.y) > bound) return;
@@ -370,6 +383,17 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
   }
   if (damping) *damping = lambda;
   return stats;
+}
+
+std::vector<std::pair<int, int>> TebObstacleAssociation(const TimedElasticBand& band,
+                                                        const TebProblem& problem,
+                                                        const TebParams& params) {
+  if (band.size() < 3) return {};
+  Variables vars(band);
+  const PointBuckets buckets(problem.obstacles, kObstacleBucketSize);
+  TebGraph graph(problem, params, 1.0, &buckets);
+  graph.Build(vars);
+  return graph.ObstacleEdges();
 }
 
 double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,

@@ -5,6 +5,7 @@
 // differences in the tests), and a banded Cholesky solve of the damped normal equations.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "common/geometry.h"
@@ -57,6 +58,12 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
                               const TebParams& params, double* damping = nullptr,
                               const TebSelectionCost* selection = nullptr);
+
+// The obstacle edges the optimiser's association makes for the band as it stands, as
+// (pose index, obstacle index) in the order they enter the graph (for tests).
+std::vector<std::pair<int, int>> TebObstacleAssociation(const TimedElasticBand& band,
+                                                        const TebProblem& problem,
+                                                        const TebParams& params);
 
 // The largest difference between the analytic Jacobians the optimiser uses and forward
 // differences, relative to max(1, |numeric|), over all edges of the band (for tests).

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -66,7 +67,26 @@ TEST(PointBucketsTest, FewOrNoPointsAndBadInput) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_LE(Visited(one, {nan, 2}, {3, nan}).size(), 1u);
   EXPECT_THROW(PointBuckets({{0, 0}}, 0), std::invalid_argument);
-  EXPECT_THROW(PointBuckets({{0, nan}}, 0.5), std::invalid_argument);
+  // Points that are not finite are in no box; the others keep their indices.
+  const double inf = std::numeric_limits<double>::infinity();
+  const PointBuckets some({{0, nan}, {inf, 1}, {1, 1}}, 0.5);
+  EXPECT_EQ(Visited(some, {-1e300, -1e300}, {1e300, 1e300}), std::vector<int>{2});
+  EXPECT_TRUE(Visited(PointBuckets({{nan, nan}}, 0.5), {-1, -1}, {1, 1}).empty());
+}
+
+// Points spread over kilometres, or over a double's range, still give every point in a box
+// (the grid's cells grow instead of their number).
+TEST(PointBucketsTest, WidelySpreadPoints) {
+  const std::vector<Point2> far{{0, 0}, {0.2, 0.1}, {5e3, -7e3}, {1e6, 1e6}};
+  const PointBuckets buckets(far, 0.5);
+  std::vector<int> near = Visited(buckets, {-1, -1}, {1, 1});
+  std::sort(near.begin(), near.end());
+  ASSERT_GE(near.size(), 2u);
+  EXPECT_EQ(near[0], 0);
+  EXPECT_EQ(near[1], 1);
+  const PointBuckets extreme({{-1e308, 0}, {1e308, 0}, {0, 0}}, 0.5);
+  std::vector<int> all = Visited(extreme, {-1, -1}, {1, 1});
+  EXPECT_NE(std::find(all.begin(), all.end(), 2), all.end());
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "common/random.h"
 #include "envs/planning/teb_edges.h"
@@ -30,6 +32,75 @@ TebProblem RandomProblem(Random& random) {
     problem.obstacles.push_back({2.4 * random.Uniform(), 0.6 * random.Normal()});
   problem.via_points = {{0.7, 0.1}, {1.6, -0.1}};
   return problem;
+}
+
+// TEB's association written as one pass over every obstacle (teb_local_planner's
+// AddEdgesObstacles): per free pose, the obstacles closer than force_inclusion x
+// min_obstacle_dist by index, then the nearest on the left and on the right within cutoff x
+// min_obstacle_dist (ties to the lower index), a box of cutoff + 0.5 m rejecting first.
+std::vector<std::pair<int, int>> AssociationByFullPass(const TimedElasticBand& band,
+                                                       const TebProblem& problem,
+                                                       const TebParams& params) {
+  std::vector<std::pair<int, int>> edges;
+  const double force =
+      params.obstacle_association_force_inclusion_factor * params.min_obstacle_dist;
+  const double cutoff = params.obstacle_association_cutoff_factor * params.min_obstacle_dist;
+  for (int i = 1; i + 1 < band.size(); ++i) {
+    const Pose2& pose = band.poses[static_cast<size_t>(i)];
+    const double hx = std::cos(pose.yaw), hy = std::sin(pose.yaw);
+    int left = -1, right = -1;
+    double left_d = 1e300, right_d = 1e300;
+    for (int o = 0; o < static_cast<int>(problem.obstacles.size()); ++o) {
+      const Point2 q = problem.obstacles[static_cast<size_t>(o)];
+      if (std::abs(q.x - pose.x) > cutoff + 0.5 || std::abs(q.y - pose.y) > cutoff + 0.5) continue;
+      const double d = FootprintDistance(params, pose, q);
+      if (d < force) {
+        edges.emplace_back(i, o);
+        continue;
+      }
+      if (d > cutoff) continue;
+      const bool on_left = hx * (q.y - pose.y) - hy * (q.x - pose.x) > 0;
+      if (on_left && d < left_d) left_d = d, left = o;
+      if (!on_left && d < right_d) right_d = d, right = o;
+    }
+    for (int o : {left, right}) {
+      if (o >= 0) edges.emplace_back(i, o);
+    }
+  }
+  return edges;
+}
+
+// The bucketed association makes exactly the full pass's edges in the full pass's order,
+// for every footprint model, forced inclusion inside or beyond the cutoff, obstacles on a
+// grid (equal distances) and scattered, and duplicated obstacles.
+TEST(TebOptimizerTest, ObstacleAssociationEqualsAFullPass) {
+  Random random(8);
+  for (FootprintModel model :
+       {FootprintModel::kRectangle, FootprintModel::kCircle, FootprintModel::kPoint}) {
+    for (double force_factor : {1.5, 6.0}) {
+      for (double min_obstacle_dist : {0.15, 0.5}) {
+        TebParams params;
+        params.footprint = model;
+        params.obstacle_association_force_inclusion_factor = force_factor;
+        params.min_obstacle_dist = min_obstacle_dist;
+        for (int trial = 0; trial < 10; ++trial) {
+          const TimedElasticBand band = RandomBand(random);
+          TebProblem problem;
+          for (int gx = -10; gx <= 60; gx += 3) {
+            for (int gy = -20; gy <= 20; gy += 4)
+              problem.obstacles.push_back({0.05 * gx, 0.05 * gy});
+          }
+          for (int k = 0; k < 120; ++k)
+            problem.obstacles.push_back({6 * random.Uniform() - 2, 4 * random.Uniform() - 2});
+          problem.obstacles.push_back(problem.obstacles[7]);
+          const auto expected = AssociationByFullPass(band, problem, params);
+          ASSERT_FALSE(expected.empty());
+          EXPECT_EQ(TebObstacleAssociation(band, problem, params), expected)
+              << "trial " << trial << " force factor " << force_factor;
+        }
+      }
+    }
+  }
 }
 
 // The analytic Jacobians of every edge kind agree with finite differences on random bands

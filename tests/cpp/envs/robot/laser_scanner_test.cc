@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/cpp/test_data.h"
@@ -144,16 +145,26 @@ TEST(LaserScannerTest, NoiseDrawnApartGivesTheSameScanAndStream) {
   LaserParams params;
   params.noise_stddev = 0.02;
   const LaserScanner scanner(world, params);
-  Random together(9), apart(9);
-  std::vector<float> expected, ranges;
+  Random together(9), apart(9), by_hand(9);
+  std::vector<float> expected, ranges, written_out;
   std::vector<double> normals;
   scanner.ScanWithNoise({0.1, -0.2, 0.4}, together, expected);
+  // The noise as written before the split: one draw per beam in beam order, added to the
+  // exact range in double and clipped.
+  scanner.Scan({0.1, -0.2, 0.4}, written_out);
+  for (float& range : written_out) {
+    const double noisy = range + params.noise_stddev * by_hand.Normal();
+    range = static_cast<float>(std::clamp(noisy, params.range_min, params.range_max));
+  }
+  EXPECT_EQ(expected, written_out);
   scanner.DrawNoise(apart, normals);
   ASSERT_EQ(normals.size(), static_cast<size_t>(params.beams));
   scanner.Scan({0.1, -0.2, 0.4}, ranges);
   scanner.AddNoise(normals, ranges);
   EXPECT_EQ(ranges, expected);
-  EXPECT_EQ(together.Normal(), apart.Normal());  // both streams advanced alike
+  const double next = by_hand.Normal();  // all three streams advanced alike
+  EXPECT_EQ(together.Normal(), next);
+  EXPECT_EQ(apart.Normal(), next);
   // Without noise nothing is drawn and the exact ranges stay.
   params.noise_stddev = 0;
   const LaserScanner exact(world, params);
