@@ -125,6 +125,7 @@ class NavigationEpisode {
   // holds the scan of the moment of the call (ask again after a step); not for two threads
   // at once (the cast fills a cache).
   const std::vector<float>& scan() const;
+  bool has_scan() const { return has_scan_; }  // whether a scan was taken (none cast)
   const std::vector<Point2>& global_plan() const { return global_plan_; }
   // The current plan's trajectory: TEB's band, or DWA's chosen rollout as a band.
   const TimedElasticBand* band() const { return has_band_ ? &band_ : nullptr; }

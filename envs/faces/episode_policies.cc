@@ -11,18 +11,18 @@ namespace barn {
 namespace {
 
 // The frozen `Layer` (FrozenTuner or FrozenCompensator) of the policy file at `path`,
-// passed to `check`; any failure (unreadable, malformed, trained on another face, inputs
-// that do not fit, what `check` refuses) as std::invalid_argument "<role> policy <path>:
-// <why>".
+// passed to `check` when one is given; any failure (unreadable, malformed, trained on
+// another face, inputs that do not fit, what `check` refuses) as std::invalid_argument
+// "<role> policy <path>: <why>".
 template <typename Layer>
 std::shared_ptr<Layer> ReadFrozen(const std::string& path, const std::string& role,
-                                  const std::function<void(const Layer&)>& check) {
+                                  const std::function<void(const Layer&)>& check = {}) {
   try {
     auto policy = std::make_shared<const Policy>(Policy::Parse(ReadFileBytes(path)));
     if (policy->face() != role)
       throw std::invalid_argument("it was trained on the " + policy->face() + " face");
     auto layer = std::make_shared<Layer>(std::move(policy));
-    check(*layer);
+    if (check) check(*layer);
     return layer;
   } catch (const std::exception& error) {
     throw std::invalid_argument(role + " policy " + path + ": " + error.what());
@@ -46,8 +46,7 @@ std::function<void(NavigationEpisode&)> LoadEpisodePolicies(const std::string& t
       throw std::invalid_argument("a compensation policy drives controller rc50, not " +
                                   std::string(ControllerName(config.controller)));
     }
-    compensator = ReadFrozen<FrozenCompensator>(compensation_file, "compensation",
-                                                [](const FrozenCompensator&) {});
+    compensator = ReadFrozen<FrozenCompensator>(compensation_file, "compensation");
   } else if (config.controller == ControllerKind::kRc50) {
     throw std::invalid_argument("controller rc50 needs a compensation policy");
   }

@@ -109,7 +109,7 @@ void FrozenTuner::RequirePlanner(LocalPlannerKind planner) const {
 }
 
 void FrozenTuner::operator()(NavigationEpisode& episode) const {
-  if (episode.scan().empty()) return;  // before the first scan there is nothing to act on
+  if (!episode.has_scan()) return;  // before the first scan there is nothing to act on
   const std::vector<float> action =
       policy_->Act(TuningObservation(episode, observe_, action_, laser_clip_));
   for (size_t i = 0; i < action_.params.size(); ++i) {

@@ -41,7 +41,6 @@ class BandedMatrix {
   size_t Offset(int row, int col) const {
     return static_cast<size_t>(row + w_) * (w_ + 1) + (col - row + w_);
   }
-  const double* RowStart(int row) const { return &data_[static_cast<size_t>(row + w_) * (w_ + 1)]; }
 
   int n_, w_;
   std::vector<double> data_;

@@ -25,12 +25,11 @@ PointBuckets::PointBuckets(const std::vector<Point2>& points, double cell_size)
   // A grid over the points' bounding box, at most kMaxCells a side (widely spread points
   // get larger cells); a query box beyond it is clamped to its edge cells, which is where
   // every point it could hold lies.
-  constexpr double kMaxCells = 1024;
   const double extent_x = max_x - min_x_, extent_y = max_y - min_y_;
   if (std::isfinite(extent_x) && std::isfinite(extent_y)) {
     cell_size_ = std::max({cell_size_, extent_x / kMaxCells, extent_y / kMaxCells});
-    columns_ = std::min(static_cast<int>(extent_x / cell_size_), 1023) + 1;
-    rows_ = std::min(static_cast<int>(extent_y / cell_size_), 1023) + 1;
+    columns_ = std::min(static_cast<int>(extent_x / cell_size_), kMaxCells - 1) + 1;
+    rows_ = std::min(static_cast<int>(extent_y / cell_size_), kMaxCells - 1) + 1;
   } else {  // spread beyond a double's range: one cell
     cell_size_ = std::numeric_limits<double>::infinity();
     columns_ = rows_ = 1;

@@ -16,8 +16,9 @@ class PointBuckets {
   PointBuckets(const std::vector<Point2>& points, double cell_size);
 
   // Calls visit(index, point) for every point inside the axis-aligned box [min, max], and
-  // for some near it (those in the grid cells the box overlaps), each once, in no
-  // particular order.
+  // for some near it (those in the grid cells the box overlaps, the box grown by a
+  // thousandth of a cell so that a caller's own test of the same box, rounded differently,
+  // keeps no point the query left out), each once, in no particular order.
   template <typename Visit>
   void ForEachNear(Point2 min, Point2 max, Visit&& visit) const {
     AnyNear(min, max, [&](int index, Point2 point) {
@@ -30,7 +31,9 @@ class PointBuckets {
   template <typename Found>
   bool AnyNear(Point2 min, Point2 max, Found&& found) const {
     if (points_.empty()) return false;
-    const int x0 = Column(min.x), x1 = Column(max.x), y0 = Row(min.y), y1 = Row(max.y);
+    const double pad = kPad * cell_size_;
+    const int x0 = Column(min.x - pad), x1 = Column(max.x + pad);
+    const int y0 = Row(min.y - pad), y1 = Row(max.y + pad);
     for (int y = y0; y <= y1; ++y) {
       const int first = offsets_[static_cast<size_t>(y * columns_ + x0)];
       const int last = offsets_[static_cast<size_t>(y * columns_ + x1 + 1)];
@@ -42,6 +45,9 @@ class PointBuckets {
   }
 
  private:
+  static constexpr double kPad = 1e-3;    // of a cell, see AnyNear
+  static constexpr int kMaxCells = 1024;  // a side
+
   int Column(double x) const;  // clamped to the grid
   int Row(double y) const;
 

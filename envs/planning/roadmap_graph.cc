@@ -92,12 +92,10 @@ Roadmap SampleRoadmap(Point2 start, Point2 goal, const std::vector<Point2>& obst
       const double d = params.min_obstacle_dist;
       const double min_x = std::min(a.x, b.x) - d, max_x = std::max(a.x, b.x) + d;
       const double min_y = std::min(a.y, b.y) - d, max_y = std::max(a.y, b.y) + d;
-      // (The buckets are asked for a box a millimetre larger than the exact test keeps.)
-      const bool blocked = buckets.AnyNear(
-          {min_x - 1e-3, min_y - 1e-3}, {max_x + 1e-3, max_y + 1e-3}, [&](int, Point2 o) {
-            if (o.x < min_x || o.x > max_x || o.y < min_y || o.y > max_y) return false;
-            return SegmentWithin(a, b, o, d);
-          });
+      const bool blocked = buckets.AnyNear({min_x, min_y}, {max_x, max_y}, [&](int, Point2 o) {
+        if (o.x < min_x || o.x > max_x || o.y < min_y || o.y > max_y) return false;
+        return SegmentWithin(a, b, o, d);
+      });
       if (!blocked) graph.neighbours[static_cast<size_t>(i)].push_back(j);
     }
   }

@@ -22,7 +22,6 @@ constexpr int kBandwidth = 10;          // see Variables: an acceleration edge s
 constexpr double kJacobianStep = 1e-6;  // forward differences
 const double kCosStep = std::cos(kJacobianStep), kSinStep = std::sin(kJacobianStep);
 constexpr int kMaxLmRetries = 10;
-constexpr double kQueryMargin = 1e-3;        // m, see AssociateObstacles
 constexpr double kConvergedGradient = 1e-9;  // cost units per variable unit
 
 // The largest distance from the pose to a point of TEB's footprint model: a point's
@@ -228,9 +227,6 @@ class TebGraph {
     // footprint (the footprint's circumradius, with a margin far above the distances'
     // rounding): beyond it a point is neither forced in nor a nearest candidate.
     const double bound = std::max(cutoff, force) + FootprintCircumradius(params_) + 1e-6;
-    // The buckets are asked for a slightly larger box than the exact test below keeps, so
-    // that no point the test would keep sits in a cell the query's rounding left out.
-    const double query = reach + kQueryMargin;
     std::vector<int>& forced = forced_scratch_;
     for (int i = 1; i + 1 < vars.n(); ++i) {
       const Pose2 pose = vars.PoseAt(i);
@@ -239,7 +235,7 @@ class TebGraph {
       double left_d = std::numeric_limits<double>::infinity(), right_d = left_d;
       forced.clear();
       buckets_->ForEachNear(
-          {pose.x - query, pose.y - query}, {pose.x + query, pose.y + query}, [&](int o, Point2 q) {
+          {pose.x - reach, pose.y - reach}, {pose.x + reach, pose.y + reach}, [&](int o, Point2 q) {
             // Cheap rejects before the footprint distance.
             if (std::abs(q.x - pose.x) > reach || std::abs(q.y - pose.y) > reach) return;
             if (Norm(q.x - pose.x, q.y - pose.y) > bound) return;
