@@ -274,7 +274,7 @@ void HomotopyClassPlanner::Plan(const Pose2& start, const std::vector<Point2>& i
     TebProblem own = problem;
     own.preferred_rotation = c.preferred_rotation;
     if (!params.viapoints_all_candidates && c.id != initial_plan_id_) own.via_points.clear();
-    const TebOptimizerStats s = OptimizeTeb(c.band, own, params, &c.damping, &selection);
+    const TebOptimizerStats s = OptimizeTeb(c.band, own, params, &selection);
     if (s.optimized) c.cost = s.selection_cost;
     c.optimized = s.optimized;
     if (stats) {

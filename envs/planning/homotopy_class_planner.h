@@ -25,7 +25,6 @@ namespace barn {
 struct BandCandidate {
   int id = 0;  // stable for the band's life (the "same band as before" test)
   TimedElasticBand band;
-  double damping = -1;  // LM damping carried between cycles
   HSignature h_signature;
   double cost = 1e300;  // selection cost of its last optimisation
   bool optimized = false;

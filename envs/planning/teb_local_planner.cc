@@ -56,11 +56,10 @@ TebOptimizerStats TebLocalPlanner::OptimizeSingleBand(const Pose2& robot,
     band_.UpdateAndPrune(robot, goal, params_.min_samples);
   } else {
     band_.InitFromPlan(robot, local_plan, goal, params_);
-    damping_ = -1;  // a new band: LM starts from its default damping
   }
   last_goal_ = goal;
   has_band_ = true;
-  return OptimizeTeb(band_, problem, params_, &damping_);
+  return OptimizeTeb(band_, problem, params_);
 }
 
 bool TebLocalPlanner::FeasibleForTebModel(const TimedElasticBand& band,

@@ -94,7 +94,6 @@ class TebLocalPlanner {
   TimedElasticBand band_;
   bool has_band_ = false;
   Pose2 last_goal_;
-  double damping_ = -1;  // LM damping carried between warm-started cycles
   // The homotopy-class planner (when enable_homotopy_class_planning).
   HomotopyClassPlanner homotopy_;
   // teb_local_planner_ros's state.

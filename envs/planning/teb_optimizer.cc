@@ -303,12 +303,10 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 poin
 }
 
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
-                              const TebParams& params, double* damping,
-                              const TebSelectionCost* selection) {
+                              const TebParams& params, const TebSelectionCost* selection) {
   TebOptimizerStats stats;
   const PointBuckets buckets(problem.obstacles, kObstacleBucketSize);
   double multiplier = 1.0;
-  double lambda = damping && *damping > 0 ? *damping : -1;
   for (int outer = 0; outer < params.no_outer_iterations; ++outer) {
     band.AutoResize(params);
     if (band.size() < 3) break;
@@ -320,7 +318,11 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
     BandedMatrix h(count, kBandwidth);
     BandedMatrix damped(count, kBandwidth);
     std::vector<double> g(count), step(count);
-    double nu = 2;
+    // Each outer iteration is one g2o optimize() call on a freshly built graph, and g2o's
+    // Levenberg-Marquardt sets its damping afresh at a call's first iteration: lambda_0 =
+    // 1e-5 max diag(H), nu = 2. (Carrying the damping over, a warm start this planner once
+    // had, saves trial steps but plans differently: 1.6 points less success on barn:all.)
+    double lambda = -1, nu = 2;
     for (int inner = 0; inner < params.no_inner_iterations; ++inner) {
       const double cost = graph.Linearize(vars, h, g);
       stats.final_cost = cost;
@@ -337,39 +339,43 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
       if (largest_gradient < kConvergedGradient) break;
       const std::vector<double> saved = vars.x();
       const auto saved_trig = vars.Trig();
-      bool accepted = false;
-      for (int retry = 0; retry < kMaxLmRetries && !accepted; ++retry) {
+      // g2o's trial loop: damp, solve, try; a worse (or failed) step is undone and the
+      // damping raised, until a step lowers the cost (rho > 0) or ten trials are spent.
+      double rho = 0;
+      int trials = 0;
+      do {
         damped = h;
         for (int k = 0; k < count; ++k) damped.At(k, k) += lambda;
-        if (!damped.Factorize()) {
-          lambda *= nu;
-          nu *= 2;
-          ++stats.rejected_steps;
-          continue;
+        const bool solved = damped.Factorize();
+        double new_cost = std::numeric_limits<double>::max(), scale = 1;
+        if (solved) {
+          for (int k = 0; k < count; ++k) step[k] = -g[k];
+          damped.Solve(step);
+          for (int k = 0; k < count; ++k) vars.x()[k] = saved[k] + step[k];
+          vars.Normalize();
+          new_cost = graph.Cost(vars);
+          scale = 1e-3;
+          for (int k = 0; k < count; ++k) scale += step[k] * (lambda * step[k] - g[k]);
         }
-        for (int k = 0; k < count; ++k) step[k] = -g[k];
-        damped.Solve(step);
-        for (int k = 0; k < count; ++k) vars.x()[k] = saved[k] + step[k];
-        vars.Normalize();
-        const double new_cost = graph.Cost(vars);
-        double scale = 1e-3;
-        for (int k = 0; k < count; ++k) scale += step[k] * (lambda * step[k] - g[k]);
-        const double rho = (cost - new_cost) / scale;
-        if (rho > 0 && std::isfinite(new_cost)) {
+        rho = (cost - new_cost) / scale;
+        if (rho > 0 && std::isfinite(new_cost) && solved) {
           // g2o's good-step rule: lambda *= max(1/3, min(2/3, 1 - (2 rho - 1)^3)).
           const double alpha = std::min(1.0 - std::pow(2 * rho - 1, 3), 2.0 / 3.0);
           lambda *= std::max(1.0 / 3.0, alpha);
           nu = 2;
-          accepted = true;
           stats.final_cost = new_cost;
         } else {
-          vars.Restore(saved, saved_trig);
+          if (solved) vars.Restore(saved, saved_trig);
           lambda *= nu;
           nu *= 2;
           ++stats.rejected_steps;
+          if (!std::isfinite(lambda)) break;
         }
-      }
-      if (!accepted) break;  // no step reduces the cost: converged as far as LM can tell
+        ++trials;
+      } while (rho < 0 && trials < kMaxLmRetries);
+      // g2o ends the call when the trials ran out (even if the last one was good), when a
+      // step changed nothing (rho = 0) or when the damping overflowed.
+      if (trials == kMaxLmRetries || rho == 0 || !std::isfinite(lambda)) break;
     }
     vars.WriteBack(band);
     stats.optimized = true;
@@ -377,7 +383,6 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
       stats.selection_cost = graph.SelectionCost(vars, *selection);
     multiplier *= params.weight_adapt_factor;
   }
-  if (damping) *damping = lambda;
   return stats;
 }
 

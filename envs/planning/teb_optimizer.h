@@ -50,14 +50,10 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, double cos_
                          Point2 point);
 
 // Runs TEB's optimizeTEB: no_outer_iterations times (auto-resize, fresh obstacle and
-// via-point association, no_inner_iterations LM iterations, obstacle weight multiplier *=
-// weight_adapt_factor). The first and last poses stay fixed. `damping`, when given,
-// carries the Levenberg-Marquardt damping over from the previous call (a warm start; g2o
-// restarts every call from 1e-5 max diag(H) and spends rejected steps finding the scale
-// again), and the outer iterations share it too.
+// via-point association, no_inner_iterations LM iterations from g2o's initial damping,
+// obstacle weight multiplier *= weight_adapt_factor). The first and last poses stay fixed.
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
-                              const TebParams& params, double* damping = nullptr,
-                              const TebSelectionCost* selection = nullptr);
+                              const TebParams& params, const TebSelectionCost* selection = nullptr);
 
 // The obstacle edges the optimiser's association makes for the band as it stands, as
 // (pose index, obstacle index) in the order they enter the graph (for tests).

@@ -108,7 +108,9 @@ Fingerprint RunFor(double seconds, const World& world, const NavigationConfig& c
 // the part of the stack it names. (The profile's mechanisms are fixed for an episode.)
 TEST(ParameterRegistryTest, EveryTunedParameterActsLikeTheConfiguredOne) {
   const World world = WorldSet::Parse("gen:0:4", std::nullopt).Load(3);
-  const double seconds = 8.0;
+  // Long enough for the band to meet its angular-velocity and forward-drive limits (a run of
+  // 8 s stays inside them, and a term that is never active cannot show its weight).
+  const double seconds = 12.0;
   const Fingerprint untouched = RunFor(seconds, world, DefaultNavigationConfig());
   // Parameters whose change leaves this short, easy run unchanged (nothing for the test to
   // see): no backwards driving, no infeasible band, no failure, so no recovery, one homotopy

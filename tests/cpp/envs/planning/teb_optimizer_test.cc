@@ -175,8 +175,7 @@ TEST(TebOptimizerTest, FootprintDistanceOfEachModel) {
   EXPECT_NEAR(FootprintDistance(params, pose, {1, 3}), 1.0, 1e-12);
 }
 
-// The solver lowers the cost of a crooked band, keeps its ends where they are and hands its
-// damping on to the next call (a warm start).
+// The solver lowers the cost of a crooked band and keeps its ends where they are.
 TEST(TebOptimizerTest, OptimisingLowersTheCostAndKeepsTheEnds) {
   Random random(3);
   TebParams params;
@@ -188,16 +187,43 @@ TEST(TebOptimizerTest, OptimisingLowersTheCostAndKeepsTheEnds) {
   one_step.no_inner_iterations = 1;
   TimedElasticBand probe = band;
   const double first_cost = OptimizeTeb(probe, problem, one_step).final_cost;
-  double damping = -1;
-  const TebOptimizerStats stats = OptimizeTeb(band, problem, params, &damping);
+  const TebOptimizerStats stats = OptimizeTeb(band, problem, params);
   EXPECT_LT(stats.final_cost, first_cost);
   EXPECT_GT(stats.lm_iterations, 0);
-  EXPECT_GT(damping, 0);
   EXPECT_EQ(band.poses.front().x, start.x);
   EXPECT_EQ(band.poses.front().yaw, start.yaw);
   EXPECT_EQ(band.poses.back().x, goal.x);
   EXPECT_EQ(band.poses.back().y, goal.y);
   for (double dt : band.dts) EXPECT_GT(dt, 0);
+}
+
+// Every outer iteration is a g2o optimize() call of its own, which starts from g2o's initial
+// damping (nothing carries over): with the obstacle weight kept (weight_adapt_factor 1),
+// two outer iterations leave the band exactly as two calls of one outer iteration each do.
+TEST(TebOptimizerTest, EachOuterIterationStartsFromTheInitialDamping) {
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    Random random(seed);
+    TebParams params;
+    params.weight_adapt_factor = 1;
+    TimedElasticBand together = RandomBand(random);
+    const TebProblem problem = RandomProblem(random);
+    TimedElasticBand apart = together;
+    params.no_outer_iterations = 2;
+    const TebOptimizerStats both = OptimizeTeb(together, problem, params);
+    params.no_outer_iterations = 1;
+    const TebOptimizerStats first = OptimizeTeb(apart, problem, params);
+    const TebOptimizerStats second = OptimizeTeb(apart, problem, params);
+    ASSERT_EQ(together.size(), apart.size()) << seed;
+    for (int i = 0; i < together.size(); ++i) {
+      EXPECT_EQ(together.poses[i].x, apart.poses[i].x) << seed << " pose " << i;
+      EXPECT_EQ(together.poses[i].y, apart.poses[i].y) << seed << " pose " << i;
+      EXPECT_EQ(together.poses[i].yaw, apart.poses[i].yaw) << seed << " pose " << i;
+    }
+    for (int i = 0; i + 1 < together.size(); ++i)
+      EXPECT_EQ(together.dts[i], apart.dts[i]) << seed << " dt " << i;
+    EXPECT_EQ(both.lm_iterations, first.lm_iterations + second.lm_iterations) << seed;
+    EXPECT_EQ(both.rejected_steps, first.rejected_steps + second.rejected_steps) << seed;
+  }
 }
 
 }  // namespace
