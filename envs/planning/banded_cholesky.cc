@@ -18,26 +18,33 @@ namespace {
 
 // The factorisation and the solve for a bandwidth known at compile time (TEB's is 10): the
 // loops unroll and the rows stay in registers. kW < 0 means the run-time bandwidth `w`.
-// Both do the same operations in the same order for any kW, so the results are the same
-// bit for bit.
+// Long chains of dependent adds are what bounds these loops, not the multiplies: the sums
+// run in two interleaved halves, the solve multiplies by the diagonal's reciprocals, and the
+// back-substitution goes a row at a time (contiguous, independent updates) instead of down
+// a column. That rounds differently from a plain left-to-right sum, by a few ulps.
 template <int kW>
-bool FactorizeBand(double* data, int n, int runtime_w) {
+bool FactorizeBand(double* data, double* inverse_diagonal, int n, int runtime_w) {
   const int w = kW >= 0 ? kW : runtime_w;
   const int stride = w + 1;
   auto row_start = [&](int row) { return data + static_cast<size_t>(row + w) * stride; };
   for (int j = 0; j < n; ++j) {
     // L_jj = sqrt(A_jj - sum_k L_jk^2), k = j - w .. j - 1 (zeros before column 0).
     double* row_j = row_start(j);
-    double diagonal = row_j[w];
-    for (int k = 0; k < w; ++k) diagonal -= row_j[k] * row_j[k];
+    double even = 0, odd = 0;
+    int k = 0;
+    for (; k + 1 < w; k += 2) even += row_j[k] * row_j[k], odd += row_j[k + 1] * row_j[k + 1];
+    if (k < w) even += row_j[k] * row_j[k];
+    const double diagonal = row_j[w] - (even + odd);
     if (!(diagonal > 0)) return false;
     const double l_jj = std::sqrt(diagonal);
     row_j[w] = l_jj;
     const double inverse = 1.0 / l_jj;
+    inverse_diagonal[j] = inverse;
     const int last = std::min(w, n - 1 - j);
     for (int d = 1; d <= last; ++d) {
       // L_ij = (A_ij - sum_k L_ik L_jk) / L_jj for i = j + d, k = i - w .. j - 1: the first
-      // w - d entries of row i against row j from offset d.
+      // w - d entries of row i against row j from offset d. (The rows d are independent of
+      // each other, so their chains already overlap.)
       double* row_i = row_start(j + d);
       double value = row_i[w - d];
       for (int k = 0; k < w - d; ++k) value -= row_i[k] * row_j[d + k];
@@ -48,23 +55,28 @@ bool FactorizeBand(double* data, int n, int runtime_w) {
 }
 
 template <int kW>
-void SolveBand(const double* data, int n, int runtime_w, double* b) {
+void SolveBand(const double* data, const double* inverse_diagonal, int n, int runtime_w,
+               double* b) {
   const int w = kW >= 0 ? kW : runtime_w;
   const int stride = w + 1;
   auto row_start = [&](int row) { return data + static_cast<size_t>(row + w) * stride; };
-  // L y = b
+  // L y = b, row by row: y_i = (b_i - sum_k L_ik y_k) / L_ii.
   for (int i = 0; i < n; ++i) {
     const double* row = row_start(i);
-    double value = b[i];
-    for (int k = std::max(0, w - i); k < w; ++k) value -= row[k] * b[i - w + k];
-    b[i] = value / row[w];
+    const int column = i - w;  // of row[0]
+    double even = 0, odd = 0;
+    int k = std::max(0, w - i);
+    for (; k + 1 < w; k += 2) even += row[k] * b[column + k], odd += row[k + 1] * b[column + k + 1];
+    if (k < w) even += row[k] * b[column + k];
+    b[i] = (b[i] - (even + odd)) * inverse_diagonal[i];
   }
-  // L^T x = y: column i of L below the diagonal is entry w - (k - i) of row k.
+  // L^T x = y from the last row up: once x_i is known, row i of L (the entries L_ik, k < i)
+  // takes its share out of every earlier unknown.
   for (int i = n - 1; i >= 0; --i) {
-    double value = b[i];
-    const int last = std::min(n - 1, i + w);
-    for (int k = i + 1; k <= last; ++k) value -= row_start(k)[w - (k - i)] * b[k];
-    b[i] = value / row_start(i)[w];
+    const double x = b[i] * inverse_diagonal[i];
+    b[i] = x;
+    const double* row = row_start(i);
+    for (int k = std::max(0, w - i); k < w; ++k) b[i - w + k] -= row[k] * x;
   }
 }
 
@@ -73,13 +85,18 @@ constexpr int kTebBandwidth = 10;
 }  // namespace
 
 bool BandedMatrix::Factorize() {
-  if (w_ == kTebBandwidth) return FactorizeBand<kTebBandwidth>(data_.data(), n_, w_);
-  return FactorizeBand<-1>(data_.data(), n_, w_);
+  inverse_diagonal_.resize(static_cast<size_t>(n_));
+  if (w_ == kTebBandwidth)
+    return FactorizeBand<kTebBandwidth>(data_.data(), inverse_diagonal_.data(), n_, w_);
+  return FactorizeBand<-1>(data_.data(), inverse_diagonal_.data(), n_, w_);
 }
 
 void BandedMatrix::Solve(std::vector<double>& b) const {
-  if (w_ == kTebBandwidth) return SolveBand<kTebBandwidth>(data_.data(), n_, w_, b.data());
-  SolveBand<-1>(data_.data(), n_, w_, b.data());
+  if (b.size() != static_cast<size_t>(n_))
+    throw std::invalid_argument("banded matrix: the right-hand side's size is not the matrix's");
+  if (w_ == kTebBandwidth)
+    return SolveBand<kTebBandwidth>(data_.data(), inverse_diagonal_.data(), n_, w_, b.data());
+  SolveBand<-1>(data_.data(), inverse_diagonal_.data(), n_, w_, b.data());
 }
 
 }  // namespace barn

@@ -31,7 +31,8 @@ class BandedMatrix {
 
   // In-place Cholesky factorisation A = L L^T. Returns false if A is not positive definite.
   bool Factorize();
-  // Solves with the factor; `b` is overwritten with x.
+  // Solves with the factor (after a successful Factorize); `b`, of size n, is overwritten
+  // with x.
   void Solve(std::vector<double>& b) const;
 
  private:
@@ -44,6 +45,7 @@ class BandedMatrix {
 
   int n_, w_;
   std::vector<double> data_;
+  std::vector<double> inverse_diagonal_;  // 1 / L_jj, from Factorize
 };
 
 }  // namespace barn

@@ -9,29 +9,49 @@
 namespace barn {
 namespace {
 
+// Every bandwidth, odd and even (the sums run in two halves), TEB's 10 (compiled for it)
+// among them, with matrices narrower and wider than the band.
 TEST(BandedCholeskyTest, SolvesLikeADenseSolver) {
   Random random(3);
-  for (int n : {1, 5, 23, 60}) {
-    const int w = 4;
-    // A = B^T B + I with B banded, so A is SPD with bandwidth w.
-    Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, n);
-    for (int i = 0; i < n; ++i) {
-      for (int j = std::max(0, i - w / 2); j <= std::min(n - 1, i + w / 2); ++j)
-        b(i, j) = random.Uniform() - 0.5;
+  for (int w : {0, 1, 2, 3, 4, 7, 10, 11}) {
+    for (int n : {1, 2, 5, 10, 11, 23, 60}) {
+      // A = B^T B + I with B banded, so A is SPD with bandwidth w.
+      Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, n);
+      for (int i = 0; i < n; ++i) {
+        for (int j = std::max(0, i - w / 2); j <= std::min(n - 1, i + (w - w / 2)); ++j)
+          b(i, j) = random.Uniform() - 0.5;
+      }
+      const Eigen::MatrixXd a = b.transpose() * b + Eigen::MatrixXd::Identity(n, n);
+      BandedMatrix banded(n, w);
+      for (int i = 0; i < n; ++i) {
+        for (int j = std::max(0, i - w); j <= i; ++j) {
+          if (a(i, j) != 0) banded.AddSymmetric(i, j, a(i, j));
+        }
+      }
+      Eigen::VectorXd rhs(n);
+      std::vector<double> x(n);
+      for (int i = 0; i < n; ++i) x[i] = rhs(i) = random.Uniform() - 0.5;
+      ASSERT_TRUE(banded.Factorize()) << w << " " << n;
+      banded.Solve(x);
+      const Eigen::VectorXd reference = a.ldlt().solve(rhs);
+      for (int i = 0; i < n; ++i)
+        EXPECT_NEAR(x[i], reference(i), 1e-12) << w << " " << n << " " << i;
+      // The factor is L: L L^T gives A back.
+      Eigen::MatrixXd l = Eigen::MatrixXd::Zero(n, n);
+      for (int i = 0; i < n; ++i) {
+        for (int j = std::max(0, i - w); j <= i; ++j) l(i, j) = banded.At(i, j);
+      }
+      EXPECT_LT((l * l.transpose() - a).cwiseAbs().maxCoeff(), 1e-12) << w << " " << n;
     }
-    const Eigen::MatrixXd a = b.transpose() * b + Eigen::MatrixXd::Identity(n, n);
-    BandedMatrix banded(n, w);
-    for (int i = 0; i < n; ++i) {
-      for (int j = std::max(0, i - w); j <= i; ++j) banded.AddSymmetric(i, j, a(i, j));
-    }
-    Eigen::VectorXd rhs(n);
-    std::vector<double> x(n);
-    for (int i = 0; i < n; ++i) x[i] = rhs(i) = random.Uniform();
-    ASSERT_TRUE(banded.Factorize());
-    banded.Solve(x);
-    const Eigen::VectorXd reference = a.ldlt().solve(rhs);
-    for (int i = 0; i < n; ++i) EXPECT_NEAR(x[i], reference(i), 1e-10) << n << " " << i;
   }
+}
+
+TEST(BandedCholeskyTest, ARightHandSideOfAnotherSizeIsAnError) {
+  BandedMatrix m(3, 1);
+  for (int i = 0; i < 3; ++i) m.AddSymmetric(i, i, 2.0);
+  ASSERT_TRUE(m.Factorize());
+  std::vector<double> short_rhs(2, 1.0);
+  EXPECT_THROW(m.Solve(short_rhs), std::invalid_argument);
 }
 
 TEST(BandedCholeskyTest, IndefiniteMatrixIsReported) {
