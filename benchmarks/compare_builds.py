@@ -1,14 +1,16 @@
 """Two builds of barn-bench side by side on one machine: the closed-loop benchmarks taken in
 turn, build A then build B, round after round, so that the machine's drift falls on both.
 
-    python3 benchmarks/compare_builds.py BUILD_A BUILD_B [--rounds 3] [--out FILE]
+    python3 benchmarks/compare_builds.py BUILD_A BUILD_B [--rounds 3] [--planners teb,dwa]
+        [--out FILE]
 
 BUILD_A and BUILD_B are build folders (their bin/barn-bench is run) or barn-bench binaries.
 For each round and build: BM_PipelineFc10Episode and BM_PipelineDwaEpisode (one repetition
-per world) and BM_TebPlanningCycle and BM_DwaPlanningCycle. Reports, per planner and
-profile, the median over worlds of each world's median realtime factor across rounds
-(simulated seconds per CPU second of one core, as `make bench` reports it) and the
-planning cycle's median and p99 (medians across rounds), with B's figure over A's. The BARN
+per world) and BM_TebPlanningCycle and BM_DwaPlanningCycle, of the planners --planners
+names. Reports, per planner and profile, the median over worlds of each world's median
+realtime factor across rounds (simulated seconds per CPU second of one core, as `make
+bench` reports it) and the planning cycle's median and p99 (medians across rounds), with
+B's figure over A's. The BARN
 dataset is found as barn-bench finds it ($BARN_DATA_DIR, else ../shared/barn).
 """
 
@@ -23,7 +25,11 @@ import tempfile
 PIPELINES = (("BM_PipelineFc10Episode", "teb"), ("BM_PipelineDwaEpisode", "dwa"))
 CYCLES = (("BM_TebPlanningCycle", "teb"), ("BM_DwaPlanningCycle", "dwa"))
 PROFILES = (("gazebo", "0"), ("ideal", "1"))
-FILTER = "BM_PipelineFc10Episode|BM_PipelineDwaEpisode|BM_TebPlanningCycle|BM_DwaPlanningCycle"
+
+
+def benchmark_filter(planners: set) -> str:
+    names = [bench for bench, planner in PIPELINES + CYCLES if planner in planners]
+    return "|".join(names)
 
 
 def binary(path: str) -> pathlib.Path:
@@ -35,9 +41,9 @@ def binary(path: str) -> pathlib.Path:
     return candidate
 
 
-def run(bench: pathlib.Path) -> list:
+def run(bench: pathlib.Path, planners: set) -> list:
     with tempfile.NamedTemporaryFile(suffix=".json") as out:
-        subprocess.run([str(bench), f"--benchmark_filter={FILTER}", "--benchmark_repetitions=1",
+        subprocess.run([str(bench), f"--benchmark_filter={benchmark_filter(planners)}", "--benchmark_repetitions=1",
                         f"--benchmark_out={out.name}", "--benchmark_out_format=json"],
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         return json.load(open(out.name))["benchmarks"]
@@ -83,16 +89,21 @@ def main():
     parser.add_argument("build_b")
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--out", help="also write the table here")
+    parser.add_argument("--planners", default="teb,dwa",
+                        help="comma-separated: whose benchmarks to run (teb, dwa)")
     args = parser.parse_args()
     if args.rounds < 1:
         sys.exit("compare_builds: --rounds must be at least 1")
+    planners = set(args.planners.split(","))
+    if not planners or not planners <= {"teb", "dwa"}:
+        sys.exit(f"compare_builds: --planners takes teb and/or dwa, not {args.planners!r}")
     a, b = binary(args.build_a), binary(args.build_b)
     rounds_a, rounds_b = [], []
     for k in range(args.rounds):
         print(f"round {k + 1}/{args.rounds}: A", flush=True)
-        rounds_a.append(run(a))
+        rounds_a.append(run(a, planners))
         print(f"round {k + 1}/{args.rounds}: B", flush=True)
-        rounds_b.append(run(b))
+        rounds_b.append(run(b, planners))
     fa, fb = summarise(rounds_a), summarise(rounds_b)
     labels = {"rtf": "pipeline realtime factor per core (median over 10 worlds)",
               "median_us": "planning cycle median (µs)", "p99_us": "planning cycle p99 (µs)"}

@@ -321,7 +321,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
     // Each outer iteration is one g2o optimize() call on a freshly built graph, and g2o's
     // Levenberg-Marquardt sets its damping afresh at a call's first iteration: lambda_0 =
     // 1e-5 max diag(H), nu = 2. (Carrying the damping over, a warm start this planner once
-    // had, saves trial steps but plans differently: 1.6 points less success on barn:all.)
+    // had, saves a third of the trial steps but plans differently from TEB.)
     double lambda = -1, nu = 2;
     for (int inner = 0; inner < params.no_inner_iterations; ++inner) {
       const double cost = graph.Linearize(vars, h, g);
