@@ -26,6 +26,7 @@ from stable_baselines3.common.vec_env import VecEnvWrapper
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 from barn_raw_client import Client, Server, array  # noqa: E402
+from bench_report import emit  # noqa: E402
 
 import barn_gym  # noqa: E402,F401  (registers the ids)
 from barn_gym.sb3 import BarnSB3VecEnv  # noqa: E402
@@ -180,10 +181,7 @@ def main():
                          f"{f['learner']:>9.1f} {100 * f['env'] / f['wall']:>8.0f}%")
             print(lines[-1], flush=True)
         server.stop()
-    text = "\n".join(lines)
-    print(text)
-    if args.out:
-        pathlib.Path(args.out).write_text(text + "\n")
+    emit(lines, args.out)
 
 
 if __name__ == "__main__":

@@ -10,8 +10,8 @@ per world) and BM_TebPlanningCycle and BM_DwaPlanningCycle, of the planners --pl
 names. Reports, per planner and profile, the median over worlds of each world's median
 realtime factor across rounds (simulated seconds per CPU second of one core, as `make
 bench` reports it) and the planning cycle's median and p99 (medians across rounds), with
-B's figure over A's. The BARN
-dataset is found as barn-bench finds it ($BARN_DATA_DIR, else ../shared/barn).
+B's figure over A's. The BARN dataset is found as barn-bench finds it ($BARN_DATA_DIR, else
+../shared/barn).
 """
 
 import argparse
@@ -21,6 +21,8 @@ import statistics
 import subprocess
 import sys
 import tempfile
+
+from bench_report import emit
 
 PIPELINES = (("BM_PipelineFc10Episode", "teb"), ("BM_PipelineDwaEpisode", "dwa"))
 CYCLES = (("BM_TebPlanningCycle", "teb"), ("BM_DwaPlanningCycle", "dwa"))
@@ -115,10 +117,7 @@ def main():
         kind, planner, profile = key
         lines.append(f"| {labels[kind]} | {planner} | {profile} | {fa[key]:.1f} | {fb[key]:.1f} "
                      f"| {fb[key] / fa[key]:.2f} |")
-    text = "\n".join(lines)
-    print(text)
-    if args.out:
-        pathlib.Path(args.out).write_text(text + "\n")
+    emit(lines, args.out)
 
 
 if __name__ == "__main__":

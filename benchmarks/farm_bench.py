@@ -23,6 +23,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 from barn_paths import build_dir  # noqa: E402
 from barn_raw_client import Server  # noqa: E402
+from bench_report import emit  # noqa: E402
 
 import barn_gym  # noqa: E402,F401  (registers the envs)
 from barn_gym import security  # noqa: E402
@@ -105,10 +106,7 @@ def main() -> None:
             with Server(workers=1, extra=extra) as server:
                 ping, step = round_trips(server.endpoint, keys)
             lines.append(f"{label:>6}: ping {ping * 1e6:.0f} us, batch-{BATCH} step {step * 1e6:.0f} us")
-    text = "\n".join(lines)
-    print(text)
-    if args.out:
-        pathlib.Path(args.out).write_text(text + "\n")
+    emit(lines, args.out)
 
 
 if __name__ == "__main__":

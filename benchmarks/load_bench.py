@@ -25,6 +25,7 @@ from collections import Counter, defaultdict
 import msgpack
 import numpy as np
 import zmq
+from bench_report import emit
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CLIENTS, ENVS = 8, 64
@@ -274,10 +275,7 @@ def main():
         all_named &= set(counts) == {expected}
         lines.append(f"  {name:34s} {expected:15s} -> {dict(counts)}")
     lines.append(f"every attack got its named error: {all_named}")
-    text = "\n".join(lines) + "\n"
-    print(text, end="")
-    if args.out:
-        args.out.write_text(text)
+    emit(lines, args.out)
     return 0 if not errors and all_named else 1
 
 

@@ -21,6 +21,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 from barn_paths import build_dir  # noqa: E402
 from barn_raw_client import Client, Server, array  # noqa: E402
+from bench_report import emit  # noqa: E402
 
 FACES = {"tuning": 4, "compensation": 2}
 BATCHES = [1, 16, 64, 256]
@@ -103,10 +104,7 @@ def main():
             base = inproc[(face, batch)]
             one, two = results[1][2][(face, batch)], results[2][2][(face, batch)]
             lines.append(f"{face:<13} {batch:>5} {base:>11.0f} {one:>9.0f} {100 * (base / one - 1):>7.1f}% {two:>9.0f}")
-    text = "\n".join(lines)
-    print(text)
-    if args.out:
-        pathlib.Path(args.out).write_text(text + "\n")
+    emit(lines, args.out)
 
 
 if __name__ == "__main__":

@@ -386,25 +386,36 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
   return stats;
 }
 
-std::vector<std::pair<int, int>> TebObstacleAssociation(const TimedElasticBand& band,
-                                                        const TebProblem& problem,
-                                                        const TebParams& params) {
-  if (band.size() < 3) return {};
+namespace {
+
+// The graph of the band as it stands (obstacle weight multiplier 1), handed to `use` with
+// its variables: what the test hooks below look at.
+template <typename Use>
+auto WithGraphOf(const TimedElasticBand& band, const TebProblem& problem, const TebParams& params,
+                 Use&& use) {
   Variables vars(band);
   const PointBuckets buckets(problem.obstacles, kObstacleBucketSize);
   TebGraph graph(problem, params, 1.0, &buckets);
   graph.Build(vars);
-  return graph.ObstacleEdges();
+  return use(graph, vars);
+}
+
+}  // namespace
+
+std::vector<std::pair<int, int>> TebObstacleAssociation(const TimedElasticBand& band,
+                                                        const TebProblem& problem,
+                                                        const TebParams& params) {
+  if (band.size() < 3) return {};
+  return WithGraphOf(band, problem, params,
+                     [](const TebGraph& graph, Variables&) { return graph.ObstacleEdges(); });
 }
 
 double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,
                         const TebParams& params) {
   if (band.size() < 3) return 0;
-  Variables vars(band);
-  const PointBuckets buckets(problem.obstacles, kObstacleBucketSize);
-  TebGraph graph(problem, params, 1.0, &buckets);
-  graph.Build(vars);
-  return graph.MaxJacobianError(vars);
+  return WithGraphOf(band, problem, params, [](const TebGraph& graph, Variables& vars) {
+    return graph.MaxJacobianError(vars);
+  });
 }
 
 }  // namespace barn
