@@ -9,6 +9,7 @@ add_executable(barn-bench
   bench_worlds.cc
   laser_bench.cc
   physics_bench.cc
+  banded_cholesky_bench.cc
   world_generator_bench.cc
   pipeline_bench.cc
   face_bench.cc
