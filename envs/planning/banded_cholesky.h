@@ -31,6 +31,11 @@ class BandedMatrix {
 
   // In-place Cholesky factorisation A = L L^T. Returns false if A is not positive definite.
   bool Factorize();
+  // The same for a + shift I, written here (of this matrix only its zero padding outside
+  // the band is read): a Levenberg-Marquardt trial's damped system factorised without a
+  // copy of the undamped one. `a` has this matrix's size and bandwidth (else
+  // std::invalid_argument); it may be this matrix.
+  bool FactorizeShifted(const BandedMatrix& a, double shift);
   // Solves with the factor (after a successful Factorize); `b`, of size n, is overwritten
   // with x.
   void Solve(std::vector<double>& b) const;

@@ -344,9 +344,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
       double rho = 0;
       int trials = 0;
       do {
-        damped = h;
-        for (int k = 0; k < count; ++k) damped.At(k, k) += lambda;
-        const bool solved = damped.Factorize();
+        const bool solved = damped.FactorizeShifted(h, lambda);  // H + lambda I
         double new_cost = std::numeric_limits<double>::max(), scale = 1;
         if (solved) {
           for (int k = 0; k < count; ++k) step[k] = -g[k];

@@ -46,6 +46,48 @@ TEST(BandedCholeskyTest, SolvesLikeADenseSolver) {
   }
 }
 
+// A Levenberg-Marquardt trial: the factor of A + lambda I written into a matrix that held
+// another factor before is, bit for bit, the in-place factor of a copy with lambda added,
+// and A is left as it was.
+TEST(BandedCholeskyTest, ShiftedFactorIsTheFactorOfTheShiftedCopy) {
+  Random random(5);
+  for (int w : {1, 10}) {
+    for (int n : {3, 10, 40}) {
+      BandedMatrix a(n, w);
+      for (int i = 0; i < n; ++i) {
+        a.AddSymmetric(i, i, 0.5 + random.Uniform());
+        for (int j = std::max(0, i - w); j < i; ++j)
+          a.AddSymmetric(i, j, 0.1 * (random.Uniform() - 0.5));
+      }
+      const BandedMatrix original = a;
+      const double lambda = 0.3;
+      BandedMatrix copy = a;
+      for (int k = 0; k < n; ++k) copy.At(k, k) += lambda;
+      ASSERT_TRUE(copy.Factorize());
+      BandedMatrix shifted(n, w);
+      ASSERT_TRUE(shifted.FactorizeShifted(a, 2.0));  // an earlier factor to overwrite
+      ASSERT_TRUE(shifted.FactorizeShifted(a, lambda));
+      std::vector<double> x(n, 1.0), y(n, 1.0);
+      copy.Solve(x);
+      shifted.Solve(y);
+      for (int i = 0; i < n; ++i) {
+        EXPECT_EQ(x[i], y[i]) << w << " " << n << " " << i;
+        for (int j = std::max(0, i - w); j <= i; ++j) {
+          EXPECT_EQ(shifted.At(i, j), copy.At(i, j)) << w << " " << n << " " << i << " " << j;
+          EXPECT_EQ(a.At(i, j), original.At(i, j));
+        }
+      }
+    }
+  }
+}
+
+TEST(BandedCholeskyTest, FactorisingAMatrixOfAnotherShapeIsAnError) {
+  const BandedMatrix a(4, 1);
+  BandedMatrix other_size(5, 1), other_band(4, 2);
+  EXPECT_THROW(other_size.FactorizeShifted(a, 1.0), std::invalid_argument);
+  EXPECT_THROW(other_band.FactorizeShifted(a, 1.0), std::invalid_argument);
+}
+
 TEST(BandedCholeskyTest, ARightHandSideOfAnotherSizeIsAnError) {
   BandedMatrix m(3, 1);
   for (int i = 0; i < 3; ++i) m.AddSymmetric(i, i, 2.0);
