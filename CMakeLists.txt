@@ -94,7 +94,7 @@ barn_add_library(barn_robot envs/robot
 barn_add_library(barn_planning envs/planning
   SOURCES costmap_params.cc costmap.cc footprint.cc global_planner_params.cc global_planner.cc
           teb_params.cc banded_cholesky.cc timed_elastic_band.cc teb_optimizer.cc
-          point_buckets.cc h_signature.cc roadmap_graph.cc failure_detector.cc
+          point_buckets.cc h_signature.cc h_signature_term_cache.cc roadmap_graph.cc failure_detector.cc
           homotopy_class_planner.cc
           teb_local_planner.cc controller.cc move_base_params.cc move_base.cc
           recovery_behaviors.cc dwa_params.cc distance_grid.cc trajectory_planner.cc

@@ -38,6 +38,7 @@ barn_add_tests(envs/planning barn_planning
   costmap_test footprint_test global_planner_test banded_cholesky_test teb_optimizer_test
   point_buckets_test
   move_base_test recovery_behaviors_test failure_detector_test h_signature_test
+  h_signature_term_cache_test
   homotopy_class_planner_test roadmap_graph_test teb_local_planner_test distance_grid_test
   trajectory_planner_test dwa_local_planner_test)
 barn_add_tests(envs/episode barn_episode

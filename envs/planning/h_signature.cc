@@ -9,6 +9,15 @@ namespace {
 
 using Complex = std::complex<long double>;
 
+// TEB rounds the distance and the angle to double before it uses them; they are taken in
+// double here too. A point on an obstacle has log-distance -inf: its segments skip that
+// obstacle, as TEB skips a zero distance.
+inline void ObstacleTerms(Point2 point, Point2 obstacle, double* log_distance, double* angle) {
+  const double dx = point.x - obstacle.x, dy = point.y - obstacle.y;
+  *log_distance = std::log(std::sqrt(dx * dx + dy * dy));
+  *angle = std::atan2(dy, dx);
+}
+
 }  // namespace
 
 HSignatureContext::HSignatureContext(const std::vector<Point2>& obstacles, Point2 start,
@@ -74,14 +83,13 @@ HSignatureContext::PointTerms HSignatureContext::TermsOf(Point2 point) const {
 void HSignatureContext::TermsInto(Point2 point, PointTerms& terms) const {
   terms.log_distance.resize(obstacles_.size());
   terms.angle.resize(obstacles_.size());
-  for (size_t l = 0; l < obstacles_.size(); ++l) {
-    // TEB rounds the distance and the angle to double before it uses them; they are taken
-    // in double here too. A point on an obstacle has log-distance -inf: its segments skip
-    // that obstacle, as TEB skips a zero distance.
-    const double dx = point.x - obstacles_[l].x, dy = point.y - obstacles_[l].y;
-    terms.log_distance[l] = std::log(std::sqrt(dx * dx + dy * dy));
-    terms.angle[l] = std::atan2(dy, dx);
-  }
+  for (size_t l = 0; l < obstacles_.size(); ++l)
+    ObstacleTerms(point, obstacles_[l], &terms.log_distance[l], &terms.angle[l]);
+}
+
+void HSignatureContext::TermInto(Point2 point, size_t l, double* log_distance,
+                                 double* angle) const {
+  ObstacleTerms(point, obstacles_.at(l), log_distance, angle);
 }
 
 HSignature HSignatureContext::Segment(const PointTerms& from, const PointTerms& to) const {

@@ -36,7 +36,11 @@ class HSignatureContext {
   };
   PointTerms TermsOf(Point2 point) const;
   void TermsInto(Point2 point, PointTerms& terms) const;  // the same into `terms`
+  // The terms of obstacle l alone (what TermsInto computes for every l, by the same code).
+  void TermInto(Point2 point, size_t l, double* log_distance, double* angle) const;
   HSignature Segment(const PointTerms& from, const PointTerms& to) const;
+
+  const std::vector<Point2>& obstacles() const { return obstacles_; }
 
  private:
   std::vector<Point2> obstacles_;

@@ -196,6 +196,7 @@ void HomotopyClassPlanner::Plan(const Pose2& start, const std::vector<Point2>& i
 
   const HSignatureContext context(problem.obstacles, {start.x, start.y}, {goal.x, goal.y},
                                   params.h_signature_prescaler);
+  initial_plan_terms_.BeginCycle(context);
   // 2. The classes again with today's obstacles, the band followed first; a band whose
   // class is already held is dropped.
   std::stable_partition(candidates_.begin(), candidates_.end(),
@@ -214,7 +215,7 @@ void HomotopyClassPlanner::Plan(const Pose2& start, const std::vector<Point2>& i
   if (size() < params.max_number_classes) {
     BandCandidate c = NewCandidate();
     c.band.InitFromPlan(start, initial_plan, goal, params);
-    c.h_signature = context.Of(Positions(c.band));
+    c.h_signature = initial_plan_terms_.Of(context, Positions(c.band));
     initial_plan_class_ = c.h_signature;
     has_initial_plan_class_ = ValidHSignature(c.h_signature);
     const int id = c.id;

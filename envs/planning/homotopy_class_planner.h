@@ -16,6 +16,7 @@
 
 #include "common/random.h"
 #include "envs/planning/h_signature.h"
+#include "envs/planning/h_signature_term_cache.h"
 #include "envs/planning/teb_optimizer.h"
 #include "envs/planning/teb_params.h"
 #include "envs/planning/timed_elastic_band.h"
@@ -65,6 +66,7 @@ class HomotopyClassPlanner {
 
   Random random_;
   std::vector<BandCandidate> candidates_;
+  HSignatureTermCache initial_plan_terms_;  // the initial plan's points recur cycle to cycle
   int next_id_ = 0;
   int best_id_ = -1, last_best_id_ = -1, initial_plan_id_ = -1;
   HSignature initial_plan_class_;
