@@ -23,9 +23,4 @@ ZigguratTables::ZigguratTables() {
   }
 }
 
-const ZigguratTables& Ziggurat() {
-  static const ZigguratTables tables;
-  return tables;
-}
-
 }  // namespace barn::internal

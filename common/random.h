@@ -33,14 +33,18 @@ class Random {
 };
 
 namespace internal {
-// The ziggurat's tables, computed once.
+// The ziggurat's tables, computed once (on first use, thread-safe). Inline so that a draw
+// pays only the initialisation guard's test, not a call: 720 draws a scan at 50 Hz.
 struct ZigguratTables {
   uint32_t k[128];
   double w[128];
   double f[128];
   ZigguratTables();
 };
-const ZigguratTables& Ziggurat();
+inline const ZigguratTables& Ziggurat() {
+  static const ZigguratTables tables;
+  return tables;
+}
 }  // namespace internal
 
 inline double Random::Normal() {
