@@ -85,6 +85,11 @@ class Variables {
   }
   // The cached trigonometry, to restore it with the variables after a rejected step.
   std::pair<std::vector<double>, std::vector<double>> Trig() const { return {cos_, sin_}; }
+  // The same into `out`, reusing its storage.
+  void TrigInto(std::pair<std::vector<double>, std::vector<double>>& out) const {
+    out.first = cos_;
+    out.second = sin_;
+  }
   void Restore(const std::vector<double>& x,
                const std::pair<std::vector<double>, std::vector<double>>& trig) {
     x_ = x;

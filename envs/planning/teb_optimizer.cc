@@ -302,9 +302,25 @@ double FootprintDistance(const TebParams& params, const Pose2& pose, Point2 poin
   return FootprintDistance(params, pose, std::cos(pose.yaw), std::sin(pose.yaw), point);
 }
 
+namespace {
+
+// The Levenberg-Marquardt solve's arrays, kept between outer iterations and calls of one
+// thread (a cycle optimises several bands four times each; most keep their size).
+struct LmScratch {
+  BandedMatrix h{0, kBandwidth};
+  // Only its band is written (by FactorizeShifted); the zero padding a factorisation reads
+  // stays zero while the size stays the same.
+  BandedMatrix damped{0, kBandwidth};
+  std::vector<double> g, step, saved;
+  std::pair<std::vector<double>, std::vector<double>> saved_trig;
+};
+
+}  // namespace
+
 TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
                               const TebParams& params, const TebSelectionCost* selection) {
   TebOptimizerStats stats;
+  thread_local LmScratch scratch;
   const PointBuckets buckets(problem.obstacles, kObstacleBucketSize);
   double multiplier = 1.0;
   for (int outer = 0; outer < params.no_outer_iterations; ++outer) {
@@ -315,9 +331,16 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
     graph.Build(vars);
     stats.obstacle_edges = graph.obstacle_edges();
     const int count = static_cast<int>(vars.x().size());
-    BandedMatrix h(count, kBandwidth);
-    BandedMatrix damped(count, kBandwidth);
-    std::vector<double> g(count), step(count);
+    if (scratch.h.size() != count) {
+      scratch.h = BandedMatrix(count, kBandwidth);  // zeroed again by every Linearize
+      scratch.damped = BandedMatrix(count, kBandwidth);
+    }
+    BandedMatrix& h = scratch.h;
+    BandedMatrix& damped = scratch.damped;
+    std::vector<double>& g = scratch.g;  // zeroed by every Linearize
+    std::vector<double>& step = scratch.step;
+    g.resize(static_cast<size_t>(count));
+    step.resize(static_cast<size_t>(count));
     // Each outer iteration is one g2o optimize() call on a freshly built graph, and g2o's
     // Levenberg-Marquardt sets its damping afresh at a call's first iteration: lambda_0 =
     // 1e-5 max diag(H), nu = 2. (Carrying the damping over, a warm start this planner once
@@ -337,8 +360,10 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
       double largest_gradient = 0;
       for (int k = 0; k < count; ++k) largest_gradient = std::max(largest_gradient, std::abs(g[k]));
       if (largest_gradient < kConvergedGradient) break;
-      const std::vector<double> saved = vars.x();
-      const auto saved_trig = vars.Trig();
+      std::vector<double>& saved = scratch.saved;
+      saved = vars.x();
+      auto& saved_trig = scratch.saved_trig;
+      vars.TrigInto(saved_trig);
       // g2o's trial loop: damp, solve, try; a worse (or failed) step is undone and the
       // damping raised, until a step lowers the cost (rho > 0) or ten trials are spent.
       double rho = 0;
