@@ -1,6 +1,7 @@
 #include "envs/planning/h_signature_term_cache.h"
 
 #include <cstring>
+#include <stdexcept>
 
 namespace barn {
 
@@ -65,6 +66,8 @@ void HSignatureTermCache::TermsOf(const HSignatureContext& context, Point2 point
 
 HSignature HSignatureTermCache::Of(const HSignatureContext& context,
                                    const std::vector<Point2>& path) {
+  if (context.obstacles().size() != last_index_.size())  // an invariant
+    throw std::logic_error("H-signature term cache: Of with another context than BeginCycle's");
   HSignature h(0, 0);
   if (context.obstacles().empty() || path.size() < 2) return h;
   path_terms_.resize(path.size());

@@ -24,7 +24,8 @@ class HSignatureTermCache {
   // cycle are matched to its obstacles by position (bit for bit).
   void BeginCycle(const HSignatureContext& context);
   // context.Of(path), with the terms of the path's points kept for the next cycle.
-  // `context` is the one BeginCycle was given.
+  // `context` is the one BeginCycle was given (one with another number of obstacles is
+  // std::logic_error).
   HSignature Of(const HSignatureContext& context, const std::vector<Point2>& path);
 
   // Terms (one point and one obstacle) taken from the last cycle rather than computed, over

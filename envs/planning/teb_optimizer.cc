@@ -331,9 +331,9 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
     graph.Build(vars);
     stats.obstacle_edges = graph.obstacle_edges();
     const int count = static_cast<int>(vars.x().size());
-    if (scratch.h.size() != count) {
-      scratch.h = BandedMatrix(count, kBandwidth);  // zeroed again by every Linearize
+    if (scratch.h.size() != count || scratch.damped.size() != count) {
       scratch.damped = BandedMatrix(count, kBandwidth);
+      scratch.h = BandedMatrix(count, kBandwidth);  // zeroed again by every Linearize
     }
     BandedMatrix& h = scratch.h;
     BandedMatrix& damped = scratch.damped;

@@ -81,6 +81,45 @@ TEST(BandedCholeskyTest, ShiftedFactorIsTheFactorOfTheShiftedCopy) {
   }
 }
 
+// The solve's exact bits, recorded from the code of c9a181c (whose rounding every committed
+// TEB report was made with): a change that moves any result by an ulp fails here, as it
+// would change those reports. n = 5 lies inside the padding; n = 23 has interior rows.
+TEST(BandedCholeskyTest, SolutionsAreTheRecordedOnesBitForBit) {
+  const std::vector<std::vector<double>> recorded = {
+      {0x1.ce51a470b3c59p-7, 0x1.52888720ebf3ap-3, -0x1.f43f4c6d0d593p-5, 0x1.6cb6f61014928p-5,
+       0x1.b3ccb1edafe59p-4},
+      {-0x1.6851ecd929c4ep-3, 0x1.5e4a8174143ebp-5,  -0x1.0e9646af1a804p-5, -0x1.0b86b9bb0302ep-4,
+       -0x1.8f2f73406a3b6p-6, -0x1.0c532a88124dap-3, 0x1.901460d3f5edfp-4,  0x1.8410ad4096e14p-10,
+       -0x1.dacdfe0fb1958p-4, -0x1.6ce3b7354d71cp-3, 0x1.2b87e2ffb47e4p-3,  -0x1.59bc2a4c86299p-4,
+       0x1.c809bca0699ep-7,   0x1.1131ea40061bcp-3,  -0x1.3d6fc727c648p-3,  -0x1.3abcfdc32857p-4,
+       -0x1.8916523560be6p-5, 0x1.5032bc90371ep-4,   -0x1.226ad522874bp-5,  0x1.02e9510f8f13cp-6,
+       0x1.b867ecd2a6e22p-5,  0x1.3c11ad280143dp-5,  -0x1.bd18b2bdeb563p-4}};
+  for (const std::vector<double>& expected : recorded) {
+    const int n = static_cast<int>(expected.size()), w = 10;
+    Random random(7);
+    BandedMatrix a(n, w);
+    for (int i = 0; i < n; ++i) {
+      a.AddSymmetric(i, i, 2.0 + random.Uniform());
+      for (int j = std::max(0, i - w); j < i; ++j)
+        a.AddSymmetric(i, j, 0.1 * (random.Uniform() - 0.5));
+    }
+    std::vector<double> rhs(n);
+    for (int i = 0; i < n; ++i) rhs[i] = random.Uniform() - 0.5;
+    // Both ways in: the LM trial's (H + lambda I from H) and in place on a damped copy.
+    BandedMatrix shifted(n, w), in_place = a;
+    for (int k = 0; k < n; ++k) in_place.At(k, k) += 0.25;
+    ASSERT_TRUE(shifted.FactorizeShifted(a, 0.25));
+    ASSERT_TRUE(in_place.Factorize());
+    std::vector<double> x = rhs, y = rhs;
+    shifted.Solve(x);
+    in_place.Solve(y);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_EQ(x[i], expected[i]) << n << " " << i;
+      EXPECT_EQ(y[i], expected[i]) << n << " " << i;
+    }
+  }
+}
+
 TEST(BandedCholeskyTest, FactorisingAMatrixOfAnotherShapeIsAnError) {
   const BandedMatrix a(4, 1);
   BandedMatrix other_size(5, 1), other_band(4, 2);

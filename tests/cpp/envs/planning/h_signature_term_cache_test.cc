@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 #include "common/random.h"
@@ -38,15 +39,47 @@ TEST(HSignatureTermCacheTest, SignaturesAreTheContextsBitForBitAsObstaclesAndPoi
     if (cycle == 1) {
       EXPECT_GT(cache.reused_terms(), 0);
     }
-    // Next cycle: a third of the obstacles replaced, the rest rotated in order; the start
-    // moves, a few points are replaced, one lies on an obstacle and one repeats.
+    // Next cycle: a third of the obstacles replaced, the rest rotated in order, their number
+    // up or down by a few, one of them twice; the start moves, a few points are replaced,
+    // one lies on an obstacle and one repeats.
     for (size_t l = 0; l < obstacles.size(); l += 3) obstacles[l] = RandomPoints(random, 1)[0];
     std::rotate(obstacles.begin(), obstacles.begin() + 4, obstacles.end());
+    if (cycle % 2 == 0) {
+      for (Point2 p : RandomPoints(random, 5)) obstacles.push_back(p);
+      obstacles.push_back(obstacles[2]);
+    } else {
+      obstacles.resize(obstacles.size() - 3);
+    }
     path.front() = {0.01 * (cycle + 1), 0};
     path[3] = RandomPoints(random, 1)[0];
     path[5] = obstacles[7];
     path[9] = path[8];
   }
+}
+
+// A point is known by its coordinates' bits: (1, +0) and (1, -0) lie on either side of
+// atan2's branch cut as seen from an obstacle at (2, 0), and are two points to the cache.
+TEST(HSignatureTermCacheTest, SignedZerosAreDifferentPoints) {
+  const std::vector<Point2> obstacles{{2, 0}, {3, 1}};
+  HSignatureTermCache cache;
+  for (double zero : {0.0, -0.0, 0.0}) {
+    const std::vector<Point2> path{{0, 0.5}, {1, zero}, {4, -0.5}};
+    const HSignatureContext context(obstacles, path.front(), path.back(), 1.0);
+    cache.BeginCycle(context);
+    const HSignature expected = context.Of(path), cached = cache.Of(context, path);
+    EXPECT_EQ(cached.real(), expected.real()) << zero;
+    EXPECT_EQ(cached.imag(), expected.imag()) << zero;
+  }
+}
+
+// Of is asked with the context BeginCycle was given; another one (other obstacles) is a
+// programming error, not a wrong signature.
+TEST(HSignatureTermCacheTest, AContextOtherThanTheCyclesIsAnError) {
+  HSignatureTermCache cache;
+  const HSignatureContext begun({{2, 0}}, {0, 0}, {4, 0}, 1.0);
+  const HSignatureContext other({{2, 0}, {3, 1}}, {0, 0}, {4, 0}, 1.0);
+  cache.BeginCycle(begun);
+  EXPECT_THROW(cache.Of(other, {{0, 0}, {2, 1}, {4, 0}}), std::logic_error);
 }
 
 TEST(HSignatureTermCacheTest, NoObstaclesOrAShortPathGiveZero) {
