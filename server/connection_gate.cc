@@ -99,6 +99,13 @@ void ConnectionGate::Service() {
     if (!zmq::recv_multipart(zap_, std::back_inserter(request), zmq::recv_flags::dontwait)) break;
     requests.push_back(std::move(request));
   }
+  // And the monitor again: a connection accepted after the first drain may have sent its
+  // request before the loop above ended. libzmq reports the accept before the handshake
+  // that sends the request, so every request read now has its connection counted; without
+  // this each such request was taken off the live count uncounted and a flood could be
+  // admitted a few past the cap. (Connections counted here whose requests come later only
+  // make the count high for a moment, which refuses more, not less.)
+  DrainMonitor();
   int undecided = static_cast<int>(requests.size());
   for (std::vector<zmq::message_t>& envelope : requests) {
     --undecided;
