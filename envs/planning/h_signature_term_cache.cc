@@ -36,32 +36,31 @@ void HSignatureTermCache::BeginCycle(const HSignatureContext& context) {
   current_.clear();
 }
 
-void HSignatureTermCache::TermsOf(const HSignatureContext& context, Point2 point,
-                                  HSignatureContext::PointTerms& terms) {
+const HSignatureContext::PointTerms& HSignatureTermCache::TermsOf(const HSignatureContext& context,
+                                                                  Point2 point) {
   const Key key = KeyOf(point);
-  if (const auto now = current_.find(key); now != current_.end()) {
-    terms = now->second;  // the same point twice in one cycle
-    return;
-  }
+  auto [entry, added] = current_.try_emplace(key);
+  HSignatureContext::PointTerms& terms = entry->second;
+  if (!added) return terms;  // the same point twice in one cycle
   const auto kept = kept_.find(key);
   if (kept == kept_.end()) {
     context.TermsInto(point, terms);
-  } else {
-    const size_t n = last_index_.size();
-    terms.log_distance.resize(n);
-    terms.angle.resize(n);
-    for (size_t l = 0; l < n; ++l) {
-      const int last = last_index_[l];
-      if (last >= 0) {
-        terms.log_distance[l] = kept->second.log_distance[static_cast<size_t>(last)];
-        terms.angle[l] = kept->second.angle[static_cast<size_t>(last)];
-        ++reused_terms_;
-      } else {
-        context.TermInto(point, l, &terms.log_distance[l], &terms.angle[l]);
-      }
+    return terms;
+  }
+  const size_t n = last_index_.size();
+  terms.log_distance.resize(n);
+  terms.angle.resize(n);
+  for (size_t l = 0; l < n; ++l) {
+    const int last = last_index_[l];
+    if (last >= 0) {
+      terms.log_distance[l] = kept->second.log_distance[static_cast<size_t>(last)];
+      terms.angle[l] = kept->second.angle[static_cast<size_t>(last)];
+      ++reused_terms_;
+    } else {
+      context.TermInto(point, l, &terms.log_distance[l], &terms.angle[l]);
     }
   }
-  current_[key] = terms;
+  return terms;
 }
 
 HSignature HSignatureTermCache::Of(const HSignatureContext& context,
@@ -70,10 +69,12 @@ HSignature HSignatureTermCache::Of(const HSignatureContext& context,
     throw std::logic_error("H-signature term cache: Of with another context than BeginCycle's");
   HSignature h(0, 0);
   if (context.obstacles().empty() || path.size() < 2) return h;
-  path_terms_.resize(path.size());
-  for (size_t k = 0; k < path.size(); ++k) TermsOf(context, path[k], path_terms_[k]);
+  // The map's entries stay where they are as it grows: the references stay good.
+  path_terms_.clear();
+  for (Point2 p : path) path_terms_.push_back(&TermsOf(context, p));
   // Summed as context.Of sums: segment by segment from the start.
-  for (size_t k = 1; k < path.size(); ++k) h += context.Segment(path_terms_[k - 1], path_terms_[k]);
+  for (size_t k = 1; k < path.size(); ++k)
+    h += context.Segment(*path_terms_[k - 1], *path_terms_[k]);
   return h;
 }
 

@@ -38,13 +38,13 @@ class HSignatureTermCache {
     size_t operator()(const Key& key) const;
   };
   static Key KeyOf(Point2 p);
-  void TermsOf(const HSignatureContext& context, Point2 point,
-               HSignatureContext::PointTerms& terms);
+  // The point's terms, held in current_ for the rest of this cycle and the next.
+  const HSignatureContext::PointTerms& TermsOf(const HSignatureContext& context, Point2 point);
 
   std::vector<Point2> last_obstacles_;
   std::vector<int> last_index_;  // of each obstacle among last_obstacles_, or -1
   std::unordered_map<Key, HSignatureContext::PointTerms, KeyHash> kept_, current_;
-  std::vector<HSignatureContext::PointTerms> path_terms_;  // scratch of Of
+  std::vector<const HSignatureContext::PointTerms*> path_terms_;  // scratch of Of, into current_
   int64_t reused_terms_ = 0;
 };
 

@@ -83,18 +83,20 @@ class Variables {
       sin_[j] = saved_sin;
     }
   }
-  // The cached trigonometry, to restore it with the variables after a rejected step.
-  std::pair<std::vector<double>, std::vector<double>> Trig() const { return {cos_, sin_}; }
-  // The same into `out`, reusing its storage.
-  void TrigInto(std::pair<std::vector<double>, std::vector<double>>& out) const {
-    out.first = cos_;
-    out.second = sin_;
+  // The variables with their cached trigonometry, to restore after a rejected step (kept
+  // by the caller so that its storage is reused from step to step).
+  struct Saved {
+    std::vector<double> x, cos, sin;
+  };
+  void SaveTo(Saved& out) const {
+    out.x = x_;
+    out.cos = cos_;
+    out.sin = sin_;
   }
-  void Restore(const std::vector<double>& x,
-               const std::pair<std::vector<double>, std::vector<double>>& trig) {
-    x_ = x;
-    cos_ = trig.first;
-    sin_ = trig.second;
+  void Restore(const Saved& saved) {
+    x_ = saved.x;
+    cos_ = saved.cos;
+    sin_ = saved.sin;
   }
   double CosOfVariable(int index) const { return IsHeading(index) ? cos_[(index + 1) / 4] : 0.0; }
   double SinOfVariable(int index) const { return IsHeading(index) ? sin_[(index + 1) / 4] : 0.0; }

@@ -311,8 +311,8 @@ struct LmScratch {
   // Only its band is written (by FactorizeShifted); the zero padding a factorisation reads
   // stays zero while the size stays the same.
   BandedMatrix damped{0, kBandwidth};
-  std::vector<double> g, step, saved;
-  std::pair<std::vector<double>, std::vector<double>> saved_trig;
+  std::vector<double> g, step;
+  Variables::Saved saved;  // the variables before a trial step
 };
 
 }  // namespace
@@ -360,10 +360,8 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
       double largest_gradient = 0;
       for (int k = 0; k < count; ++k) largest_gradient = std::max(largest_gradient, std::abs(g[k]));
       if (largest_gradient < kConvergedGradient) break;
-      std::vector<double>& saved = scratch.saved;
-      saved = vars.x();
-      auto& saved_trig = scratch.saved_trig;
-      vars.TrigInto(saved_trig);
+      Variables::Saved& saved = scratch.saved;
+      vars.SaveTo(saved);
       // g2o's trial loop: damp, solve, try; a worse (or failed) step is undone and the
       // damping raised, until a step lowers the cost (rho > 0) or ten trials are spent.
       double rho = 0;
@@ -374,7 +372,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
         if (solved) {
           for (int k = 0; k < count; ++k) step[k] = -g[k];
           damped.Solve(step);
-          for (int k = 0; k < count; ++k) vars.x()[k] = saved[k] + step[k];
+          for (int k = 0; k < count; ++k) vars.x()[k] = saved.x[k] + step[k];
           vars.Normalize();
           new_cost = graph.Cost(vars);
           scale = 1e-3;
@@ -388,7 +386,7 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
           nu = 2;
           stats.final_cost = new_cost;
         } else {
-          if (solved) vars.Restore(saved, saved_trig);
+          if (solved) vars.Restore(saved);
           lambda *= nu;
           nu *= 2;
           ++stats.rejected_steps;
