@@ -7,26 +7,28 @@ clock (summary.wall_seconds). Prints the first differences; exit status 0 when t
 
 --digits N compares numbers at N significant digits (for reports written with different
 number formatting); by default numbers must be equal exactly as parsed. --results compares
-the results only (worlds and summary), not the configuration the report records."""
+the results only (worlds and summary), not the configuration the report records. --ignore
+KEY (repeatable) leaves a field out wherever it appears: a field one report has and the
+other lacks (e.g. tracking_error_true, which reports made before it was added lack)."""
 import argparse
 import json
 import sys
 
 
-def differences(a, b, path="", digits=None):
+def differences(a, b, path="", digits=None, ignore=()):
     if isinstance(a, dict) and isinstance(b, dict):
         for key in sorted(set(a) | set(b)):
-            if path == ".summary" and key == "wall_seconds":
+            if (path == ".summary" and key == "wall_seconds") or key in ignore:
                 continue
             if key not in a or key not in b:
                 yield f"{path}.{key}: only in {'the second' if key not in a else 'the first'}"
                 continue
-            yield from differences(a[key], b[key], f"{path}.{key}", digits)
+            yield from differences(a[key], b[key], f"{path}.{key}", digits, ignore)
     elif isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             yield f"{path}: {len(a)} entries vs {len(b)}"
         for i, (x, y) in enumerate(zip(a, b, strict=False)):  # a length mismatch is reported above
-            yield from differences(x, y, f"{path}[{i}]", digits)
+            yield from differences(x, y, f"{path}[{i}]", digits, ignore)
     elif (isinstance(a, (int, float)) and isinstance(b, (int, float))
           and not isinstance(a, bool) and not isinstance(b, bool)):
         same = a == b if digits is None else f"{a:.{digits}g}" == f"{b:.{digits}g}"
@@ -42,6 +44,8 @@ def main():
     parser.add_argument("second")
     parser.add_argument("--digits", type=int, default=None)
     parser.add_argument("--results", action="store_true", help="compare worlds and summary only")
+    parser.add_argument("--ignore", action="append", default=[], metavar="KEY",
+                        help="leave this field out wherever it appears (repeatable)")
     args = parser.parse_args()
     with open(args.first) as f:
         first = json.load(f)
@@ -50,7 +54,7 @@ def main():
     if args.results:
         first = {k: first.get(k) for k in ("worlds", "summary")}
         second = {k: second.get(k) for k in ("worlds", "summary")}
-    found = list(differences(first, second, digits=args.digits))
+    found = list(differences(first, second, digits=args.digits, ignore=set(args.ignore)))
     for line in found[:20]:
         print(line)
     if len(found) > 20:

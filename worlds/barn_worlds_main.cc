@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
   Arguments args;
   app.add_option("--worlds", args.worlds,
                  "world set: default (embedded generated worlds), barn:all, barn:test, "
-                 "barn:train, barn:N[,M...], gen:SEED:COUNT")
+                 "barn:train, barn:val, barn:fit, barn:N[,M...], gen:SEED:COUNT")
       ->capture_default_str();
   app.add_option("--data", args.data_dir, "the BARN dataset (default $BARN_DATA_DIR)");
   app.require_subcommand(0, 1);

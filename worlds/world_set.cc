@@ -51,12 +51,20 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
       for (int i = 0; i < kBarnWorldCount; ++i) {
         if (i % 6 != 0) set.barn_indices_.push_back(i);
       }
+    } else if (which == "val") {
+      // Every fifth training world (the first of each run of five between test worlds):
+      // spread over the difficulty order as the test set is.
+      for (int i = 1; i < kBarnWorldCount; i += 6) set.barn_indices_.push_back(i);
+    } else if (which == "fit") {
+      for (int i = 0; i < kBarnWorldCount; ++i) {
+        if (i % 6 != 0 && i % 6 != 1) set.barn_indices_.push_back(i);
+      }
     } else {
       size_t start = 0;
       while (start <= which.size()) {
         const size_t comma = std::min(which.find(',', start), which.size());
         const uint64_t index = ParseUnsigned(which.substr(start, comma - start), name,
-                                             "a BARN world index (or all, test, train)");
+                                             "a BARN world index (or all, test, train, val, fit)");
         if (index >= static_cast<uint64_t>(kBarnWorldCount)) {
           Invalid(name, "BARN world index " + std::to_string(index) + " is outside 0..299");
         }
@@ -76,7 +84,8 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
     return set;
   }
   Invalid(name,
-          "unknown set; expected barn:all, barn:test, barn:train, barn:N[,M...], "
+          "unknown set; expected barn:all, barn:test, barn:train, barn:val, barn:fit, "
+          "barn:N[,M...], "
           "gen:SEED:COUNT or default");
 }
 

@@ -1,6 +1,8 @@
 // Named world sets: what `--worlds SET` accepts everywhere.
 //   barn:all    the 300 BARN worlds          barn:test   0, 6, ..., 294 (BARN's local test set)
 //   barn:train  the other 250                barn:N[,M...] listed BARN worlds
+//   barn:val    1, 7, ..., 295: 50 of barn:train held out for validation
+//   barn:fit    barn:train without barn:val (200)
 //   gen:SEED:COUNT  COUNT generated worlds   default     the embedded default (gen:0:50)
 #pragma once
 

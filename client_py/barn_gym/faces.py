@@ -24,7 +24,7 @@ BUILT_IN_FACES: dict[str, str] = {
 
 # Episode lengths of the built-in faces (their spec's max_episode_steps; the same test holds
 # them equal), so that gymnasium's env.spec.max_episode_steps is known before any server.
-BUILT_IN_EPISODE_STEPS: dict[str, int] = {"tuning": 100, "compensation": 5}
+BUILT_IN_EPISODE_STEPS: dict[str, int] = {"tuning": 200, "compensation": 5}
 
 
 def register_face(env_id: str, face: str, max_episode_steps: int | None = None) -> None:

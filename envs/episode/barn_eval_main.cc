@@ -100,6 +100,7 @@ int Run(EvaluationOptions options, const std::string& out, const std::string& da
   std::printf("%-16s %8.2f s\n", "time", s.time);
   std::printf("%-16s %8.4f\n", "score", s.score);
   std::printf("%-16s %8.4f m\n", "tracking_error", s.tracking_error);
+  std::printf("%-16s %8.4f m  (true poses)\n", "", s.tracking_error_true);
   std::printf("simulated %.0f s in %.1f s wall with %d jobs (%.0fx real time)\n", s.sim_seconds,
               s.wall_seconds, options.jobs, s.sim_seconds / s.wall_seconds);
   std::printf("report: %s\n", out.c_str());

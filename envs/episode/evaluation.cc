@@ -61,7 +61,8 @@ Json DiagnosticsToJson(const RunDiagnostics& d) {
           {"failed_global_plans", d.failed_global_plans},
           {"recoveries", d.recoveries},
           {"aborted", d.aborted},
-          {"mean_bands", d.mean_bands}};
+          {"mean_bands", d.mean_bands},
+          {"longest_infeasible_span", d.longest_infeasible_span}};
 }
 
 Json RunToJson(const RunRecord& r) {
@@ -71,6 +72,7 @@ Json RunToJson(const RunRecord& r) {
           {"time", r.time},
           {"score", r.score},
           {"tracking_error", r.tracking_error},
+          {"tracking_error_true", r.tracking_error_true},
           {"sim_seconds", r.sim_seconds},
           {"diagnostics", DiagnosticsToJson(r.diagnostics)}};
 }
@@ -91,17 +93,20 @@ bool DecodeRecord(const std::string& line, int* position, WorldRecord* record) {
     record->runs.clear();
     for (const Json& r : json.at("runs")) {
       const Json& d = r.at("diagnostics");
-      record->runs.push_back(
-          {r.at("success").get<bool>(),
-           r.at("collision").get<bool>(),
-           r.at("timeout").get<bool>(),
-           r.at("time").get<double>(),
-           r.at("score").get<double>(),
-           r.at("tracking_error").get<double>(),
-           r.at("sim_seconds").get<double>(),
-           {d.at("local_planner_failures").get<long>(), d.at("failed_global_plans").get<long>(),
-            d.at("recoveries").get<long>(), d.at("aborted").get<bool>(),
-            d.at("mean_bands").get<double>()}});
+      RunRecord run;
+      run.success = r.at("success").get<bool>();
+      run.collision = r.at("collision").get<bool>();
+      run.timeout = r.at("timeout").get<bool>();
+      run.time = r.at("time").get<double>();
+      run.score = r.at("score").get<double>();
+      run.tracking_error = r.at("tracking_error").get<double>();
+      run.tracking_error_true = r.at("tracking_error_true").get<double>();
+      run.sim_seconds = r.at("sim_seconds").get<double>();
+      run.diagnostics = {d.at("local_planner_failures").get<long>(),
+                         d.at("failed_global_plans").get<long>(), d.at("recoveries").get<long>(),
+                         d.at("aborted").get<bool>(), d.at("mean_bands").get<double>(),
+                         d.at("longest_infeasible_span").get<double>()};
+      record->runs.push_back(run);
     }
   } catch (const Json::exception&) {
     return false;
@@ -140,12 +145,21 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
     episode.RunToEnd();
     const EpisodeResult& result = episode.result();
     const PipelineCounters& c = episode.counters();
-    const RunDiagnostics diagnostics{
+    RunRecord outcome;
+    outcome.success = result.success;
+    outcome.collision = result.collision;
+    outcome.timeout = result.timeout;
+    outcome.time = result.time;
+    outcome.score = result.score;
+    outcome.tracking_error = result.tracking_error;
+    outcome.tracking_error_true = result.true_tracking_error;
+    outcome.sim_seconds = result.sim_seconds;
+    outcome.diagnostics = {
         c.infeasible_plans, c.failed_global_plans, c.recoveries, c.aborted,
         c.planner_calls > 0 ? static_cast<double>(c.bands) / static_cast<double>(c.planner_calls)
-                            : 0.0};
-    record.runs.push_back({result.success, result.collision, result.timeout, result.time,
-                           result.score, result.tracking_error, result.sim_seconds, diagnostics});
+                            : 0.0,
+        c.longest_infeasible_span};
+    record.runs.push_back(outcome);
     if (!options.render_dir.empty()) {
       trajectories.push_back(episode.trajectory());
       if (!episode.collisions().empty()) collisions.push_back(episode.collisions().front());
@@ -161,7 +175,8 @@ EvaluationSummary Summarize(const std::vector<WorldRecord>& worlds) {
   int timed_worlds = 0;
   for (const WorldRecord& w : worlds) {
     if (w.runs.empty()) continue;
-    double success = 0, collision = 0, timeout = 0, score = 0, tracking = 0, success_time = 0;
+    double success = 0, collision = 0, timeout = 0, score = 0, tracking = 0, tracking_true = 0,
+           success_time = 0;
     int successes = 0;
     for (const RunRecord& r : w.runs) {
       success += r.success;
@@ -169,6 +184,7 @@ EvaluationSummary Summarize(const std::vector<WorldRecord>& worlds) {
       timeout += r.timeout;
       score += r.score;
       tracking += r.tracking_error;
+      tracking_true += r.tracking_error_true;
       s.sim_seconds += r.sim_seconds;
       if (r.success) success_time += r.time, ++successes;
     }
@@ -178,6 +194,7 @@ EvaluationSummary Summarize(const std::vector<WorldRecord>& worlds) {
     s.timeout += timeout / n;
     s.score += score / n;
     s.tracking_error += tracking / n;
+    s.tracking_error_true += tracking_true / n;
     if (successes > 0) s.time += success_time / successes, ++timed_worlds;
     s.episodes += static_cast<int>(w.runs.size());
   }
@@ -188,6 +205,7 @@ EvaluationSummary Summarize(const std::vector<WorldRecord>& worlds) {
     s.timeout /= count;
     s.score /= count;
     s.tracking_error /= count;
+    s.tracking_error_true /= count;
   }
   s.time = timed_worlds > 0 ? s.time / timed_worlds : NAN;
   return s;
@@ -319,10 +337,12 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
       Json run = {
           {"success", r.success},           {"collision", r.collision},
           {"timeout", r.timeout},           {"time", ReportNumber(r.time)},
-          {"score", ReportNumber(r.score)}, {"tracking_error", ReportNumber(r.tracking_error)}};
+          {"score", ReportNumber(r.score)}, {"tracking_error", ReportNumber(r.tracking_error)},
+          {"tracking_error_true", ReportNumber(r.tracking_error_true)}};
       if (options.diagnostics) {
         Json d = DiagnosticsToJson(r.diagnostics);
         d["mean_bands"] = ReportNumber(r.diagnostics.mean_bands);
+        d["longest_infeasible_span"] = ReportNumber(r.diagnostics.longest_infeasible_span);
         run["diagnostics"] = std::move(d);
       }
       runs.push_back(std::move(run));
@@ -337,6 +357,7 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
                         {"time", ReportNumber(s.time)},
                         {"score", ReportNumber(s.score)},
                         {"tracking_error", ReportNumber(s.tracking_error)},
+                        {"tracking_error_true", ReportNumber(s.tracking_error_true)},
                         {"episodes", s.episodes},
                         {"sim_seconds", ReportNumber(s.sim_seconds)},
                         {"wall_seconds", ReportNumber(s.wall_seconds)}};

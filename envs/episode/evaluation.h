@@ -43,11 +43,13 @@ struct RunDiagnostics {
   long recoveries = 0;    // move_base recovery behaviours started
   bool aborted = false;   // move_base gave up on the goal
   double mean_bands = 0;  // TEB bands (homotopy classes) per cycle
+  double longest_infeasible_span = 0;  // s, the longest run of consecutive infeasible plans
 };
 
 struct RunRecord {
   bool success = false, collision = false, timeout = false;
   double time = 0, score = 0, tracking_error = 0, sim_seconds = 0;
+  double tracking_error_true = 0;  // m, the tracking error with the true poses
   RunDiagnostics diagnostics;
 };
 
@@ -59,7 +61,7 @@ struct WorldRecord {
 struct EvaluationSummary {
   double success = 0, collision = 0, timeout = 0;
   double time = 0;  // s, mean over worlds of the mean time of their successful runs
-  double score = 0, tracking_error = 0;
+  double score = 0, tracking_error = 0, tracking_error_true = 0;
   int episodes = 0;
   double sim_seconds = 0;  // total simulated time
   double wall_seconds = 0;

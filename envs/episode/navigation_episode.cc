@@ -63,6 +63,20 @@ JackalParams DrivenRobot(const NavigationConfig& config) {
 // Fixed streams of an episode's seed for the generators that only some profiles draw from.
 constexpr uint64_t kImuStream = 0x494d55, kRoadmapStream = 0x524f4144;
 
+// `pose`, given in the frame where the robot stood at `from`, carried onto the robot
+// standing at `onto` instead: the same motion relative to the robot.
+Pose2 CarryOnto(const Pose2& from, const Pose2& onto, const Pose2& pose) {
+  const double c = std::cos(from.yaw), s = std::sin(from.yaw);
+  const double dx = pose.x - from.x, dy = pose.y - from.y;
+  const double rx = c * dx + s * dy, ry = -s * dx + c * dy;
+  const double co = std::cos(onto.yaw), so = std::sin(onto.yaw);
+  return {onto.x + co * rx - so * ry, onto.y + so * rx + co * ry, onto.yaw + (pose.yaw - from.yaw)};
+}
+
+// Below these the robot counts as at rest (m/s, rad/s): a robot that has stopped, not one
+// moving at any speed a planner commands.
+constexpr double kRestLinear = 1e-3, kRestAngular = 1e-3;
+
 }  // namespace
 
 NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig& config,
@@ -427,7 +441,7 @@ void NavigationEpisode::QueuePlan(LocalPlan plan, const Pose2& planned_from) {
   // The plan takes effect planner_latency after the state it was planned from (a failed
   // plan then publishes zero and drops the band).
   pending_plan_ = PendingPlan{std::move(plan), physics_->time(), planned_from,
-                              counters_.physics_steps + latency_steps_};
+                              physics_->robot_pose(), counters_.physics_steps + latency_steps_};
 }
 
 void NavigationEpisode::RunMoveBaseCycle() {
@@ -451,7 +465,7 @@ void NavigationEpisode::RunMoveBaseCycle() {
 }
 
 void NavigationEpisode::PublishZero() {
-  physics_->SetCommand(0, 0);
+  SendCommand(0, 0);
   has_band_ = false;
   plan_linear_ = plan_angular_ = 0;
   tracking_targets_.clear();
@@ -480,7 +494,7 @@ void NavigationEpisode::StartRecovery(RecoveryKind kind) {
 void NavigationEpisode::TickRecovery() {
   double angular = 0;
   if (rotate_->Tick(estimated_pose(), *costmap_, &angular)) {
-    physics_->SetCommand(0, angular);
+    SendCommand(0, angular);
     return;
   }
   rotate_.reset();
@@ -497,10 +511,14 @@ bool NavigationEpisode::ActivatePendingPlan() {
     plan_angular_ = plan.angular;
     plan_time_ = pending_plan_->planned_at;
     plan_pose_ = pending_plan_->planned_from;
+    const Pose2 target = band_.PoseAtTime(config_.tracking_horizon);
     tracking_targets_.push_back(
-        {band_.PoseAtTime(config_.tracking_horizon), plan_time_ + config_.tracking_horizon});
+        {target, CarryOnto(plan_pose_, pending_plan_->planned_from_true, target),
+         plan_time_ + config_.tracking_horizon});
+    EndInfeasibleSpan();
   } else {
     ++counters_.infeasible_plans;
+    if (!infeasible_since_) infeasible_since_ = physics_->time();
     has_band_ = false;
     plan_linear_ = plan_angular_ = 0;
     tracking_targets_.clear();
@@ -513,7 +531,7 @@ void NavigationEpisode::RunController(bool new_plan) {
   ++counters_.controller_calls;
   switch (config_.controller) {
     case ControllerKind::kFc10:
-      if (new_plan) physics_->SetCommand(plan_linear_, plan_angular_);
+      if (new_plan) SendCommand(plan_linear_, plan_angular_);
       return;
     case ControllerKind::kFc50:
     case ControllerKind::kRc50: {
@@ -532,17 +550,76 @@ void NavigationEpisode::RunController(bool new_plan) {
         context.feedforward_linear = v;
         context.feedforward_angular = w;
         context.scan = &scan();
+        // Asked at every controller tick (the policy keeps its tracking windows by them);
+        // without a valid trajectory the stack commands a stop (move_base publishes zero),
+        // and the feedback, with nothing to track, is withheld.
         double dv = 0, dw = 0;
         feedback_->Feedback(context, &dv, &dw);
-        v = std::clamp(v + dv, -config_.robot.max_linear_velocity,
-                       config_.robot.max_linear_velocity);
-        w = std::clamp(w + dw, -config_.robot.max_angular_velocity,
-                       config_.robot.max_angular_velocity);
+        if (!has_band_) dv = dw = 0;
+        BoundedFeedbackCommand(v, w, dv, dw, &v, &w);
       }
-      physics_->SetCommand(v, w);
+      SendCommand(v, w);
       return;
     }
   }
+}
+
+void NavigationEpisode::BoundedFeedbackCommand(double feedforward_linear,
+                                               double feedforward_angular, double feedback_linear,
+                                               double feedback_angular, double* linear,
+                                               double* angular) const {
+  // The limits the planner plans within now (the tuner may have changed them).
+  double max_forward, max_backward, max_turn, acc_linear, acc_angular;
+  if (dwa_) {
+    max_forward = config_.dwa.max_vel_x;
+    max_backward = -config_.dwa.escape_vel;  // DWA backs up only at escape_vel
+    max_turn = std::max(config_.dwa.max_vel_theta, -config_.dwa.min_vel_theta);
+    acc_linear = config_.dwa.acc_lim_x;
+    acc_angular = config_.dwa.acc_lim_theta;
+  } else {
+    max_forward = config_.teb.max_vel_x;
+    max_backward = config_.teb.max_vel_x_backwards;
+    max_turn = config_.teb.max_vel_theta;
+    acc_linear = config_.teb.acc_lim_x;
+    acc_angular = config_.teb.acc_lim_theta;
+  }
+  max_forward = std::min(max_forward, config_.robot.max_linear_velocity);
+  max_backward = std::min(max_backward, config_.robot.max_linear_velocity);
+  max_turn = std::min(max_turn, config_.robot.max_angular_velocity);
+  const double dt = 1.0 / config_.controller_rate;
+  // The window the feedback may move the command in: the velocity limits, and no further
+  // from the last command than the acceleration limits reach in one controller period;
+  // widened to take in the feedforward, which is the planner's and never cut.
+  auto bounded = [](double feedforward, double feedback, double low, double high) {
+    low = std::min(low, feedforward);
+    high = std::max(high, feedforward);
+    return low <= high ? std::clamp(feedforward + feedback, low, high) : feedforward;
+  };
+  *linear = bounded(feedforward_linear, feedback_linear,
+                    std::max(-max_backward, last_linear_command_ - acc_linear * dt),
+                    std::min(max_forward, last_linear_command_ + acc_linear * dt));
+  *angular = bounded(feedforward_angular, feedback_angular,
+                     std::max(-max_turn, last_angular_command_ - acc_angular * dt),
+                     std::min(max_turn, last_angular_command_ + acc_angular * dt));
+}
+
+void NavigationEpisode::SendCommand(double linear, double angular) {
+  last_linear_command_ = linear;
+  last_angular_command_ = angular;
+  physics_->SetCommand(linear, angular);
+}
+
+bool NavigationEpisode::at_rest() const {
+  const BodyTwist twist = physics_->robot_twist();
+  return std::abs(twist.forward) < kRestLinear && std::abs(twist.lateral) < kRestLinear &&
+         std::abs(twist.yaw_rate) < kRestAngular;
+}
+
+void NavigationEpisode::EndInfeasibleSpan() {
+  if (!infeasible_since_) return;
+  counters_.longest_infeasible_span =
+      std::max(counters_.longest_infeasible_span, physics_->time() - *infeasible_since_);
+  infeasible_since_.reset();
 }
 
 void NavigationEpisode::CheckTermination() {
@@ -554,6 +631,8 @@ void NavigationEpisode::CheckTermination() {
     const Pose2 executed = estimated_pose();
     const Pose2& target = tracking_targets_.front().pose;
     tracking_sum_ += std::hypot(executed.x - target.x, executed.y - target.y);
+    const Pose2& true_target = tracking_targets_.front().true_pose;
+    true_tracking_sum_ += std::hypot(pose.x - true_target.x, pose.y - true_target.y);
     ++result_.tracking_samples;
     tracking_targets_.pop_front();
   }
@@ -568,9 +647,7 @@ void NavigationEpisode::CheckTermination() {
   if (status == EpisodeStatus::kRunning && counters_.aborted) {
     // move_base gave up and the robot has come to rest: nothing will move it again, so the
     // run is the timeout BARN's harness records at 100 s (not simulated to the end).
-    const BodyTwist twist = physics_->robot_twist();
-    if (std::abs(twist.forward) < 1e-3 && std::abs(twist.lateral) < 1e-3 &&
-        std::abs(twist.yaw_rate) < 1e-3) {
+    if (at_rest()) {
       status = EpisodeStatus::kTimeout;
       elapsed = config_.timeout;
     }
@@ -583,7 +660,9 @@ void NavigationEpisode::CheckTermination() {
   result_.time = elapsed;
   result_.score = BarnScore(result_.success, elapsed, world_.path.optimal_time);
   result_.tracking_error = mean_tracking_error();
+  result_.true_tracking_error = mean_true_tracking_error();
   result_.sim_seconds = t;
+  EndInfeasibleSpan();
   trajectory_.push_back({pose.x, pose.y});
 }
 

@@ -53,6 +53,9 @@ struct EpisodeResult {
   double time = 0;            // s, from the clock start to the end (the challenge's T)
   double score = 0;           // success * T_opt / clip(T, 2 T_opt, 8 T_opt)
   double tracking_error = 0;  // m, mean executed-vs-planned distance 0.1 s after each plan
+  // m, the same with the true poses: the plan's motion from the true pose it started at
+  // against the true motion (the estimate's drift during the 0.1 s shows here, not above)
+  double true_tracking_error = 0;
   int tracking_samples = 0;
   double sim_seconds = 0;  // s of simulated time, clock start or not
 };
@@ -63,6 +66,9 @@ struct PipelineCounters {
   long lm_iterations = 0, lm_rejected_steps = 0;            // TEB optimiser totals
   long failed_global_plans = 0, recoveries = 0, bands = 0;  // bands: summed over TEB cycles
   bool aborted = false;                                     // move_base gave up on the goal
+  // s, the longest run of consecutive infeasible local plans (from the first of the run to
+  // the next feasible plan or the episode's end)
+  double longest_infeasible_span = 0;
 };
 
 class NavigationEpisode;
@@ -99,6 +105,20 @@ class NavigationEpisode {
   double mean_tracking_error() const {  // m, over the samples so far
     return result_.tracking_samples > 0 ? tracking_sum_ / result_.tracking_samples : 0.0;
   }
+  double mean_true_tracking_error() const {  // m, over the samples so far (true poses)
+    return result_.tracking_samples > 0 ? true_tracking_sum_ / result_.tracking_samples : 0.0;
+  }
+  // The judge's elapsed time: from the clock start, or from the episode's start while the
+  // clock has not started (the time limit counts from there too).
+  double judge_elapsed() const { return clock_start_ ? time() - *clock_start_ : time(); }
+  // s since the first of the current run of infeasible local plans became current; 0 while
+  // the current plan is feasible (or none was planned yet).
+  double infeasible_for() const { return infeasible_since_ ? time() - *infeasible_since_ : 0.0; }
+  // Whether the robot is at rest (true twist below 1 mm/s and 1 mrad/s).
+  bool at_rest() const;
+  // The last velocity command sent to the robot (m/s, rad/s).
+  double last_linear_command() const { return last_linear_command_; }
+  double last_angular_command() const { return last_angular_command_; }
   double plan_time() const { return plan_time_; }  // s, when the current band was planned
   Pose2 plan_pose() const { return plan_pose_; }   // robot pose the current band starts from
   // Advances by `seconds` (whole physics steps) or until the episode ends.
@@ -163,6 +183,8 @@ class NavigationEpisode {
   void RunMoveBaseCycle();
   void StartRecovery(RecoveryKind kind);
   void TickRecovery();
+  // Every velocity command to the robot goes through here (rc50 bounds by the last one).
+  void SendCommand(double linear, double angular);
   // The zero velocity move_base publishes.
   void PublishZero();
   // Makes the pending plan current once its latency has passed; true when it did.
@@ -171,12 +193,21 @@ class NavigationEpisode {
   // sample the current band at every controller tick.
   void RunController(bool new_plan);
   void CheckTermination();
+  // Closes the current run of infeasible plans (the longest-span counter).
+  void EndInfeasibleSpan();
   bool PathBlocked() const;
   // Physics steps between global plans: the replan period rounded to whole planner periods.
   long ReplanEvery() const;
   // config_.move_base with the planner frequency the rates switch gives.
   MoveBaseParams MoveBaseParamsAtRates() const;
   void QueuePlan(LocalPlan plan, const Pose2& planned_from);
+  // rc50's command: the feedforward plus the feedback, the feedback bounded so that the sum
+  // stays within the planner's current velocity limits and reaches them no faster than its
+  // acceleration limits allow from the last command (the feedforward itself is never cut:
+  // zero feedback gives fc50's command exactly).
+  void BoundedFeedbackCommand(double feedforward_linear, double feedforward_angular,
+                              double feedback_linear, double feedback_angular, double* linear,
+                              double* angular) const;
 
   World world_;
   NavigationConfig config_;
@@ -215,6 +246,7 @@ class NavigationEpisode {
     LocalPlan plan;
     double planned_at;  // s
     Pose2 planned_from;
+    Pose2 planned_from_true;  // the true pose at that moment (for the true tracking error)
     long activation_step;  // physics step at which it becomes current
   };
   std::optional<PendingPlan> pending_plan_;
@@ -230,10 +262,13 @@ class NavigationEpisode {
   // (s); a planner faster than the horizon (DWA) has several pending.
   struct TrackingTarget {
     Pose2 pose;
+    Pose2 true_pose;  // the planned pose carried onto the true pose the plan started from
     double due;
   };
   std::deque<TrackingTarget> tracking_targets_;
-  double tracking_sum_ = 0;
+  double tracking_sum_ = 0, true_tracking_sum_ = 0;
+  std::optional<double> infeasible_since_;
+  double last_linear_command_ = 0, last_angular_command_ = 0;  // the last command sent
   std::optional<double> clock_start_;
   std::vector<Point2> trajectory_;
   PipelineCounters counters_;

@@ -14,6 +14,7 @@ CompensationFace::CompensationFace(const ConfigMap& config) : spec_(Compensation
   max_dw_ = read.Float("max_feedback_angular");
   w_tracking_ = read.Float("w_tracking");
   r_collision_ = read.Float("r_collision");
+  w_effort_ = read.Float("w_effort");
   nav_ = CompensationNavigation(config);
   if (std::abs(nav_.planner_rate * spec_.step_seconds * kCompensationSteps - 1.0) > 1e-9 ||
       std::abs(nav_.controller_rate * spec_.step_seconds - 1.0) > 1e-9) {
@@ -39,29 +40,46 @@ void CompensationFace::LoadPolicy(const std::string& role, std::shared_ptr<const
 }
 
 // Runs the navigation episode up to its next planning cycle and plans, so that the new
-// band is known before the first action of the tracking episode is chosen.
+// band is known before the first action of the tracking episode is chosen. A window without
+// a valid trajectory is skipped (the feedback is withheld there, as under a frozen
+// compensator): the navigation runs on to the next cycle.
 void CompensationFace::StartTrackingEpisode() {
   feedback_linear_ = feedback_angular_ = 0;
-  while (!episode_->done() && !episode_->IsPlannerTick()) episode_->Step();
-  episode_->BeginStep();
-  window_ = StartTrackingWindow(*episode_, kCompensationSteps, spec_.step_seconds);
+  while (!episode_->done()) {
+    while (!episode_->done() && !episode_->IsPlannerTick()) episode_->Step();
+    episode_->BeginStep();
+    window_ = StartTrackingWindow(*episode_, kCompensationSteps, spec_.step_seconds);
+    if (window_.active || episode_->done()) return;
+    episode_->FinishStep();
+  }
 }
 
 void CompensationFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options,
                              Observation* obs, Info* info) {
   if (seed) random_ = Random(*seed);
-  if (!episode_ || episode_->done() || seed || options.world_index) {
-    const World& world = worlds_->Pick(random_, options);
-    episode_ = std::make_unique<NavigationEpisode>(world, nav_, random_.NextU64());
-    episode_->SetFeedbackPolicy(this);
-    if (tuner_) {
-      std::shared_ptr<FrozenTuner> tuner = tuner_;
-      episode_->SetTuner([tuner](NavigationEpisode& e) { (*tuner)(e); });
+  bool fresh = !episode_ || episode_->done() || seed || options.world_index;
+  // A navigation episode that ends before offering a window with a trajectory gives way to
+  // the next (bounded: a world set in which no episode ever plans is an error).
+  for (int attempt = 0;; ++attempt) {
+    if (fresh) {
+      if (attempt >= kMaxEpisodesWithoutWindow) {
+        throw std::runtime_error("no navigation episode of " + std::to_string(attempt) +
+                                 " offered a tracking window with a valid trajectory");
+      }
+      const World& world = worlds_->Pick(random_, attempt == 0 ? options : ResetOptions{});
+      episode_ = std::make_unique<NavigationEpisode>(world, nav_, random_.NextU64());
+      episode_->SetFeedbackPolicy(this);
+      if (tuner_) {
+        std::shared_ptr<FrozenTuner> tuner = tuner_;
+        episode_->SetTuner([tuner](NavigationEpisode& e) { (*tuner)(e); });
+      }
     }
+    StartTrackingEpisode();
+    if (!episode_->done()) break;
+    fresh = true;
   }
-  StartTrackingEpisode();
   Observe(obs);
-  Describe(info, 0.0);
+  Describe(info, 0.0, 0.0);
 }
 
 StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation* obs, Info* info) {
@@ -76,19 +94,19 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
   episode_->FinishStep();  // the controller tick that applies this feedback
   for (long i = 1; i < steps && !episode_->done(); ++i) episode_->Step();
   // In the planning frame, as the waypoints (see StartTrackingWindow).
-  const Pose2 pose = RelativeTo(window_.start_pose, episode_->estimated_pose());
-  const Pose2& target = window_.waypoints[window_.step];
-  const double error = std::hypot(pose.x - target.x, pose.y - target.y);
+  const double error = TrackingWindowError(window_, *episode_, window_.step, false);
+  const double true_error = TrackingWindowError(window_, *episode_, window_.step, true);
   ++window_.step;
   const EpisodeResult& result = episode_->result();
   StepOutcome out;
-  out.reward = w_tracking_ * error + (result.collision ? r_collision_ : 0.0);
+  out.reward = w_tracking_ * error + (result.collision ? r_collision_ : 0.0) +
+               w_effort_ * (static_cast<double>(a[0]) * a[0] + static_cast<double>(a[1]) * a[1]);
   out.terminated = result.collision;
   out.truncated = !out.terminated && (window_.step == kCompensationSteps || episode_->done());
   if (!episode_->done() && window_.step < kCompensationSteps)
     episode_->BeginStep();  // this instant's scan
   Observe(obs);
-  Describe(info, error);
+  Describe(info, error, true_error);
   return out;
 }
 
@@ -99,7 +117,7 @@ void CompensationFace::Observe(Observation* obs) const {
   for (const ArraySpec& a : spec_.observation) obs->push_back(std::move(values[a.key]));
 }
 
-void CompensationFace::Describe(Info* info, double error) const {
+void CompensationFace::Describe(Info* info, double error, double true_error) const {
   const EpisodeResult& r = episode_->result();
   info->clear();
   info->emplace_back("success", r.success);
@@ -107,6 +125,7 @@ void CompensationFace::Describe(Info* info, double error) const {
   info->emplace_back("timeout", r.timeout);
   info->emplace_back("navigation_done", episode_->done());
   info->emplace_back("tracking_error", error);
+  info->emplace_back("tracking_error_true", true_error);
   info->emplace_back("time", episode_->done() ? r.time : episode_->clock_time());
   info->emplace_back("world", episode_->world().id);
 }

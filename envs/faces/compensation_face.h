@@ -1,10 +1,13 @@
 // barn_gym/Compensation-v0: the 50 Hz error compensator (the seed paper's lower layer).
 // One step = 0.02 s; an episode is 5 steps that track one planner output over 0.1 s, while
 // the navigation episode underneath runs on (a reset continues it from the next plan;
-// when it ends by goal, collision or timeout the next reset starts a new world).
+// when it ends by goal, collision or timeout the next reset starts a new world). Planning
+// cycles without a valid trajectory offer no episode: the stack stops the robot there and
+// the feedback is withheld (as under a frozen compensator), and the navigation runs on.
 // The action (dv, dw) in [-1, 1]^2 is scaled to max_feedback_* and added to the
-// feedforward command (rc50). Reward R' = w_tracking ||p_t - p*_t|| + r_collision on a
-// collision, with p*_t the planned pose at the step's end. A collision terminates; the
+// feedforward command (rc50), within the planner's velocity and acceleration limits.
+// Reward R' = w_tracking ||p_t - p*_t|| + r_collision on a collision (+ w_effort |a|^2,
+// 0 by default), with p*_t the planned pose at the step's end. A collision terminates; the
 // 5th step, or the navigation episode ending otherwise, truncates.
 #pragma once
 
@@ -41,11 +44,13 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
   void Feedback(const ControlContext& context, double* linear, double* angular) override;
   void StartTrackingEpisode();
   void Observe(Observation* obs) const;
-  void Describe(Info* info, double error) const;
+  void Describe(Info* info, double error, double true_error) const;
+  // Navigation episodes a reset may start before one offers a window (see Reset).
+  static constexpr int kMaxEpisodesWithoutWindow = 1000;
 
   FaceSpec spec_;
   NavigationConfig nav_;
-  double laser_clip_, max_dv_, max_dw_, w_tracking_, r_collision_;
+  double laser_clip_, max_dv_, max_dw_, w_tracking_, r_collision_, w_effort_;
   std::unique_ptr<WorldPicker> worlds_;
   Random random_{0};
   std::unique_ptr<NavigationEpisode> episode_;

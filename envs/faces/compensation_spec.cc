@@ -24,6 +24,8 @@ std::vector<ConfigFieldSpec> CompensationConfigFields() {
       {"max_feedback_angular", 1.0, "rad/s", "dw at action +1"},
       {"w_tracking", -10.0, "1/m", "weight of the tracking distance (negative)"},
       {"r_collision", -10.0, "1", "reward on a collision"},
+      {"w_effort", 0.0, "1",
+       "weight of the squared normalised feedback |a|^2 (negative; 0: the paper's reward)"},
       {"laser_clip", 2.0, "m", "scan ranges are clipped to this"},
       {"laser_noise", true, "", "Gaussian laser noise (sigma 1 mm)"},
       {"planner_latency", 0.0, "s", "delay from a plan's state to its command"},
@@ -64,10 +66,11 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
   }
   if (read.Float("w_tracking") > 0)
     throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
+  if (read.Float("w_effort") > 0) throw std::invalid_argument("w_effort must be <= 0 (a penalty)");
   CompensationNavigation(config);  // the stack the face will run: a bad value is named at make
   FaceSpec spec;
   spec.name = "compensation";
-  spec.step_seconds = 0.02;
+  spec.step_seconds = kCompensationStepSeconds;
   spec.max_episode_steps = kCompensationSteps;
   spec.config = fields;
   spec.policy_roles = {"tuning"};  // the 1 Hz tuner above
@@ -105,6 +108,13 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
       {"info:timeout", DType::kBool, {}, 0, 1, "", "the navigation episode hit its time limit"},
       {"info:navigation_done", DType::kBool, {}, 0, 1, "", "the navigation episode ended"},
       {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "distance to this step's waypoint"},
+      {"info:tracking_error_true",
+       DType::kFloat64,
+       {},
+       0,
+       1e9,
+       "m",
+       "the same with the true poses (the waypoint carried onto the true start pose)"},
       {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "navigation clock"},
       {"info:world", DType::kString, {}, 0, 0, "", "world id"}};
   return spec;

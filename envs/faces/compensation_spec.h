@@ -10,6 +10,7 @@ namespace barn {
 
 // One tracking episode: 5 controller steps of 0.02 s, the planner's 0.1 s period.
 inline constexpr int kCompensationSteps = 5;
+inline constexpr double kCompensationStepSeconds = 0.02;  // s, the 50 Hz controller's period
 
 // The spec under a config; throws std::invalid_argument naming a bad config value.
 FaceSpec CompensationSpec(const ConfigMap& config);

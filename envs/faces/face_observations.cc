@@ -30,13 +30,30 @@ TrackingWindow StartTrackingWindow(const NavigationEpisode& episode, int steps,
   // window's poses are taken there too, so that drift of the estimate does not show up
   // as tracking error (the episode's own tracking error is measured the same way).
   window.start_pose = episode.estimated_pose();
+  window.start_true_pose = episode.robot_pose();
+  window.start_time = episode.time();
   const TimedElasticBand* band = episode.band();
+  window.active = band != nullptr;
   const double since_plan = episode.time() - episode.plan_time();
   for (int j = 1; j <= steps; ++j) {
     const Pose2 target = band ? band->PoseAtTime(since_plan + j * step_seconds) : window.start_pose;
     window.waypoints.push_back(RelativeTo(window.start_pose, target));
   }
   return window;
+}
+
+int TrackingWindowStep(const TrackingWindow& window, const NavigationEpisode& episode, int steps,
+                       double step_seconds) {
+  const long step = std::lround((episode.time() - window.start_time) / step_seconds);
+  return static_cast<int>(std::clamp(step, 0L, static_cast<long>(steps - 1)));
+}
+
+double TrackingWindowError(const TrackingWindow& window, const NavigationEpisode& episode,
+                           int index, bool true_pose) {
+  const Pose2 pose = true_pose ? RelativeTo(window.start_true_pose, episode.robot_pose())
+                               : RelativeTo(window.start_pose, episode.estimated_pose());
+  const Pose2& target = window.waypoints.at(static_cast<size_t>(index));
+  return std::hypot(pose.x - target.x, pose.y - target.y);
 }
 
 std::map<std::string, std::vector<float>> CompensationObservation(const NavigationEpisode& episode,

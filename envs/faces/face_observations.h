@@ -15,15 +15,30 @@ namespace barn {
 // `pose` in the frame of `origin`.
 Pose2 RelativeTo(const Pose2& origin, const Pose2& pose);
 
-// One 0.1 s tracking episode of the compensation face.
+// One 0.1 s tracking window of the compensation layer. A window starts at every planning
+// cycle (the planner's tick) and spans `steps` controller periods, under the compensation
+// face (one window = one of its episodes) and a frozen compensator alike. A window that
+// starts without a valid trajectory is inactive: the stack commands a stop, and the
+// feedback is withheld for the whole window (the face skips such windows).
 struct TrackingWindow {
   Pose2 start_pose;  // the estimated pose (the planning frame's) at the window's start
+  Pose2 start_true_pose;  // the true pose then (for the true-pose tracking error)
   std::vector<Pose2>
       waypoints;  // band poses at (j + 1) * step_seconds after now, in the start frame
+  double start_time = 0;  // s
   int step = 0;
+  bool active = false;  // a valid trajectory at the start
 };
 TrackingWindow StartTrackingWindow(const NavigationEpisode& episode, int steps,
                                    double step_seconds);
+// The window's step at the episode's current time: whole controller periods since its start,
+// at most steps - 1.
+int TrackingWindowStep(const TrackingWindow& window, const NavigationEpisode& episode, int steps,
+                       double step_seconds);
+// The distance (m) of the robot from waypoint `index`: in the planning frame (the estimate,
+// `true_pose` false) or with the true poses (the waypoint carried onto the true start pose).
+double TrackingWindowError(const TrackingWindow& window, const NavigationEpisode& episode,
+                           int index, bool true_pose);
 
 // The compensation face's observation keys and values ("obs:scan", "obs:waypoints", ...).
 std::map<std::string, std::vector<float>> CompensationObservation(const NavigationEpisode& episode,

@@ -69,17 +69,26 @@ FrozenCompensator::FrozenCompensator(std::shared_ptr<const Policy> policy)
   max_dw_ = read.Float("max_feedback_angular");
 }
 
-void FrozenCompensator::Feedback(const ControlContext& context, double* linear, double* angular) {
+void FrozenCompensator::Feedback(const ControlContext&, double* linear, double* angular) {
   if (!episode_) throw std::logic_error("FrozenCompensator used before Attach");
-  // A new plan starts a new 5-step tracking window, as in the compensation face.
-  if (episode_->plan_time() != window_plan_time_) {
-    window_ = StartTrackingWindow(*episode_, kCompensationSteps, 0.02);
-    window_plan_time_ = episode_->plan_time();
+  // A window also ends when its time is up without a planning tick (the controller was not
+  // asked while a recovery turned the robot).
+  const bool expired = has_window_ && episode_->time() - window_.start_time >=
+                                          kCompensationSteps * kCompensationStepSeconds - 1e-9;
+  if (!has_window_ || episode_->IsPlannerTick() || expired) {
+    window_ = StartTrackingWindow(*episode_, kCompensationSteps, kCompensationStepSeconds);
+    has_window_ = true;
   }
-  window_.step = std::min(kCompensationSteps - 1,
-                          static_cast<int>(std::lround(context.time_since_plan / 0.02)));
-  const std::vector<float> action =
-      policy_->Act(CompensationObservation(*episode_, window_, laser_clip_));
+  window_.step =
+      TrackingWindowStep(window_, *episode_, kCompensationSteps, kCompensationStepSeconds);
+  if (!window_.active) {
+    *linear = *angular = 0;
+    return;
+  }
+  const std::map<std::string, std::vector<float>> observation =
+      CompensationObservation(*episode_, window_, laser_clip_);
+  if (observer_) observer_(episode_->time(), observation);
+  const std::vector<float> action = policy_->Act(observation);
   *linear = std::clamp(action[0], -1.0f, 1.0f) * max_dv_;
   *angular = std::clamp(action[1], -1.0f, 1.0f) * max_dw_;
 }

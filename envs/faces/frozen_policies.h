@@ -4,7 +4,11 @@
 // (envs/face_observations.h) and maps its action the way that face does.
 #pragma once
 
+#include <functional>
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "envs/episode/navigation_episode.h"
 #include "envs/faces/face_observations.h"
@@ -20,16 +24,25 @@ class FrozenCompensator : public FeedbackPolicy {
   // The episode it drives (the observations are read from it).
   void Attach(const NavigationEpisode* episode) {
     episode_ = episode;
-    window_plan_time_ = -1;  // a new episode starts a new tracking window at its first plan
+    has_window_ = false;  // a new episode starts a new tracking window at its first tick
   }
+  // The episode calls it at every controller tick (and uses it only while the stack has a
+  // valid trajectory); a window starts at each planning tick, as the face's episodes do.
+  // Withheld (zero, no inference) in a window that started without a trajectory.
   void Feedback(const ControlContext& context, double* linear, double* angular) override;
+  // Called with the simulated time and every observation the policy acts on (tests and
+  // diagnostics: what the policy saw).
+  using Observer =
+      std::function<void(double time, const std::map<std::string, std::vector<float>>& obs)>;
+  void set_observer(Observer observer) { observer_ = std::move(observer); }
 
  private:
+  Observer observer_;
   std::shared_ptr<const Policy> policy_;
   const NavigationEpisode* episode_ = nullptr;
   double laser_clip_, max_dv_, max_dw_;
   TrackingWindow window_;
-  double window_plan_time_ = -1;
+  bool has_window_ = false;
 };
 
 class FrozenTuner {

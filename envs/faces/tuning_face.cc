@@ -23,6 +23,8 @@ TuningFace::TuningFace(const ConfigMap& config) : spec_(TuningSpec(config)) {
   weights_ = {read.Float("r_arrival"), read.Float("r_collision"), read.Float("w_progress"),
               read.Float("step_penalty")};
   observe_ = read.StringList("observe");
+  stuck_seconds_ = read.Float("stuck_seconds");
+  timeout_terminates_ = read.Bool("timeout_terminates");
   nav_ = TuningNavigation(config);
   worlds_ = std::make_unique<WorldPicker>(read.String("world_set"),
                                           BarnDataDirFromEnvironment(read.String("data_dir")));
@@ -51,6 +53,7 @@ void TuningFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options
     episode_->SetFeedbackPolicy(compensator_.get());
   }
   applied_.clear();
+  stuck_ = false;
   for (const std::string& name : action_.params) applied_.push_back(episode_->GetParameter(name));
   const Pose2 pose = episode_->robot_pose();
   goal_distance_ = std::hypot(world.goal.x - pose.x, world.goal.y - pose.y);
@@ -62,7 +65,7 @@ void TuningFace::Reset(std::optional<uint64_t> seed, const ResetOptions& options
 
 StepOutcome TuningFace::Step(const std::vector<float>& action, Observation* obs, Info* info) {
   if (!episode_) throw std::logic_error("step before reset");
-  if (episode_->done()) throw std::invalid_argument("the episode has ended: reset first");
+  if (episode_->done() || stuck_) throw std::invalid_argument("the episode has ended: reset first");
   applied_ = ParametersFor(action);
   for (size_t i = 0; i < applied_.size(); ++i)
     episode_->SetParameter(action_.params[i], applied_[i]);
@@ -78,8 +81,16 @@ StepOutcome TuningFace::Step(const std::vector<float>& action, Observation* obs,
   StepOutcome out;
   out.reward = TuningReward(weights_, result.success, result.collision, goal_distance_, distance);
   goal_distance_ = distance;
-  out.terminated = result.success || result.collision;
-  out.truncated = result.timeout;
+  stuck_ = !episode_->done() && stuck_seconds_ > 0 &&
+           episode_->infeasible_for() >= stuck_seconds_ - 1e-9 && episode_->at_rest();
+  if (stuck_) {
+    // The rest of the run would be steps at rest until the time limit: their penalties now.
+    const double left = episode_->config().timeout - episode_->judge_elapsed();
+    out.reward += weights_.step_penalty * std::ceil(left / spec_.step_seconds - 1e-9);
+  }
+  out.terminated = result.success || result.collision || stuck_ ||
+                   (result.timeout && timeout_terminates_);
+  out.truncated = result.timeout && !timeout_terminates_;
   Observe(obs);
   Describe(info);
   return out;
@@ -106,6 +117,7 @@ void TuningFace::Describe(Info* info) const {
   info->emplace_back("success", r.success);
   info->emplace_back("collision", r.collision);
   info->emplace_back("timeout", r.timeout);
+  info->emplace_back("stuck", stuck_);
   info->emplace_back("time", episode_->done() ? r.time : episode_->clock_time());
   info->emplace_back("score", r.score);
   info->emplace_back("tracking_error", episode_->mean_tracking_error());

@@ -3,7 +3,10 @@
 // of the tuned parameters, applied at the start of the second. Reward R = R_g + R_c + R_f:
 // R_f = step_penalty each step; R_g = r_arrival on reaching the goal, else
 // w_progress (d_{t-1} - d_t) with d the distance to the goal; R_c = r_collision on a
-// collision. Terminated on goal or collision, truncated at the 100 s time limit.
+// collision. The episode ends when BARN's judge ends the run (goal, collision, the 100 s
+// limit: terminated, or truncated with timeout_terminates off) or, with stuck_seconds set,
+// when the stack has been stuck that long (terminated, with the step penalties the rest of
+// the run would have had).
 #pragma once
 
 #include <memory>
@@ -52,6 +55,9 @@ class TuningFace : public EnvFace {
   double laser_clip_;
   TuningRewardWeights weights_;
   std::vector<std::string> observe_;
+  double stuck_seconds_ = 0;  // s, 0: off
+  bool timeout_terminates_ = true;
+  bool stuck_ = false;  // the episode ended as stuck
   std::unique_ptr<WorldPicker> worlds_;
   Random random_{0};
   std::unique_ptr<NavigationEpisode> episode_;

@@ -47,6 +47,13 @@ std::vector<ConfigFieldSpec> TuningConfigFields(LocalPlannerKind planner) {
       {"r_collision", -20.0, "1", "reward on a collision"},
       {"w_progress", 1.0, "1/m", "weight of the progress toward the goal"},
       {"step_penalty", -1.0, "1", "reward added every step"},
+      {"stuck_seconds", 0.0, "s",
+       "end an episode as stuck (terminated) once every local plan has been infeasible for "
+       "this long with the robot at rest; it then also gets the step penalties it would have "
+       "had until the time limit (0: off, the episode runs to the limit)"},
+      {"timeout_terminates", true, "",
+       "the time limit ends the episode as terminated (a failed run, as BARN scores it); "
+       "false: truncated (bootstrapped by learners)"},
       {"observe", std::vector<std::string>{}, "", "extra observation keys: goal, velocity, params"},
       {"laser_noise", true, "", "Gaussian laser noise (sigma 1 mm)"},
       {"planner_latency", 0.0, "s", "delay from a plan's state to its command"},
@@ -95,7 +102,10 @@ FaceSpec TuningSpec(const ConfigMap& config) {
   FaceSpec spec;
   spec.name = "tuning";
   spec.step_seconds = 1.0;
-  spec.max_episode_steps = 100;
+  // The episode ends when the judge ends it: 100 s after the clock starts (at the first
+  // 0.1 m of motion, within the first 100 s), so never after 200 steps; this bound is for
+  // client-side time limits and never cuts an episode short.
+  spec.max_episode_steps = 200;
   spec.config = fields;
   spec.policy_roles = {"compensation"};  // drives controller rc50
   const std::vector<std::string> tuned = read.DistinctStringList("tuned_params");
@@ -121,6 +131,9 @@ FaceSpec TuningSpec(const ConfigMap& config) {
   }
   const double clip = read.Float("laser_clip");
   if (!(clip > 0.1) || clip > 30) throw std::invalid_argument("laser_clip must be in (0.1, 30] m");
+  const double stuck = read.Float("stuck_seconds");
+  if (!(stuck >= 0) || stuck > 100)
+    throw std::invalid_argument("stuck_seconds must be in [0, 100] s (0: off)");
   spec.observation.push_back(
       {"obs:scan", DType::kFloat32, {720}, 0.0, clip, "m", "laser ranges, clipped"});
   const std::vector<std::string> observe = read.DistinctStringList("observe");
@@ -160,6 +173,7 @@ FaceSpec TuningSpec(const ConfigMap& config) {
       {"info:success", DType::kBool, {}, 0, 1, "", "reached the goal"},
       {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
       {"info:timeout", DType::kBool, {}, 0, 1, "", "hit the 100 s limit"},
+      {"info:stuck", DType::kBool, {}, 0, 1, "", "ended as stuck (stuck_seconds)"},
       {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "time since the clock started"},
       {"info:score", DType::kFloat64, {}, 0, 0.5, "1", "BARN score (at the end)"},
       {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "mean tracking error so far"},

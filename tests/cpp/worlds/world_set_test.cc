@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+
 #include "tests/cpp/test_data.h"
 
 namespace barn {
@@ -19,6 +22,19 @@ TEST(WorldSetTest, BarnSplitsHaveTheChallengeIndices) {
   EXPECT_EQ(train.WorldId(0), "barn:1");
   EXPECT_EQ(train.WorldId(5), "barn:7");
   EXPECT_EQ(WorldSet::Parse("barn:all", data).size(), 300);
+  // barn:val and barn:fit split barn:train: disjoint, together the 250, none a test world.
+  const WorldSet val = WorldSet::Parse("barn:val", data), fit = WorldSet::Parse("barn:fit", data);
+  ASSERT_EQ(val.size(), 50);
+  ASSERT_EQ(fit.size(), 200);
+  EXPECT_EQ(val.WorldId(0), "barn:1");
+  EXPECT_EQ(val.WorldId(49), "barn:295");
+  EXPECT_EQ(fit.WorldId(0), "barn:2");
+  std::set<std::string> split;
+  for (int i = 0; i < val.size(); ++i) split.insert(val.WorldId(i));
+  for (int i = 0; i < fit.size(); ++i) split.insert(fit.WorldId(i));
+  std::set<std::string> training;
+  for (int i = 0; i < train.size(); ++i) training.insert(train.WorldId(i));
+  EXPECT_EQ(split, training);
   const WorldSet listed = WorldSet::Parse("barn:3,17", data);
   ASSERT_EQ(listed.size(), 2);
   EXPECT_EQ(listed.Load(1).id, "barn:17");

@@ -35,9 +35,10 @@ TEST(EvaluationDeterministicTest, SameSeedSameReportWhateverTheJobs) {
 
 TEST(EvaluationDeterministicTest, SummaryAveragesPerWorldThenOverWorlds) {
   std::vector<WorldRecord> worlds(2);
-  worlds[0].runs = {{true, false, false, 10, 0.3, 0.01, 12, {}},
-                    {false, true, false, 4, 0, 0.03, 5, {}}};
-  worlds[1].runs = {{false, false, true, 100, 0, 0.02, 101, {}}};
+  // success, collision, timeout, time, score, tracking error, sim s, true tracking error
+  worlds[0].runs = {{true, false, false, 10, 0.3, 0.01, 12, 0.02, {}},
+                    {false, true, false, 4, 0, 0.03, 5, 0.04, {}}};
+  worlds[1].runs = {{false, false, true, 100, 0, 0.02, 101, 0.05, {}}};
   const EvaluationSummary s = Summarize(worlds);
   EXPECT_DOUBLE_EQ(s.success, 0.25);  // (1/2 + 0) / 2
   EXPECT_DOUBLE_EQ(s.collision, 0.25);
@@ -45,6 +46,7 @@ TEST(EvaluationDeterministicTest, SummaryAveragesPerWorldThenOverWorlds) {
   EXPECT_DOUBLE_EQ(s.time, 10);  // successful runs only, worlds with one
   EXPECT_DOUBLE_EQ(s.score, 0.075);
   EXPECT_DOUBLE_EQ(s.tracking_error, 0.02);
+  EXPECT_DOUBLE_EQ(s.tracking_error_true, 0.04);  // (0.03 + 0.05) / 2
   EXPECT_EQ(s.episodes, 3);
   EXPECT_DOUBLE_EQ(s.sim_seconds, 118);
 }

@@ -183,6 +183,100 @@ TEST(NavigationEpisodeTest, Rc50AddsTheFeedbackAtFiftyHertz) {
       << episode.robot_pose().yaw << " vs " << plain.robot_pose().yaw;
 }
 
+// A feedback far beyond the limits: the command stays within the planner's current velocity
+// limits and moves from the last command no faster than its acceleration limits allow,
+// except where the feedforward itself lies outside (never cut).
+class SaturatingFeedback : public FeedbackPolicy {
+ public:
+  explicit SaturatingFeedback(const NavigationEpisode* episode) : episode_(episode) {}
+  void Feedback(const ControlContext& context, double* linear, double* angular) override {
+    feedforward_linear = context.feedforward_linear;
+    feedforward_angular = context.feedforward_angular;
+    previous_linear = episode_->last_linear_command();
+    previous_angular = episode_->last_angular_command();
+    const double sign = (calls++ / 25) % 2 == 0 ? 1.0 : -1.0;  // flips every half second
+    *linear = 5.0 * sign;
+    *angular = -8.0 * sign;
+  }
+  const NavigationEpisode* episode_;
+  int calls = 0;
+  double feedforward_linear = 0, feedforward_angular = 0, previous_linear = 0,
+         previous_angular = 0;
+};
+
+TEST(NavigationEpisodeTest, Rc50BoundsTheFeedbackByThePlannersLimits) {
+  const World world = WorldSet::Parse("gen:1:1", std::nullopt).Load(0);
+  NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  config.controller = ControllerKind::kRc50;
+  NavigationEpisode episode(world, config, 3);
+  episode.SetParameter("max_vel_x", 0.8);  // a tuner's slow-down
+  SaturatingFeedback feedback(&episode);
+  episode.SetFeedbackPolicy(&feedback);
+  const double dt = 1.0 / config.controller_rate, tolerance = 1e-12;
+  int moved_by_feedback = 0;
+  for (int tick = 0; tick < 50 * 20 && !episode.done(); ++tick) {
+    const int calls = feedback.calls;
+    for (int k = 0; k < 4 && !episode.done(); ++k) episode.Step();  // one 0.02 s tick
+    if (feedback.calls == calls) continue;  // the controller was not asked (a recovery)
+    const double v = episode.last_linear_command(), w = episode.last_angular_command();
+    const double ff_v = feedback.feedforward_linear, ff_w = feedback.feedforward_angular;
+    if (v != ff_v) ++moved_by_feedback;
+    EXPECT_LE(v, std::max(ff_v, 0.8) + tolerance);
+    EXPECT_GE(v, std::min(ff_v, -config.teb.max_vel_x_backwards) - tolerance);
+    EXPECT_LE(std::abs(w), std::max(std::abs(ff_w), config.teb.max_vel_theta) + tolerance);
+    EXPECT_LE(v, std::max(ff_v, feedback.previous_linear + config.teb.acc_lim_x * dt) + tolerance);
+    EXPECT_GE(v, std::min(ff_v, feedback.previous_linear - config.teb.acc_lim_x * dt) - tolerance);
+    EXPECT_LE(w, std::max(ff_w, feedback.previous_angular + config.teb.acc_lim_theta * dt) +
+                     tolerance);
+    EXPECT_GE(w, std::min(ff_w, feedback.previous_angular - config.teb.acc_lim_theta * dt) -
+                     tolerance);
+  }
+  EXPECT_GT(moved_by_feedback, 100);
+}
+
+// Without a valid trajectory the stack stops the robot, and rc50 adds nothing to the stop.
+TEST(NavigationEpisodeTest, Rc50WithholdsTheFeedbackWithoutATrajectory) {
+  const World world = WorldSet::Parse("gen:2:3", std::nullopt).Load(1);
+  NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  config.controller = ControllerKind::kRc50;
+  NavigationEpisode episode(world, config, 5);
+  // Full speed, weight_obstacle 1, inflation 0.1: the stack runs into a place where every
+  // plan is infeasible.
+  episode.SetParameter("max_vel_x", 2.0);
+  episode.SetParameter("weight_obstacle", 1.0);
+  episode.SetParameter("inflation_radius", 0.1);
+  ConstantFeedback feedback;
+  episode.SetFeedbackPolicy(&feedback);
+  int without_band = 0;
+  while (!episode.done()) {
+    episode.Step();
+    if (!episode.band()) {
+      ++without_band;
+      EXPECT_EQ(episode.last_linear_command(), 0.0);
+      EXPECT_EQ(episode.last_angular_command(), 0.0);
+    }
+  }
+  EXPECT_GT(without_band, 1000);
+  EXPECT_TRUE(episode.at_rest());
+  EXPECT_GT(episode.counters().longest_infeasible_span, 50.0);
+  EXPECT_TRUE(episode.result().timeout);
+}
+
+// The tracking error with the true poses: the same as the estimated one where the stack plans
+// with the true pose (ideal), apart from it under the EKF's estimate (gazebo).
+TEST(NavigationEpisodeTest, TrueTrackingErrorIsTheEstimatedOneWithoutAnEstimator) {
+  const World world = WorldSet::Parse("gen:1:1", std::nullopt).Load(0);
+  NavigationEpisode ideal(world, ProfileConfig(Profile::kIdeal), 9);
+  ideal.RunToEnd();
+  EXPECT_GT(ideal.result().tracking_samples, 50);
+  EXPECT_NEAR(ideal.result().true_tracking_error, ideal.result().tracking_error, 1e-12);
+  NavigationEpisode gazebo(world, ProfileConfig(Profile::kGazebo), 9);
+  gazebo.RunToEnd();
+  EXPECT_GT(gazebo.result().true_tracking_error, 0.0);
+  EXPECT_NE(gazebo.result().true_tracking_error, gazebo.result().tracking_error);
+  EXPECT_LT(std::abs(gazebo.result().true_tracking_error - gazebo.result().tracking_error), 0.05);
+}
+
 TEST(NavigationEpisodeTest, Fc50AndFc10BothNavigateABarnLikeWorld) {
   const World world = WorldSet::Parse("gen:1:1", std::nullopt).Load(0);
   for (ControllerKind controller : {ControllerKind::kFc10, ControllerKind::kFc50}) {

@@ -20,7 +20,14 @@ TEST(CompensationFaceTest, SpecHasThePapersKeys) {
                                             "obs:velocity", "obs:feedforward"}));
   EXPECT_EQ(spec.observation[1].shape, (std::vector<int64_t>{5, 3}));
   EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
+  std::vector<std::string> info;
+  for (const ArraySpec& a : spec.info) info.push_back(a.key);
+  EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
+                                            "info:navigation_done", "info:tracking_error",
+                                            "info:tracking_error_true", "info:time",
+                                            "info:world"}));
   EXPECT_THROW(CompensationSpec({{"w_tracking", 3.0}}), std::invalid_argument);
+  EXPECT_THROW(CompensationSpec({{"w_effort", 0.5}}), std::invalid_argument);
   EXPECT_THROW(CompensationSpec({{"planner_latency", 1e300}}), std::invalid_argument);
   EXPECT_THROW(
       CompensationSpec({{"param_names", std::vector<std::string>{"max_vel_x", "max_vel_x"}},
@@ -129,6 +136,46 @@ TEST(CompensationFaceTest, ZeroFeedbackIsTheFeedforwardController) {
   EXPECT_EQ(reference.robot_pose().y, face.episode()->robot_pose().y);
 }
 
+// Planning cycles without a valid trajectory offer no window: every window starts with one,
+// and the navigation time runs on past the skipped cycles.
+TEST(CompensationFaceTest, WindowsWithoutATrajectoryAreSkipped) {
+  CompensationFace face(
+      {{"world_set", std::string("gen:2:3")},
+       {"param_names", std::vector<std::string>{"max_vel_x", "weight_obstacle", "inflation_radius"}},
+       {"param_values", std::vector<double>{2.0, 1.0, 0.1}}});
+  Observation obs;
+  Info info;
+  face.Reset(5, {ResetOptions{1}}, &obs, &info);
+  double skipped = 0;
+  for (int window = 0; window < 40; ++window) {
+    ASSERT_NE(face.episode()->band(), nullptr) << "window " << window;
+    const double start = face.episode()->time();
+    for (int s = 0; s < 5; ++s) face.Step({0.0f, 0.0f}, &obs, &info);
+    face.Reset(std::nullopt, {}, &obs, &info);
+    if (face.episode()->time() < start) break;  // a new navigation episode
+    skipped += face.episode()->time() - start - 0.1;
+  }
+  EXPECT_GT(skipped, 1.0);
+}
+
+// w_effort adds a penalty on the squared normalised feedback; the true-pose error is the
+// estimated one in the ideal profile (no estimator).
+TEST(CompensationFaceTest, TheEffortTermAndTheTruePoseError) {
+  CompensationFace face({{"world_set", std::string("gen:2:3")},
+                         {"profile", std::string("ideal")},
+                         {"w_effort", -2.0}});
+  Observation obs;
+  Info info;
+  face.Reset(3, {}, &obs, &info);
+  const std::vector<float> action = {0.5f, -0.25f};
+  for (int s = 0; s < 5; ++s) {
+    const StepOutcome out = face.Step(action, &obs, &info);
+    const double error = std::get<double>(info[4].second);
+    EXPECT_NEAR(out.reward, -10.0 * error - 2.0 * (0.25 + 0.0625), 1e-9);
+    EXPECT_NEAR(std::get<double>(info[5].second), error, 1e-12);
+  }
+}
+
 TEST(CompensationFaceTest, FeedbackChangesTheMotionAndIsScaled) {
   auto final_yaw = [](float dw) {
     CompensationFace face({{"world_set", std::string("gen:2:3")},
@@ -141,11 +188,14 @@ TEST(CompensationFaceTest, FeedbackChangesTheMotionAndIsScaled) {
     return obs[3][2];  // yaw relative to the tracking episode's start
   };
   const float none = final_yaw(0.0f), left = final_yaw(1.0f), right = final_yaw(-1.0f);
-  // dw = +-1 rad/s for 0.1 s from rest: at most 0.1 rad more turn, less while the yaw rate
-  // ramps up (25 rad/s^2) and the wheels take up the slip.
-  EXPECT_GT(left - none, 0.02f);
-  EXPECT_LT(left - none, 0.1f);
-  EXPECT_LT(right - none, -0.02f);
+  // dw = +-1 rad/s asked for 0.1 s: the command may leave the feedforward's by no more than
+  // TEB's acc_lim_theta (3.5 rad/s^2) allows from the last command, 0.07 rad/s per 0.02 s
+  // tick, so at most 0.02 s x (0.07 + 0.14 + ... + 0.35) = 0.021 rad more turn (less while
+  // the wheels take up the slip); without the bound it was up to 0.1 rad.
+  EXPECT_GT(left - none, 0.005f);
+  EXPECT_LT(left - none, 0.0215f);
+  EXPECT_LT(right - none, -0.005f);
+  EXPECT_GT(right - none, -0.0215f);
   CompensationFace face({});
   Observation obs;
   Info info;

@@ -4,12 +4,18 @@
 
 #include "envs/faces/compensation_face.h"
 #include "envs/faces/tuning_face.h"
+#include "worlds/world_set.h"
 #include "tests/cpp/envs/faces/policy_builder.h"
 
 namespace barn {
 namespace {
 
 using testing::BuildPolicy;
+
+struct PolicyInputSpecLocal {
+  std::string key;
+  int size;
+};
 
 std::shared_ptr<const Policy> Load(const std::string& bytes) {
   return std::make_shared<const Policy>(Policy::Parse(bytes));
@@ -79,6 +85,81 @@ TEST(FrozenPoliciesTest, TuningPolicySetsTheParametersUnderTheCompensationFace) 
                                                  {{"tuned_params", {"max_vel_x"}}},
                                                  {{"param_low", {0.2}}, {"param_high", {1.5}}}))),
       std::invalid_argument);  // two outputs for one parameter
+}
+
+// The compensation face and the engine's frozen compensator share one window logic: the
+// same policy, world and seed through both give the same observations at the same instants,
+// windows without a trajectory left out of both (the face skips them, the compensator
+// withholds its feedback there).
+TEST(FrozenPoliciesTest, TheFrozenCompensatorSeesWhatTheFaceShowed) {
+  // A policy that reacts to the window's inputs, so that a difference in any of them would
+  // change the motion as well.
+  const std::vector<PolicyInputSpecLocal> inputs = {
+      {"obs:waypoints", 15}, {"obs:step", 1}, {"obs:pose", 3}, {"obs:feedforward", 2}};
+  std::vector<testing::PolicyInputSpec> specs;
+  int width = 0;
+  for (const auto& i : inputs) specs.push_back({i.key, i.size}), width += i.size;
+  std::vector<float> weight(static_cast<size_t>(2 * width));
+  for (size_t i = 0; i < weight.size(); ++i) weight[i] = 0.05f * static_cast<float>((i * 7) % 11) - 0.25f;
+  const auto policy = Load(BuildPolicy("compensation", specs, 2, weight, {0.1f, -0.2f}));
+  // Full speed with weight_obstacle 1 and inflation 0.1 gets the stack stuck in front of
+  // obstacles (every plan infeasible, the robot stopped) for part of the run.
+  const ConfigMap config{
+      {"world_set", std::string("gen:2:3")},
+      {"param_names", std::vector<std::string>{"max_vel_x", "weight_obstacle", "inflation_radius"}},
+      {"param_values", std::vector<double>{2.0, 1.0, 0.1}}};
+  const uint64_t seed = 5;
+
+  using Seen = std::vector<std::pair<double, std::map<std::string, std::vector<float>>>>;
+  Seen by_face;
+  CompensationFace face(config);
+  Observation obs;
+  Info info;
+  face.Reset(seed, {ResetOptions{1}}, &obs, &info);
+  auto as_map = [&] {
+    std::map<std::string, std::vector<float>> m;
+    for (size_t i = 0; i < face.spec().observation.size(); ++i)
+      m[face.spec().observation[i].key] = obs[i];
+    return m;
+  };
+  // The whole navigation episode: when it ends the face's next reset starts another world.
+  int windows = 0;
+  while (true) {
+    for (int step = 0; step < kCompensationSteps; ++step) {
+      by_face.emplace_back(face.episode()->time(), as_map());
+      const StepOutcome out = face.Step(policy->Act(by_face.back().second), &obs, &info);
+      if (out.terminated || out.truncated) break;
+    }
+    ++windows;
+    if (face.episode()->done()) break;
+    const double before = face.episode()->time();
+    face.Reset(std::nullopt, {}, &obs, &info);
+    if (face.episode()->time() < before) break;  // it ended while windows were skipped
+  }
+
+  Seen by_engine;
+  NavigationEpisode episode(WorldSet::Parse("gen:2:3", std::nullopt).Load(1),
+                            CompensationNavigation(config), Random(seed).NextU64());
+  FrozenCompensator compensator(policy);
+  compensator.Attach(&episode);
+  compensator.set_observer([&](double time, const std::map<std::string, std::vector<float>>& o) {
+    by_engine.emplace_back(time, o);
+  });
+  episode.SetFeedbackPolicy(&compensator);
+  episode.RunToEnd();
+
+  // Windows the face skipped: the episode's planning cycles that offered none.
+  const int cycles = static_cast<int>(std::lround(episode.time() / 0.1));
+  EXPECT_GT(windows, 10);
+  EXPECT_GT(cycles - windows, 100) << "windows without a trajectory were skipped";
+  for (size_t i = 0; i < std::min(by_face.size(), by_engine.size()); ++i) {
+    ASSERT_EQ(by_engine[i].first, by_face[i].first) << "observation " << i;
+    for (const auto& [key, values] : by_face[i].second) {
+      ASSERT_EQ(by_engine[i].second.at(key), values) << key << " of observation " << i;
+    }
+  }
+  ASSERT_EQ(by_engine.size(), by_face.size());
+  EXPECT_EQ(episode.result().status, EpisodeStatus::kTimeout);
 }
 
 }  // namespace

@@ -9,6 +9,16 @@ namespace {
 
 std::string Key(const ArraySpec& spec) { return spec.key; }
 
+// An info value by its key (the info is an ordered list of key-value pairs).
+template <class T>
+T InfoValue(const Info& info, const std::string& key) {
+  for (const auto& [name, value] : info) {
+    if (name == key) return std::get<T>(value);
+  }
+  ADD_FAILURE() << "no info '" << key << "'";
+  return T{};
+}
+
 TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
   const FaceSpec spec = TuningSpec({});
   EXPECT_EQ(spec.name, "tuning");
@@ -24,8 +34,11 @@ TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
   std::vector<std::string> info;
   for (const ArraySpec& a : spec.info) info.push_back(Key(a));
   EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
-                                            "info:time", "info:score", "info:tracking_error",
-                                            "info:world", "info:params"}));
+                                            "info:stuck", "info:time", "info:score",
+                                            "info:tracking_error", "info:world", "info:params"}));
+  // The judge ends every episode (at most 100 s after the clock starts within the first
+  // 100 s): the step bound never cuts one short.
+  EXPECT_EQ(spec.max_episode_steps, 200);
 }
 
 TEST(TuningFaceTest, ConfigChangesTheSpec) {
@@ -143,7 +156,7 @@ TEST(TuningFaceTest, StepsAreOneSecondAndRewardTracksProgress) {
     before = distance();
   }
   EXPECT_DOUBLE_EQ(face.episode()->GetParameter("max_vel_x"), 1.1);  // the mid-range action
-  EXPECT_EQ(std::get<std::vector<double>>(info[7].second)[0], 1.1);
+  EXPECT_EQ(InfoValue<std::vector<double>>(info, "params")[0], 1.1);
 }
 
 TEST(TuningFaceTest, ReachingTheGoalTerminatesWithTheArrivalReward) {
@@ -158,30 +171,80 @@ TEST(TuningFaceTest, ReachingTheGoalTerminatesWithTheArrivalReward) {
     ++steps;
   } while (!out.terminated && !out.truncated && steps < 100);
   ASSERT_TRUE(out.terminated);
-  EXPECT_TRUE(std::get<bool>(info[0].second));  // success
+  EXPECT_TRUE(InfoValue<bool>(info, "success"));
   EXPECT_NEAR(out.reward, -1 + 20, 1e-12);
-  EXPECT_GT(std::get<double>(info[4].second), 0.1);                           // score
+  EXPECT_GT(InfoValue<double>(info, "score"), 0.1);
   EXPECT_THROW(face.Step({0, 0, 0, 0}, &obs, &info), std::invalid_argument);  // must reset
 }
 
-TEST(TuningFaceTest, TheTimeLimitTruncates) {
-  TuningFace face({{"world_set", std::string("gen:2:1")},
-                   {"tuned_params", std::vector<std::string>{"max_vel_x"}},
-                   {"param_low", std::vector<double>{0.05}},
-                   {"param_high", std::vector<double>{0.06}}});
-  Observation obs;
-  Info info;
-  face.Reset(1, {}, &obs, &info);
-  StepOutcome out;
-  int steps = 0;
-  do {
-    out = face.Step({-1.0f}, &obs, &info);
-    ++steps;
-  } while (!out.terminated && !out.truncated && steps < 200);
-  EXPECT_TRUE(out.truncated);
-  EXPECT_FALSE(out.terminated);
-  EXPECT_TRUE(std::get<bool>(info[2].second));  // timeout
-  EXPECT_GE(steps, 100);
+// A robot too slow to arrive: the judge's 100 s limit ends the episode, as barn-eval scores
+// the run (a timeout), terminated by default and truncated with timeout_terminates off.
+TEST(TuningFaceTest, TheTimeLimitEndsTheEpisodeAsTheJudgeDoes) {
+  for (const bool terminates : {true, false}) {
+    TuningFace face({{"world_set", std::string("gen:2:1")},
+                     {"tuned_params", std::vector<std::string>{"max_vel_x"}},
+                     {"param_low", std::vector<double>{0.05}},
+                     {"param_high", std::vector<double>{0.06}},
+                     {"timeout_terminates", terminates}});
+    Observation obs;
+    Info info;
+    face.Reset(1, {}, &obs, &info);
+    StepOutcome out;
+    int steps = 0;
+    do {
+      out = face.Step({-1.0f}, &obs, &info);
+      ++steps;
+    } while (!out.terminated && !out.truncated && steps < 300);
+    EXPECT_EQ(out.terminated, terminates);
+    EXPECT_EQ(out.truncated, !terminates);
+    EXPECT_TRUE(InfoValue<bool>(info, "timeout"));
+    EXPECT_FALSE(InfoValue<bool>(info, "stuck"));
+    EXPECT_DOUBLE_EQ(InfoValue<double>(info, "time"), 100.0);  // the judge's clock
+    EXPECT_GE(steps, 100);
+    EXPECT_LE(steps, 200);
+  }
+}
+
+// With stuck_seconds the episode ends once the stack has stopped for that long with every
+// plan infeasible, with the step penalties of the rest of the time limit; never while the
+// robot moves or plans.
+TEST(TuningFaceTest, AStuckRobotEndsTheEpisodeWithTheRestOfItsPenalties) {
+  // weight_obstacle 1 and inflation 0.1 at full speed: the corner that gets stuck in most
+  // worlds (8 % success on training worlds).
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    TuningFace face({{"world_set", std::string("gen:3:6")}, {"stuck_seconds", 5.0}});
+    Observation obs;
+    Info info;
+    face.Reset(seed, {}, &obs, &info);
+    const Point2 goal = face.episode()->world().goal;
+    auto distance = [&] {
+      const Pose2 p = face.episode()->robot_pose();
+      return std::hypot(goal.x - p.x, goal.y - p.y);
+    };
+    StepOutcome out;
+    int steps = 0;
+    double before = 0, after = distance();
+    do {
+      before = after;
+      out = face.Step({1.0f, 1.0f, -1.0f, -1.0f}, &obs, &info);
+      after = distance();
+      ++steps;
+    } while (!out.terminated && !out.truncated);
+    if (!InfoValue<bool>(info, "stuck")) continue;
+    EXPECT_TRUE(out.terminated);
+    EXPECT_FALSE(out.truncated);
+    EXPECT_FALSE(InfoValue<bool>(info, "timeout"));
+    EXPECT_TRUE(face.episode()->at_rest());
+    EXPECT_GE(face.episode()->infeasible_for(), 5.0 - 1e-9);
+    EXPECT_LT(steps, 100);
+    // This step's reward, and the penalties of the seconds left until the 100 s limit.
+    const double left = 100.0 - face.episode()->judge_elapsed();
+    EXPECT_GT(left, 1.0);
+    EXPECT_NEAR(out.reward, -1.0 + (before - after) - std::ceil(left - 1e-9), 1e-9);
+    EXPECT_THROW(face.Step({0, 0, 0, 0}, &obs, &info), std::invalid_argument);
+    return;
+  }
+  FAIL() << "no episode got stuck in the corner setting";
 }
 
 TEST(TuningFaceTest, SameSeedSameEpisode) {
@@ -195,7 +258,7 @@ TEST(TuningFaceTest, SameSeedSameEpisode) {
       face.Step({0.5f, -0.2f, 0.1f, 0.3f}, &obs, &info);
       trace.insert(trace.end(), obs[0].begin(), obs[0].end());
     }
-    return std::make_pair(trace, std::get<std::string>(info[6].second));
+    return std::make_pair(trace, InfoValue<std::string>(info, "world"));
   };
   const auto a = run(11), b = run(11), c = run(12);
   EXPECT_EQ(a.first, b.first);
