@@ -44,6 +44,15 @@ int List(const Arguments& args) {
   return 0;
 }
 
+// Whether the set is valid (its name, and the dataset a BARN set needs) without loading a
+// world: its size and first and last world ids.
+int Check(const Arguments& args) {
+  const WorldSet set = OpenSet(args);
+  std::printf("%s: %d worlds (%s .. %s)\n", args.worlds.c_str(), set.size(), set.WorldId(0).c_str(),
+              set.WorldId(set.size() - 1).c_str());
+  return 0;
+}
+
 int Show(const Arguments& args) {
   const WorldSet set = OpenSet(args);
   if (args.world >= set.size()) {
@@ -148,6 +157,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   app.fallthrough();  // --worlds and --data after the command too
   CLI::App* list = app.add_subcommand("list", "one line per world of the set");
+  CLI::App* check =
+      app.add_subcommand("check", "whether the set is valid, and its size (loads no world)");
   CLI::App* show = app.add_subcommand("show", "one world of the set as text (and a picture)");
   show->add_option("N", args.world, "the world's position in the set")
       ->required()
@@ -165,9 +176,10 @@ int main(int argc, char** argv) {
   CLI::App* metrics = app.add_subcommand("metrics", "the five BARN difficulty metrics per world");
   return RunCommandLine(app, argc, argv, [&] {
     if (list->parsed()) return List(args);
+    if (check->parsed()) return Check(args);
     if (show->parsed()) return Show(args);
     if (generate->parsed()) return Generate(args);
     if (metrics->parsed()) return Metrics(args);
-    throw UsageError("no command given (list, show, generate or metrics)");
+    throw UsageError("no command given (list, check, show, generate or metrics)");
   });
 }

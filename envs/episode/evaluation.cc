@@ -103,8 +103,10 @@ bool DecodeRecord(const std::string& line, int* position, WorldRecord* record) {
       run.tracking_error_true = r.at("tracking_error_true").get<double>();
       run.sim_seconds = r.at("sim_seconds").get<double>();
       run.diagnostics = {d.at("local_planner_failures").get<long>(),
-                         d.at("failed_global_plans").get<long>(), d.at("recoveries").get<long>(),
-                         d.at("aborted").get<bool>(), d.at("mean_bands").get<double>(),
+                         d.at("failed_global_plans").get<long>(),
+                         d.at("recoveries").get<long>(),
+                         d.at("aborted").get<bool>(),
+                         d.at("mean_bands").get<double>(),
                          d.at("longest_infeasible_span").get<double>()};
       record->runs.push_back(run);
     }
@@ -154,11 +156,14 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
     outcome.tracking_error = result.tracking_error;
     outcome.tracking_error_true = result.true_tracking_error;
     outcome.sim_seconds = result.sim_seconds;
-    outcome.diagnostics = {
-        c.infeasible_plans, c.failed_global_plans, c.recoveries, c.aborted,
-        c.planner_calls > 0 ? static_cast<double>(c.bands) / static_cast<double>(c.planner_calls)
-                            : 0.0,
-        c.longest_infeasible_span};
+    outcome.diagnostics = {c.infeasible_plans,
+                           c.failed_global_plans,
+                           c.recoveries,
+                           c.aborted,
+                           c.planner_calls > 0
+                               ? static_cast<double>(c.bands) / static_cast<double>(c.planner_calls)
+                               : 0.0,
+                           c.longest_infeasible_span};
     record.runs.push_back(outcome);
     if (!options.render_dir.empty()) {
       trajectories.push_back(episode.trajectory());
@@ -334,11 +339,13 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
   for (const WorldRecord& world : report.worlds) {
     Json runs = Json::array();
     for (const RunRecord& r : world.runs) {
-      Json run = {
-          {"success", r.success},           {"collision", r.collision},
-          {"timeout", r.timeout},           {"time", ReportNumber(r.time)},
-          {"score", ReportNumber(r.score)}, {"tracking_error", ReportNumber(r.tracking_error)},
-          {"tracking_error_true", ReportNumber(r.tracking_error_true)}};
+      Json run = {{"success", r.success},
+                  {"collision", r.collision},
+                  {"timeout", r.timeout},
+                  {"time", ReportNumber(r.time)},
+                  {"score", ReportNumber(r.score)},
+                  {"tracking_error", ReportNumber(r.tracking_error)},
+                  {"tracking_error_true", ReportNumber(r.tracking_error_true)}};
       if (options.diagnostics) {
         Json d = DiagnosticsToJson(r.diagnostics);
         d["mean_bands"] = ReportNumber(r.diagnostics.mean_bands);

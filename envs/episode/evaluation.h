@@ -40,9 +40,9 @@ struct EvaluationOptions {
 struct RunDiagnostics {
   long local_planner_failures = 0;  // TEB cycles without a valid command
   long failed_global_plans = 0;
-  long recoveries = 0;    // move_base recovery behaviours started
-  bool aborted = false;   // move_base gave up on the goal
-  double mean_bands = 0;  // TEB bands (homotopy classes) per cycle
+  long recoveries = 0;                 // move_base recovery behaviours started
+  bool aborted = false;                // move_base gave up on the goal
+  double mean_bands = 0;               // TEB bands (homotopy classes) per cycle
   double longest_infeasible_span = 0;  // s, the longest run of consecutive infeasible plans
 };
 

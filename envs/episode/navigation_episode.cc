@@ -512,9 +512,9 @@ bool NavigationEpisode::ActivatePendingPlan() {
     plan_time_ = pending_plan_->planned_at;
     plan_pose_ = pending_plan_->planned_from;
     const Pose2 target = band_.PoseAtTime(config_.tracking_horizon);
-    tracking_targets_.push_back(
-        {target, CarryOnto(plan_pose_, pending_plan_->planned_from_true, target),
-         plan_time_ + config_.tracking_horizon});
+    tracking_targets_.push_back({target,
+                                 CarryOnto(plan_pose_, pending_plan_->planned_from_true, target),
+                                 plan_time_ + config_.tracking_horizon});
     EndInfeasibleSpan();
   } else {
     ++counters_.infeasible_plans;

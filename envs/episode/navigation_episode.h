@@ -247,7 +247,7 @@ class NavigationEpisode {
     double planned_at;  // s
     Pose2 planned_from;
     Pose2 planned_from_true;  // the true pose at that moment (for the true tracking error)
-    long activation_step;  // physics step at which it becomes current
+    long activation_step;     // physics step at which it becomes current
   };
   std::optional<PendingPlan> pending_plan_;
   long latency_steps_ = 0;

@@ -21,10 +21,10 @@ Pose2 RelativeTo(const Pose2& origin, const Pose2& pose);
 // starts without a valid trajectory is inactive: the stack commands a stop, and the
 // feedback is withheld for the whole window (the face skips such windows).
 struct TrackingWindow {
-  Pose2 start_pose;  // the estimated pose (the planning frame's) at the window's start
+  Pose2 start_pose;       // the estimated pose (the planning frame's) at the window's start
   Pose2 start_true_pose;  // the true pose then (for the true-pose tracking error)
   std::vector<Pose2>
-      waypoints;  // band poses at (j + 1) * step_seconds after now, in the start frame
+      waypoints;          // band poses at (j + 1) * step_seconds after now, in the start frame
   double start_time = 0;  // s
   int step = 0;
   bool active = false;  // a valid trajectory at the start

@@ -88,8 +88,8 @@ StepOutcome TuningFace::Step(const std::vector<float>& action, Observation* obs,
     const double left = episode_->config().timeout - episode_->judge_elapsed();
     out.reward += weights_.step_penalty * std::ceil(left / spec_.step_seconds - 1e-9);
   }
-  out.terminated = result.success || result.collision || stuck_ ||
-                   (result.timeout && timeout_terminates_);
+  out.terminated =
+      result.success || result.collision || stuck_ || (result.timeout && timeout_terminates_);
   out.truncated = result.timeout && !timeout_terminates_;
   Observe(obs);
   Describe(info);

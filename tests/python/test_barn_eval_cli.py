@@ -33,7 +33,7 @@ def test_report_has_the_documented_schema_and_averages(barn_eval, tmp_path):
                  "--param", "max_vel_x=1.2", "--render", tmp_path / "pictures")
     report = json.loads(out.read_text())
     assert [w["world"] for w in report["worlds"]] == ["gen:3:0", "gen:3:1", "gen:3:2"]
-    keys = {"success", "collision", "timeout", "time", "score", "tracking_error"}
+    keys = {"success", "collision", "timeout", "time", "score", "tracking_error", "tracking_error_true"}
     for world in report["worlds"]:
         assert len(world["runs"]) == 2
         for r in world["runs"]:

@@ -85,6 +85,8 @@ def test_show_on_the_real_dataset_matches_its_files(barn_worlds, barn_data_dir):
     (["--worlds", "barn:all", "list"], "BARN_DATA_DIR"),
     (["--worlds", "gen:1", "list"], "gen:SEED:COUNT"),
     (["--worlds", "nowhere", "list"], "unknown set"),
+    (["--worlds", "barn:vall", "check"], "a BARN world index (or all, test, train, val, fit)"),
+    (["--worlds", "barn:val", "check"], "BARN_DATA_DIR"),
     (["generate", "--seed", "1"], "--count is required"),
     (["generate", "--seed", "-3", "--count", "1", "--out", "/tmp/x"], "--seed"),
     (["--bogus"], "not expected: --bogus"),
@@ -95,6 +97,12 @@ def test_bad_arguments_get_a_clear_error(barn_worlds, args, needle):
     result = run(barn_worlds, *args, check=False)
     assert result.returncode == 2, result.stderr
     assert needle in result.stderr
+
+
+def test_check_validates_a_set_without_loading_its_worlds(barn_worlds):
+    # gen:0:100000 would take minutes to generate; checking it does not generate any.
+    result = run(barn_worlds, "--worlds", "gen:0:100000", "check")
+    assert result.stdout.strip() == "gen:0:100000: 100000 worlds (gen:0:0 .. gen:0:99999)"
 
 
 def test_a_dataset_directory_that_is_not_one_is_named(barn_worlds, tmp_path):

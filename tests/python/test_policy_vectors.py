@@ -32,5 +32,13 @@ def test_regenerating_gives_the_committed_files(tmp_path, monkeypatch):
     gen = load_generator()
     monkeypatch.setattr(gen, "HERE", tmp_path)
     gen.main()
-    for name in ("policy_mlp.msgpack", "policy_mlp_cases.msgpack"):
-        assert (tmp_path / name).read_bytes() == (PROTO / "vectors" / name).read_bytes()
+    # The policy and the inputs come from the seeded generator: the same bytes anywhere.
+    assert (tmp_path / "policy_mlp.msgpack").read_bytes() == (PROTO / "vectors" / "policy_mlp.msgpack").read_bytes()
+    fresh = msgpack.unpackb((tmp_path / "policy_mlp_cases.msgpack").read_bytes(), raw=False)
+    committed = msgpack.unpackb((PROTO / "vectors" / "policy_mlp_cases.msgpack").read_bytes(), raw=False)
+    assert len(fresh) == len(committed) == 8
+    for new, old in zip(fresh, committed, strict=True):
+        assert new["inputs"] == old["inputs"]
+        # The expected outputs are a float32 forward pass: its last bits follow the machine's
+        # BLAS and libm (an AVX-512 Intel and an AVX2 AMD machine differ there).
+        np.testing.assert_allclose(gen.read(new["expected"]), gen.read(old["expected"]), rtol=0, atol=1e-6)

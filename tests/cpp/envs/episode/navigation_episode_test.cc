@@ -200,8 +200,7 @@ class SaturatingFeedback : public FeedbackPolicy {
   }
   const NavigationEpisode* episode_;
   int calls = 0;
-  double feedforward_linear = 0, feedforward_angular = 0, previous_linear = 0,
-         previous_angular = 0;
+  double feedforward_linear = 0, feedforward_angular = 0, previous_linear = 0, previous_angular = 0;
 };
 
 TEST(NavigationEpisodeTest, Rc50BoundsTheFeedbackByThePlannersLimits) {
@@ -226,10 +225,10 @@ TEST(NavigationEpisodeTest, Rc50BoundsTheFeedbackByThePlannersLimits) {
     EXPECT_LE(std::abs(w), std::max(std::abs(ff_w), config.teb.max_vel_theta) + tolerance);
     EXPECT_LE(v, std::max(ff_v, feedback.previous_linear + config.teb.acc_lim_x * dt) + tolerance);
     EXPECT_GE(v, std::min(ff_v, feedback.previous_linear - config.teb.acc_lim_x * dt) - tolerance);
-    EXPECT_LE(w, std::max(ff_w, feedback.previous_angular + config.teb.acc_lim_theta * dt) +
-                     tolerance);
-    EXPECT_GE(w, std::min(ff_w, feedback.previous_angular - config.teb.acc_lim_theta * dt) -
-                     tolerance);
+    EXPECT_LE(
+        w, std::max(ff_w, feedback.previous_angular + config.teb.acc_lim_theta * dt) + tolerance);
+    EXPECT_GE(
+        w, std::min(ff_w, feedback.previous_angular - config.teb.acc_lim_theta * dt) - tolerance);
   }
   EXPECT_GT(moved_by_feedback, 100);
 }

@@ -22,10 +22,10 @@ TEST(CompensationFaceTest, SpecHasThePapersKeys) {
   EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
   std::vector<std::string> info;
   for (const ArraySpec& a : spec.info) info.push_back(a.key);
-  EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
-                                            "info:navigation_done", "info:tracking_error",
-                                            "info:tracking_error_true", "info:time",
-                                            "info:world"}));
+  EXPECT_EQ(info,
+            (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
+                                      "info:navigation_done", "info:tracking_error",
+                                      "info:tracking_error_true", "info:time", "info:world"}));
   EXPECT_THROW(CompensationSpec({{"w_tracking", 3.0}}), std::invalid_argument);
   EXPECT_THROW(CompensationSpec({{"w_effort", 0.5}}), std::invalid_argument);
   EXPECT_THROW(CompensationSpec({{"planner_latency", 1e300}}), std::invalid_argument);
@@ -139,10 +139,10 @@ TEST(CompensationFaceTest, ZeroFeedbackIsTheFeedforwardController) {
 // Planning cycles without a valid trajectory offer no window: every window starts with one,
 // and the navigation time runs on past the skipped cycles.
 TEST(CompensationFaceTest, WindowsWithoutATrajectoryAreSkipped) {
-  CompensationFace face(
-      {{"world_set", std::string("gen:2:3")},
-       {"param_names", std::vector<std::string>{"max_vel_x", "weight_obstacle", "inflation_radius"}},
-       {"param_values", std::vector<double>{2.0, 1.0, 0.1}}});
+  CompensationFace face({{"world_set", std::string("gen:2:3")},
+                         {"param_names", std::vector<std::string>{"max_vel_x", "weight_obstacle",
+                                                                  "inflation_radius"}},
+                         {"param_values", std::vector<double>{2.0, 1.0, 0.1}}});
   Observation obs;
   Info info;
   face.Reset(5, {ResetOptions{1}}, &obs, &info);

@@ -4,8 +4,8 @@
 
 #include "envs/faces/compensation_face.h"
 #include "envs/faces/tuning_face.h"
-#include "worlds/world_set.h"
 #include "tests/cpp/envs/faces/policy_builder.h"
+#include "worlds/world_set.h"
 
 namespace barn {
 namespace {
@@ -100,7 +100,8 @@ TEST(FrozenPoliciesTest, TheFrozenCompensatorSeesWhatTheFaceShowed) {
   int width = 0;
   for (const auto& i : inputs) specs.push_back({i.key, i.size}), width += i.size;
   std::vector<float> weight(static_cast<size_t>(2 * width));
-  for (size_t i = 0; i < weight.size(); ++i) weight[i] = 0.05f * static_cast<float>((i * 7) % 11) - 0.25f;
+  for (size_t i = 0; i < weight.size(); ++i)
+    weight[i] = 0.05f * static_cast<float>((i * 7) % 11) - 0.25f;
   const auto policy = Load(BuildPolicy("compensation", specs, 2, weight, {0.1f, -0.2f}));
   // Full speed with weight_obstacle 1 and inflation 0.1 gets the stack stuck in front of
   // obstacles (every plan infeasible, the robot stopped) for part of the run.
