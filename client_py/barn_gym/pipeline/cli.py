@@ -15,6 +15,7 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
+from barn_gym.errors import ServerNotFound
 from barn_gym.pipeline import config as cfg
 
 SAVED_CONFIG = "config.toml"
@@ -58,7 +59,7 @@ def prepare_folder(root: pathlib.Path, config: dict[str, Any], resume: bool, for
 
 
 def run_pipeline(root: pathlib.Path, config: dict[str, Any], stages: list[str], seed: int,
-                 force: bool) -> dict[str, Any]:
+                 force: bool, resume: bool = False) -> dict[str, Any]:
     from barn_gym.pipeline.stages import RUNNERS, stage_done
 
     records = {}
@@ -68,10 +69,14 @@ def run_pipeline(root: pathlib.Path, config: dict[str, Any], stages: list[str], 
             print(f"barn-train: {stage} is done ({folder / 'stage.json'}): skipped", file=sys.stderr, flush=True)
             records[stage] = json.loads((folder / "stage.json").read_text())
             continue
-        if folder.exists():
-            shutil.rmtree(folder)  # a half-finished or forced stage starts clean
-        print(f"barn-train: {stage} (seed {seed}) -> {folder}", file=sys.stderr, flush=True)
-        records[stage] = RUNNERS[stage](root, config, seed)
+        from barn_gym.pipeline.td3_stage import CHECKPOINT
+
+        going_on = resume and not force and (folder / CHECKPOINT / "state.pkl").is_file()
+        if folder.exists() and not going_on:
+            shutil.rmtree(folder)  # a half-finished (without a checkpoint) or forced stage starts clean
+        print(f"barn-train: {stage} (seed {seed}) -> {folder}" + (" (going on from its checkpoint)"
+                                                                 if going_on else ""), file=sys.stderr, flush=True)
+        records[stage] = RUNNERS[stage](root, config, seed, going_on)
         print(f"barn-train: {stage} done in {records[stage]['seconds']:.0f} s", file=sys.stderr, flush=True)
     summary = stage_summary(records, seed)
     (root / "stages.txt").write_text(summary + "\n")
@@ -84,7 +89,12 @@ def stage_summary(records: dict[str, dict[str, Any]], seed: int) -> str:
     lines = [f"seed {seed}: {'stage':<5} {'wall s':>8} {'env steps':>10} {'env st/s':>9} {'grad steps':>10} "
              f"{'grad st/s':>9}  check / figure"]
     for stage, r in records.items():
-        if stage == "vae":
+        if stage == "fixed":
+            v = r["validation"]
+            lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {r['evaluations']:>10} {'':>9} {'':>10} "
+                         f"{'':>9}  settings evaluated; the best on {r['validation_world_set']}: success "
+                         f"{v['success']:.3f}, time {v['time']:.1f} s, score {v['score']:.3f}")
+        elif stage == "vae":
             note = (f"held-out RMSE {r['held_out_rmse_m']:.4f} m over {r['held_out_scans']} scans; "
                     f"encoder |PyTorch - C++| {r['encoder_check_max_abs_difference']:.1e}")
             lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {r['scans']:>10} {'':>9} {'':>10} {'':>9}  "
@@ -113,6 +123,17 @@ def aggregate(out: pathlib.Path, config: dict[str, Any], seeds: list[int]) -> No
     print(f"\nTable I over seeds {', '.join(map(str, seeds))} (mean ± std):\n{markdown(table)}", flush=True)
 
 
+TRAINING_PACKAGES = ("torch", "stable_baselines3", "tqdm", "tensorboard", "matplotlib")
+
+
+def missing_training_packages() -> list[str]:
+    """The training extra's packages that are not installed (checked before anything is
+    written: `pip install barn-gym` without [train] installs barn-train too)."""
+    import importlib.util
+
+    return [name for name in TRAINING_PACKAGES if importlib.util.find_spec(name) is None]
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="barn-train", description=__doc__.split("\n\n")[0])
     parser.add_argument("config", help="the TOML config (e.g. the package's configs/demo.toml or paper.toml, "
@@ -126,6 +147,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--resume", action="store_true", help="continue the run in --out, skipping finished stages")
     parser.add_argument("--force", action="store_true", help="redo the selected stages even where they are done")
     args = parser.parse_args(argv)
+    missing = missing_training_packages()
+    if missing:
+        raise SystemExit(f"barn-train needs the client's training extra (missing: {', '.join(missing)}): "
+                         "pip install 'barn-gym[train]' (or ./client_py[train] from a checkout); nothing was "
+                         "written")
     try:
         path = cfg.builtin(args.config) if args.config in ("demo", "paper") else pathlib.Path(args.config)
         config = cfg.load(path)
@@ -134,8 +160,11 @@ def main(argv: Sequence[str] | None = None) -> None:
         if args.seed < 0:
             raise cfg.ConfigError(f"--seed: expected a non-negative seed, got {args.seed}")
         out = pathlib.Path(args.out)
+        cfg.check_world_sets(config, str(path), stages)
         prepare_folder(out, config, args.resume, args.force)
     except cfg.ConfigError as error:
+        raise SystemExit(f"barn-train: {error}") from error
+    except ServerNotFound as error:
         raise SystemExit(f"barn-train: {error}") from error
     import torch
 
@@ -152,10 +181,10 @@ def main(argv: Sequence[str] | None = None) -> None:
             for seed in seed_list:
                 root = out / f"seed-{seed}"
                 prepare_folder(root, config, True, args.force)
-                run_pipeline(root, config, stages, seed, args.force)
+                run_pipeline(root, config, stages, seed, args.force, args.resume)
             aggregate(out, config, seed_list)
         else:
-            run_pipeline(out, config, stages, args.seed, args.force)
+            run_pipeline(out, config, stages, args.seed, args.force, args.resume)
     except (BarnGymError, PolicyMismatch, StageInputMissing, cfg.ConfigError, ValueError, RuntimeError) as error:
         raise SystemExit(f"barn-train: {error}") from error
     print(f"barn-train: done in {time.perf_counter() - start:.0f} s; artefacts in {out}", file=sys.stderr)

@@ -33,24 +33,52 @@ class Key:
 
 
 
+# The TD3 settings of the three learning stages. Defaults are TD3's own (Fujimoto et al.
+# 2018 and its reference implementation: lr 3e-4, batch 256, tau 0.005, policy delay 2,
+# target noise 0.2 clipped at 0.5, 256 x 256 networks, gamma 0.99) or, where TD3 leaves it
+# open, the APPLR tuners' (Daffan/ros_jackal configs: n-step 4, exploration noise 0.2
+# decayed to 0.05, a buffer of 2e5, one gradient step per env step); configs/paper.toml
+# says which it keeps.
 TD3_KEYS: dict[str, Key] = {
     "algo": Key("sb3", "the TD3 implementation: sb3 (stable-baselines3) or torchrl", choices=("sb3", "torchrl")),
     "steps": Key(20000, "env steps of the stage (all envs together)", low=1),
     "envs": Key(8, "server-side envs stepped as one batch", low=1, high=256),
-    "learning_starts": Key(1000, "env steps with random actions before learning", low=0),
-    "gradient_steps_ratio": Key(0.25, "gradient steps per env step (the learner's share of the time)",
+    "learning_starts": Key(1000, "env steps before learning (acted by `warmup`)", low=0),
+    "warmup": Key("random", "what acts before learning starts: random (uniform actions) or policy (the "
+                  "initial weights with the exploration noise)", choices=("random", "policy")),
+    "gradient_steps_ratio": Key(1.0, "gradient steps per env step (the learner's share of the time)",
                                 low=1e-3, high=16.0),
     "batch_size": Key(256, "minibatch size", low=1, high=65536),
     "buffer_size": Key(200000, "replay buffer capacity (transitions)", low=1),
     "net": Key([256, 256], "hidden layer widths of actor and critics"),
-    "learning_rate": Key(1e-3, "Adam learning rate of actor and critics", low=1e-7, high=1.0),
+    "learning_rate": Key(3e-4, "Adam learning rate of actor and critics", low=1e-7, high=1.0),
     "gamma": Key(0.99, "discount factor", low=0.0, high=1.0),
+    "n_steps": Key(1, "n-step returns (1: TD3's one-step targets)", low=1, high=100),
     "tau": Key(0.005, "target network soft-update rate", low=0.0, high=1.0),
-    "action_noise": Key(0.1, "std of the Gaussian exploration noise, in action units ([-1, 1])", low=0.0, high=2.0),
+    "action_noise": Key(0.1, "std of the Gaussian exploration noise at the stage's start, in action units "
+                        "([-1, 1])", low=0.0, high=2.0),
+    "action_noise_final": Key(-1.0, "its std at the stage's end, reached linearly (negative: constant "
+                              "action_noise)", low=-1.0, high=2.0),
     "policy_delay": Key(2, "critic updates per actor update (TD3)", low=1, high=100),
     "target_noise": Key(0.2, "std of the target policy smoothing noise", low=0.0, high=2.0),
     "target_noise_clip": Key(0.5, "clip of the target policy smoothing noise", low=0.0, high=2.0),
+    "validate_every": Key(0, "env steps between validations of the whole stack on [validate] (0: none)", low=0),
+    "select": Key("best", "the policy the stage exports: best (the best validation score; the last "
+                  "weights without validation) or last", choices=("best", "last")),
+}
+# The tuning face's options the pt and pt2 stages set (the face's own defaults otherwise).
+TUNING_KEYS: dict[str, Key] = {
     "observe": Key([], "extra observation keys besides the scan latent (tuning face: goal, velocity, params)"),
+    "stuck_seconds": Key(0.0, "the tuning face's stuck ending: every plan infeasible this long with the robot "
+                         "at rest ends the episode (terminated, with the step penalties left until the time "
+                         "limit); 0: off", low=0.0, high=100.0),
+    "timeout_terminates": Key(True, "the 100 s limit ends an episode as terminated (a failure, as BARN scores "
+                              "it); false: truncated and bootstrapped"),
+}
+# The compensation face's options the rc stage sets.
+COMPENSATION_KEYS: dict[str, Key] = {
+    "w_effort": Key(0.0, "the compensation face's effort weight on |a|^2 (negative; 0: the paper's reward)",
+                    low=-100.0, high=0.0),
 }
 
 SCHEMA: dict[str, dict[str, Key]] = {
@@ -58,16 +86,20 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "profile": Key("gazebo", "simulator profile (gazebo: BARN-in-Gazebo fidelity; ideal)",
                        choices=("gazebo", "ideal")),
         "planner": Key("teb", "the local planner the paper tunes", choices=("teb",)),
-        "world_set": Key("barn:train", "worlds the policies train on (see barn-worlds)"),
+        "world_set": Key("barn:fit", "worlds the policies train on (see barn-worlds)"),
         "data_dir": Key("", "the BARN dataset (default $BARN_DATA_DIR)"),
         "workers": Key(2, "barn-server worker processes", low=1, high=256),
         "torch_threads": Key(1, "torch intra-op threads of the learner", low=1, high=256),
         "laser_noise": Key(True, "Gaussian laser noise in training and evaluation"),
+        "overlap": Key(True, "env collection overlapped with learning (a round of gradient steps runs while "
+                       "the envs step)"),
+        "checkpoint_minutes": Key(5.0, "minutes between a TD3 stage's checkpoints (what --resume goes on from)",
+                                  low=0.0, high=1e6),
     },
     "vae": {
         "scans": Key(20000, "laser scans to collect (the default stack driving; at least 2: one held out)",
                      low=2),
-        "world_sets": Key(["barn:train", "gen:10000:200"], "world sets the scans come from (an equal share each)"),
+        "world_sets": Key(["barn:fit", "gen:10000:200"], "world sets the scans come from (an equal share each)"),
         "envs": Key(16, "envs collecting at once", low=1, high=256),
         "latent": Key(32, "size of the local scene vector (the VAE latent)", low=1, high=720),
         "hidden": Key([256], "hidden layer widths of the encoder (the decoder mirrors them)"),
@@ -78,18 +110,38 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "held_out": Key(0.1, "share of the scans kept out of training for the reconstruction error",
                         low=0.01, high=0.5),
     },
-    "pt": dict(TD3_KEYS),
-    "rc": dict(TD3_KEYS),
-    "pt2": dict(TD3_KEYS),
+    "fixed": {
+        "world_set": Key("barn:fit", "training worlds the constant setting is searched on"),
+        "runs": Key(1, "runs per world for each candidate", low=1, high=100),
+        "population": Key(8, "CMA-ES candidates per generation", low=2, high=256),
+        "generations": Key(6, "CMA-ES generations", low=1, high=1000),
+        "sigma": Key(0.5, "CMA-ES initial step size, in action units ([-1, 1])", low=0.01, high=2.0),
+        "finalists": Key(3, "best candidates of the search re-run on [validate]'s worlds, the best of which "
+                         "is the fixed setting", low=1, high=64),
+        "jobs": Key(2, "barn-eval worker processes", low=1, high=256),
+    },
+    "pt": {**TD3_KEYS, **TUNING_KEYS},
+    "rc": {**TD3_KEYS, **COMPENSATION_KEYS},
+    "pt2": {**TD3_KEYS, **TUNING_KEYS},
+    "validate": {
+        "world_set": Key("barn:val", "held-out training worlds of the validation runs (never the test set)"),
+        "runs": Key(2, "runs per world", low=1, high=100),
+        "jobs": Key(2, "barn-eval worker processes", low=1, high=256),
+    },
     "eval": {
         "world_set": Key("barn:test", "worlds of Table I"),
         "runs": Key(10, "runs per world (the BARN challenge runs 10)", low=1, high=1000),
         "jobs": Key(2, "barn-eval worker processes", low=1, high=256),
     },
 }
-STAGES = ("vae", "pt", "rc", "pt2", "eval")
+STAGES = ("vae", "fixed", "pt", "rc", "pt2", "eval")
 TD3_STAGES = ("pt", "rc", "pt2")
-OBSERVE_KEYS = {"pt": ("goal", "velocity", "params"), "pt2": ("goal", "velocity", "params"), "rc": ()}
+OBSERVE_KEYS = ("goal", "velocity", "params")
+# Every key naming a world set (or a list of them), and the stages that read it: checked
+# against the server's world-set grammar and the dataset before any work.
+WORLD_SET_KEYS = {("run", "world_set"): ("pt", "rc", "pt2"), ("vae", "world_sets"): ("vae",),
+                  ("fixed", "world_set"): ("fixed",), ("validate", "world_set"): ("fixed", "pt", "rc", "pt2"),
+                  ("eval", "world_set"): ("eval",)}
 
 
 def _check_value(where: str, key: Key, value: Any) -> Any:
@@ -139,13 +191,16 @@ def from_dict(raw: dict[str, Any], source: str = "config") -> dict[str, dict[str
             raise ConfigError(f"{source}: unknown key {section}.{bad[0]} (known: {', '.join(sorted(keys))})")
         config[section] = {name: _check_value(f"{source}: {section}.{name}", key, given.get(name, key.default))
                            for name, key in keys.items()}
-    for stage in TD3_STAGES:
+    for stage in ("pt", "pt2"):
         for name in config[stage]["observe"]:
-            if name not in OBSERVE_KEYS[stage]:
-                known = ", ".join(OBSERVE_KEYS[stage]) or "none"
-                raise ConfigError(f"{source}: {stage}.observe: unknown key {name!r} (known: {known})")
+            if name not in OBSERVE_KEYS:
+                raise ConfigError(f"{source}: {stage}.observe: unknown key {name!r} (known: {', '.join(OBSERVE_KEYS)})")
+    for stage in TD3_STAGES:
         if config[stage]["algo"] == "torchrl" and stage != "pt":
             raise ConfigError(f"{source}: {stage}.algo: torchrl trains the pt stage only; use sb3")
+        if config[stage]["algo"] == "torchrl" and (config[stage]["validate_every"] or config[stage]["n_steps"] != 1):
+            raise ConfigError(f"{source}: {stage}.algo: torchrl runs plain TD3 (no validate_every, n_steps 1); "
+                              "use sb3")
     if config["pt2"]["observe"] != config["pt"]["observe"]:
         raise ConfigError(f"{source}: pt2.observe must equal pt.observe (pt2 starts from the pt weights)")
     if config["pt2"]["net"] != config["pt"]["net"]:
@@ -153,6 +208,36 @@ def from_dict(raw: dict[str, Any], source: str = "config") -> dict[str, dict[str
     if not config["vae"]["world_sets"]:
         raise ConfigError(f"{source}: vae.world_sets must name at least one world set")
     return config
+
+
+def check_world_sets(config: dict[str, dict[str, Any]], source: str = "config",
+                     stages: tuple[str, ...] | list[str] = STAGES) -> None:
+    """Every world set the given stages read, checked by barn-worlds (the grammar the server
+    and barn-eval read, and the dataset a barn: set needs) before any work; raises
+    ConfigError naming `section.key`."""
+    import os
+    import subprocess
+
+    from barn_gym.pipeline.tools import find_tool
+
+    tool = str(find_tool("barn-worlds"))
+    data_dir = config["run"]["data_dir"] or os.environ.get("BARN_DATA_DIR", "")
+    checked: dict[str, str] = {}
+    for (section, key), readers in WORLD_SET_KEYS.items():
+        if not any(stage in stages for stage in readers):
+            continue
+        if section == "validate" and not ("fixed" in stages or any(
+                config[stage]["validate_every"] > 0 for stage in TD3_STAGES if stage in stages)):
+            continue  # no stage to run validates
+        value = config[section][key]
+        for name in value if isinstance(value, list) else [value]:
+            if name not in checked:
+                command = [tool, "--worlds", name, "check"] + (["--data", data_dir] if data_dir else [])
+                result = subprocess.run(command, capture_output=True, text=True)
+                checked[name] = "" if result.returncode == 0 else (result.stderr.strip() or result.stdout.strip())
+            if checked[name]:
+                message = checked[name].removeprefix("barn-worlds: ")
+                raise ConfigError(f"{source}: {section}.{key}: {message}")
 
 
 def load(path: str | pathlib.Path) -> dict[str, dict[str, Any]]:

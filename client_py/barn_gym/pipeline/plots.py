@@ -67,6 +67,32 @@ def learning_curve(curve_csv: pathlib.Path, png: pathlib.Path, title: str) -> No
     plt.close(fig)
 
 
+def validation_curve(validation_csv: pathlib.Path, png: pathlib.Path, title: str, world_set: str) -> None:
+    """The whole stack's success rate, completion time and BARN score on the validation
+    worlds at each validation of a stage, the exported (best) checkpoint marked."""
+    with open(validation_csv) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return
+    plt = _pyplot()
+    steps = [int(r["env_steps"]) for r in rows]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
+    best = int(np.argmax([float(r["score"]) for r in rows]))
+    for ax, key, label in ((axes[0], "success", "success rate"), (axes[1], "time", "completion time (s)"),
+                           (axes[2], "score", "BARN score")):
+        values = [float(r[key]) for r in rows]
+        ax.plot(steps, values, "o-", ms=3, color="tab:blue")
+        ax.plot([steps[best]], [values[best]], "*", ms=11, color="tab:red", label="best score")
+        ax.set(xlabel="env steps", ylabel=label, title=f"{title}: {label}")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylim(-0.02, 1.02)
+    axes[2].legend(loc="lower right", fontsize=8)
+    fig.suptitle(f"{title}: the whole stack on {world_set} (validation)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
 def table_chart(table: dict[str, Any], png: pathlib.Path) -> None:
     """Success rate and completion time per Table I row, measured beside the paper's."""
     plt = _pyplot()
@@ -78,7 +104,7 @@ def table_chart(table: dict[str, Any], png: pathlib.Path) -> None:
                                   (axes[1], "time", "completion time (s)", 1.0)):
         mean = [r["measured"][key]["mean"] * scale for r in rows]
         std = [r["measured"][key]["std"] * scale for r in rows]
-        paper = [r["paper"][key] for r in rows]  # already in % and s
+        paper = [r["paper"][key] if r["paper"] else np.nan for r in rows]  # in % and s; none for Fixed+FC
         ax.bar(x - 0.2, mean, 0.4, yerr=std, capsize=3, label="barn-gym (measured)", color="tab:blue")
         ax.bar(x + 0.2, paper, 0.4, label="paper (Gazebo)", color="tab:gray")
         ax.set_xticks(x, names)

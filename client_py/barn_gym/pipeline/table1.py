@@ -1,43 +1,38 @@
-"""Table I: the four rows of the paper's alternating-training table, each a headless
-barn-eval over the eval world set, beside the paper's figures; written as markdown, JSON
-and a PNG chart. Several seeds: every cell as mean ± std over them."""
+"""Table I: the rows of the paper's alternating-training table, each a headless barn-eval
+over the eval world set, beside the paper's figures, and the best constant setting of the
+fixed stage (the floor a learned tuner must beat; not in the paper); written as markdown,
+JSON and a PNG chart. Several seeds: every cell as mean ± std over them.
+
+The rows: TEB+FC the untuned stack (TEB, 10 Hz feedforward controller); Fixed+FC the fixed
+stage's constant setting under it; PT+FC the learned 1 Hz parameter tuner over it; PT+RC
+the tuner with the learned 50 Hz feedback controller (RC) under the planner; 2PT+RC the
+tuner trained again with the RC in the loop."""
 
 from __future__ import annotations
 
 import json
 import pathlib
-import subprocess
 from typing import Any
 
 import numpy as np
 
-from barn_gym.pipeline.tools import find_tool
+from barn_gym.pipeline.barn_eval import run_barn_eval
 
 # Table I of the seed paper (success rate %, completion time s), BARN test set in Gazebo.
 PAPER = {"TEB+FC": (70.0, 26.7), "PT+FC": (84.0, 13.2), "PT+RC": (90.0, 12.9), "2PT+RC": (98.0, 10.2)}
-# Which frozen policies each row runs (stage whose policy.msgpack it is).
-ROWS = (("TEB+FC", None, None), ("PT+FC", "pt", None), ("PT+RC", "pt", "rc"), ("2PT+RC", "pt2", "rc"))
-METRICS = ("success", "collision", "timeout", "time", "score", "tracking_error")
+# Which frozen policies each row runs (stage whose policy.msgpack it is); "fixed" runs the
+# fixed stage's setting (its params) instead of a tuner.
+ROWS = (("TEB+FC", None, None), ("Fixed+FC", "fixed", None), ("PT+FC", "pt", None), ("PT+RC", "pt", "rc"),
+        ("2PT+RC", "pt2", "rc"))
+METRICS = ("success", "collision", "timeout", "time", "score", "tracking_error", "tracking_error_true")
 
 
 def evaluate_row(method: str, tuning: pathlib.Path | None, compensation: pathlib.Path | None,
-                 out: pathlib.Path, run: dict[str, Any], settings: dict[str, Any], seed: int) -> dict[str, Any]:
-    command = [str(find_tool("barn-eval")), "--worlds", settings["world_set"], "--runs", str(settings["runs"]),
-               "--jobs", str(settings["jobs"]), "--profile", run["profile"], "--planner", run["planner"],
-               "--seed", str(seed), "--out", str(out), "--quiet"]
-    if not run["laser_noise"]:
-        command.append("--no-noise")
-    if run["data_dir"]:
-        command += ["--data", run["data_dir"]]
-    if tuning is not None:
-        command += ["--tuning-policy", str(tuning)]
-    if compensation is not None:
-        command += ["--compensation-policy", str(compensation)]
-    result = subprocess.run(command, capture_output=True, text=True)
-    if result.returncode != 0:
-        raise RuntimeError(f"barn-eval for {method} failed: {result.stderr.strip() or result.stdout.strip()}")
-    report = json.loads(out.read_text())
-    return {k: float(report["summary"][k]) for k in (*METRICS, "wall_seconds", "sim_seconds")}
+                 out: pathlib.Path, run: dict[str, Any], settings: dict[str, Any], seed: int,
+                 params: dict[str, float] | None = None) -> dict[str, Any]:
+    return run_barn_eval(out, run, settings["world_set"], settings["runs"], settings["jobs"], seed,
+                         tuning=tuning, compensation=compensation, params=list((params or {}).items()),
+                         what=f"barn-eval for {method}")
 
 
 def combine(per_seed: list[dict[str, dict[str, float]]], run: dict[str, Any], settings: dict[str, Any],
@@ -45,13 +40,16 @@ def combine(per_seed: list[dict[str, dict[str, float]]], run: dict[str, Any], se
     """Rows of mean and std (population, over seeds) of every metric."""
     rows = []
     for method, _, _ in ROWS:
+        if not all(method in s for s in per_seed):
+            continue  # a row some seed did not evaluate (e.g. without the fixed stage)
         measured = {}
         for metric in METRICS:
-            values = np.array([s[method][metric] for s in per_seed], float)
+            values = np.array([s[method].get(metric, np.nan) for s in per_seed], float)
             measured[metric] = {"mean": float(values.mean()), "std": float(values.std()),
                                 "per_seed": values.tolist()}
+        paper = PAPER.get(method)
         rows.append({"method": method, "measured": measured,
-                     "paper": {"success": PAPER[method][0], "time": PAPER[method][1]}})
+                     "paper": {"success": paper[0], "time": paper[1]} if paper else None})
     return {"world_set": settings["world_set"], "runs": settings["runs"], "profile": run["profile"],
             "planner": run["planner"], "seeds": seeds, "seeds_count": len(seeds), "rows": rows}
 
@@ -66,15 +64,16 @@ def markdown(table: dict[str, Any]) -> str:
         f"planner {table['planner']}, seeds {', '.join(map(str, table['seeds']))}); paper: Gazebo, BARN test set.",
         "",
         "| Method | Success (%) | Collision (%) | Timeout (%) | Time (s) | Score "
-        "| Tracking error (m) | Paper success (%) | Paper time (s) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| Tracking error (m) | Tracking error, true pose (m) | Paper success (%) | Paper time (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in table["rows"]:
         m = row["measured"]
+        paper = (f"{row['paper']['success']:.0f} | {row['paper']['time']:.1f}" if row["paper"]
+                 else "(not in the paper) | ")
         lines.append(f"| {row['method']} | {cell(m['success'], 100)} | {cell(m['collision'], 100)} | "
                      f"{cell(m['timeout'], 100)} | {cell(m['time'])} | {cell(m['score'], 1, 3)} | "
-                     f"{cell(m['tracking_error'], 1, 4)} | {row['paper']['success']:.0f} | "
-                     f"{row['paper']['time']:.1f} |")
+                     f"{cell(m['tracking_error'], 1, 4)} | {cell(m['tracking_error_true'], 1, 4)} | {paper} |")
     return "\n".join(lines) + "\n"
 
 

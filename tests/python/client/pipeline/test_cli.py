@@ -20,24 +20,40 @@ latent = 4
 hidden = [16]
 epochs = 2
 batch_size = 32
+[fixed]
+world_set = "{SMALL_WORLDS}"
+population = 2
+generations = 1
+finalists = 2
 [pt]
 steps = 48
 envs = 4
 learning_starts = 16
 batch_size = 16
 net = [16]
+n_steps = 3
+action_noise = 0.2
+action_noise_final = 0.05
+stuck_seconds = 5.0
+validate_every = 24
 [rc]
 steps = 80
 envs = 4
 learning_starts = 40
 batch_size = 16
 net = [16]
+w_effort = -0.1
+validate_every = 40
 [pt2]
 steps = 32
 envs = 4
 learning_starts = 8
+warmup = "policy"
 batch_size = 16
 net = [16]
+[validate]
+world_set = "gen:30000:2"
+runs = 1
 [eval]
 world_set = "gen:20000:2"
 runs = 1
@@ -71,8 +87,25 @@ def test_two_seeds_run_every_stage_and_report_table_i_as_mean_and_std(tiny, tmp_
             assert (root / stage / "policy.msgpack").stat().st_size > 0
             assert (root / stage / "curve.png").read_bytes()[:4] == b"\x89PNG"
             assert any((root / stage / "tb").iterdir())  # TensorBoard events
+        # The validated stages kept their validation curve and exported the best checkpoint.
+        for stage in ("pt", "rc"):
+            record = stage_record(root, stage)
+            assert record["validations"] >= 2
+            assert record["selected"]["score"] == max(
+                float(line.split(",")[5]) for line in (root / stage / "validation.csv").read_text().splitlines()[1:])
+            assert (root / stage / "validation.png").read_bytes()[:4] == b"\x89PNG"
+            assert (root / stage / "best_policy.msgpack").read_bytes() == (root / stage / "policy.msgpack").read_bytes()
+        assert stage_record(root, "pt2")["validations"] == 0
+        fixed = stage_record(root, "fixed")
+        assert fixed["evaluations"] == 2 + 2 and set(fixed["params"]) == {
+            "max_vel_x", "max_vel_theta", "weight_obstacle", "inflation_radius"}
+        assert (root / "fixed" / "search.csv").read_text().count("\n") == 1 + 2
         rows = json.loads((root / "eval" / "rows.json").read_text())
-        assert list(rows) == ["TEB+FC", "PT+FC", "PT+RC", "2PT+RC"]
+        assert list(rows) == ["TEB+FC", "Fixed+FC", "PT+FC", "PT+RC", "2PT+RC"]
+        # The fixed row ran the fixed stage's setting.
+        fixed_report = json.loads((root / "eval" / "Fixed_FC.json").read_text())
+        assert fixed_report["config"]["params"]["max_vel_x"] == pytest.approx(fixed["params"]["max_vel_x"])
+        assert fixed_report["config"]["policies"] == {}
         # The rows ran what they say: the evaluation reports name the frozen policies.
         report = json.loads((root / "eval" / "2PT_RC.json").read_text())
         assert report["config"]["controller"] == "rc50"
@@ -80,7 +113,7 @@ def test_two_seeds_run_every_stage_and_report_table_i_as_mean_and_std(tiny, tmp_
         assert json.loads((root / "eval" / "TEB_FC.json").read_text())["config"]["policies"] == {}
     table = json.loads((out / "table1.json").read_text())
     assert table["seeds"] == [0, 1]
-    assert [r["method"] for r in table["rows"]] == ["TEB+FC", "PT+FC", "PT+RC", "2PT+RC"]
+    assert [r["method"] for r in table["rows"]] == ["TEB+FC", "Fixed+FC", "PT+FC", "PT+RC", "2PT+RC"]
     assert all(len(r["measured"]["success"]["per_seed"]) == 2 for r in table["rows"])
     assert "±" in (out / "table1.md").read_text()
     assert (out / "table1.png").read_bytes()[:4] == b"\x89PNG"
@@ -123,14 +156,29 @@ def test_a_stage_without_its_earlier_stages_fails_naming_them(tiny, tmp_path):
         cli.main([str(tiny), "--out", str(tmp_path / "b"), "--stages", "eval"])
 
 
+def world_sets(**given):
+    """A config naming generated world sets everywhere but where `given` says."""
+    sets = {"run": "default", "vae": '["default"]', "fixed": "default", "validate": "default", "eval": "default"}
+    sets.update(given)
+    return "".join(f"[{section}]\n{'world_sets' if section == 'vae' else 'world_set'} = "
+                   f"{value if value.startswith('[') else chr(34) + value + chr(34)}\n"
+                   for section, value in sets.items())
+
+
 @pytest.mark.parametrize("text, args, named", [
     ("[pt]\nstepz = 3\n", [], "unknown key pt.stepz"),
     ("[eval]\nruns = 0\n", [], "eval.runs: 0 is outside"),
     ("", ["--stages", "vae,ppo"], "--stages: unknown stage 'ppo'"),
     ("", ["--seeds", "0,x"], "--seeds: expected comma-separated whole numbers"),
     ("", ["--seeds", "1,1"], "--seeds: expected distinct"),
+    (world_sets(eval="barn:tset"), [], "eval.world_set: world set 'barn:tset'"),
+    (world_sets(validate="gen:3"), [], "validate.world_set: world set 'gen:3'"),
+    (world_sets(vae='["default", "nowhere"]'), [], "vae.world_sets: world set 'nowhere'"),
+    (world_sets(fixed="barn:fit"), [], "fixed.world_set: world set 'barn:fit': needs the BARN dataset"),
+    ("", [], "run.world_set: world set 'barn:fit': needs the BARN dataset"),
 ])
-def test_a_bad_config_or_argument_fails_before_any_work(tmp_path, text, args, named):
+def test_a_bad_config_or_argument_fails_before_any_work(tmp_path, monkeypatch, text, args, named):
+    monkeypatch.delenv("BARN_DATA_DIR", raising=False)  # barn: sets then need the dataset, named
     path = tmp_path / "bad.toml"
     path.write_text(text)
     out = tmp_path / "never"
@@ -141,7 +189,9 @@ def test_a_bad_config_or_argument_fails_before_any_work(tmp_path, text, args, na
 
 def test_the_torchrl_trainer_runs_the_pt_stage(tiny, tmp_path):
     path = tmp_path / "torchrl.toml"
-    path.write_text(TINY.replace("[pt]\n", '[pt]\nalgo = "torchrl"\n'))
+    # torchrl's TD3 is plain one-step TD3 without the validation runs.
+    path.write_text(TINY.replace("[pt]\n", '[pt]\nalgo = "torchrl"\n').replace("n_steps = 3\n", "")
+                    .replace("validate_every = 24\n", ""))
     out = tmp_path / "run"
     cli.main([str(path), "--out", str(out), "--stages", "vae,pt"])
     record = stage_record(out, "pt")
@@ -149,3 +199,16 @@ def test_the_torchrl_trainer_runs_the_pt_stage(tiny, tmp_path):
     assert record["gradient_steps"] > 0 and record["episodes"] >= 0
     assert record["policy_check_max_abs_difference"] <= 1e-5
     assert (out / "pt" / "torchrl_td3.pt").is_file()
+
+
+def test_without_the_training_extra_nothing_is_written(tiny, tmp_path, monkeypatch):
+    # `pip install barn-gym` without [train] installs barn-train but not torch and SB3.
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name in ("torch", "stable_baselines3") else real(name, *a))
+    out = tmp_path / "never"
+    with pytest.raises(SystemExit, match=r"training extra \(missing: torch, stable_baselines3\).*barn-gym\[train\]"):
+        cli.main([str(tiny), "--out", str(out)])
+    assert not out.exists()
