@@ -75,6 +75,9 @@ TUNING_KEYS: dict[str, Key] = {
     "timeout_terminates": Key(True, "the 100 s limit ends an episode as terminated (a failure, as BARN scores "
                               "it); false: truncated and bootstrapped"),
 }
+TUNING_KEYS["init"] = Key("random", "the actor's start: random (TD3's initialisation) or fixed (its output "
+                         "layer set to give the fixed stage's setting in every state, and to vary little "
+                         "with the state at first)", choices=("random", "fixed"))
 # The compensation face's options the rc stage sets.
 COMPENSATION_KEYS: dict[str, Key] = {
     "w_effort": Key(0.0, "the compensation face's effort weight on |a|^2 (negative; 0: the paper's reward)",
@@ -201,6 +204,8 @@ def from_dict(raw: dict[str, Any], source: str = "config") -> dict[str, dict[str
         if config[stage]["algo"] == "torchrl" and (config[stage]["validate_every"] or config[stage]["n_steps"] != 1):
             raise ConfigError(f"{source}: {stage}.algo: torchrl runs plain TD3 (no validate_every, n_steps 1); "
                               "use sb3")
+    if config["pt2"]["init"] != "random":
+        raise ConfigError(f"{source}: pt2.init: pt2 starts from pt's weights (init applies to pt)")
     if config["pt2"]["observe"] != config["pt"]["observe"]:
         raise ConfigError(f"{source}: pt2.observe must equal pt.observe (pt2 starts from the pt weights)")
     if config["pt2"]["net"] != config["pt"]["net"]:

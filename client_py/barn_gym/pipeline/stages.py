@@ -239,8 +239,11 @@ def _td3_stage(root: pathlib.Path, config: dict[str, Any], stage: str, seed: int
 
             actor, report, check_inputs = train_torchrl_td3(stage, venv, settings, seed, folder)
         else:
+            init_action = None
+            if stage == "pt" and settings["init"] == "fixed":
+                init_action = json.loads(need(root, "fixed", "setting.json").read_text())["action"]
             model, report, check_inputs, best = train_td3(stage, venv, settings, run, seed, folder, init_from,
-                                                          validator, export, resume)
+                                                          validator, export, resume, init_action)
             if best is not None:
                 # The stage exports its best validated checkpoint: its weights are checked below.
                 model.set_parameters(str(folder / "best_model.zip"), exact_match=True, device="cpu")

@@ -196,10 +196,32 @@ def load_checkpoint(out: pathlib.Path, model: OverlappedTD3, callback: StageCall
         validator.history = extras["validation"]
 
 
+# The output layer of an actor started at a setting: its weights scaled by this (the
+# state's influence starts small), its bias the setting's pre-activation, the action clipped
+# off tanh's asymptotes.
+INIT_WEIGHT_SCALE = 0.1
+INIT_ACTION_LIMIT = 0.95
+
+
+def start_actor_at(model: OverlappedTD3, action: list[float]) -> None:
+    """The actor (and its target) output `action` in every state, at first (init = fixed)."""
+    layers = [m for m in model.actor.mu if isinstance(m, torch.nn.Linear)]
+    last = layers[-1]
+    if last.out_features != len(action):
+        raise ValueError(f"the fixed setting has {len(action)} values, the actor outputs {last.out_features}")
+    with torch.no_grad():
+        last.weight.mul_(INIT_WEIGHT_SCALE)
+        target = torch.as_tensor(np.clip(action, -INIT_ACTION_LIMIT, INIT_ACTION_LIMIT), dtype=torch.float32)
+        last.bias.copy_(torch.atanh(target))
+    model.actor_target.load_state_dict(model.actor.state_dict())
+    model.sync_behaviour()
+
+
 def train_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], run: dict[str, Any], seed: int,
               out: pathlib.Path, init_from: pathlib.Path | None = None, validator: Validator | None = None,
-              export: Callable[[torch.nn.Sequential], bytes] | None = None,
-              resume: bool = False) -> tuple[OverlappedTD3, dict[str, Any], dict[str, Array], bytes | None]:
+              export: Callable[[torch.nn.Sequential], bytes] | None = None, resume: bool = False,
+              init_action: list[float] | None = None,
+              ) -> tuple[OverlappedTD3, dict[str, Any], dict[str, Array], bytes | None]:
     """Trains TD3 for settings["steps"] env steps; writes model.zip (the last weights),
     curve.csv, validation.csv and, with validation and select = best, best_model.zip.
     Returns the model, the throughput report, the recorded raw check inputs and the best
@@ -209,6 +231,8 @@ def train_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], run: dic
     if init_from is not None:
         model.set_parameters(str(init_from), exact_match=True, device="cpu")
         model.sync_behaviour()
+    if init_action is not None:
+        start_actor_at(model, init_action)
     board = TensorBoard(out / "tb")
     assert isinstance(model.action_noise, ScheduledNoise)
     callback = StageCallback(total, name, out / "curve.csv", board, seed, model.action_noise)
