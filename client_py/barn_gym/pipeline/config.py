@@ -60,6 +60,8 @@ TD3_KEYS: dict[str, Key] = {
     "action_noise_final": Key(-1.0, "its std at the stage's end, reached linearly (negative: constant "
                               "action_noise)", low=-1.0, high=2.0),
     "policy_delay": Key(2, "critic updates per actor update (TD3)", low=1, high=100),
+    "actor_starts": Key(0, "gradient steps that train the critics alone before the actor learns (0: both "
+                        "from the first)", low=0),
     "target_noise": Key(0.2, "std of the target policy smoothing noise", low=0.0, high=2.0),
     "target_noise_clip": Key(0.5, "clip of the target policy smoothing noise", low=0.0, high=2.0),
     "validate_every": Key(0, "env steps between validations of the whole stack on [validate] (0: none)", low=0),

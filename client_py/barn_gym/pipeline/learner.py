@@ -146,12 +146,15 @@ RoundHook = Callable[["OverlappedTD3"], None]
 class OverlappedTD3(TD3):
     """TD3 whose gradient steps run while the envs step (see the module docstring)."""
 
-    def __init__(self, *args: Any, overlap: bool = True, warmup: str = "random",
+    def __init__(self, *args: Any, overlap: bool = True, warmup: str = "random", actor_starts: int = 0,
                  on_round: RoundHook | None = None, **kwargs: Any) -> None:
         if warmup not in ("random", "policy"):
             raise ValueError(f"warmup must be random or policy, got {warmup!r}")
+        if actor_starts < 0:
+            raise ValueError(f"actor_starts must be >= 0, got {actor_starts}")
         self.overlap = overlap
         self.warmup = warmup
+        self.actor_starts = actor_starts
         self.on_round = on_round
         self._thread: threading.Thread | None = None
         self._thread_error: BaseException | None = None
@@ -201,7 +204,7 @@ class OverlappedTD3(TD3):
     def train(self, gradient_steps: int, batch_size: int = 100) -> None:
         self.finish_round()
         if not self.overlap:
-            super().train(gradient_steps, batch_size)
+            self._train_steps(gradient_steps, batch_size)
             self.sync_behaviour()
             return
         buffer = self.replay_buffer
@@ -213,9 +216,26 @@ class OverlappedTD3(TD3):
 
     def _train_round(self, gradient_steps: int, batch_size: int) -> None:
         try:
-            TD3.train(self, gradient_steps, batch_size)
+            self._train_steps(gradient_steps, batch_size)
         except BaseException as error:  # re-raised in the main thread at the round's end
             self._thread_error = error
+
+    def _train_steps(self, gradient_steps: int, batch_size: int) -> None:
+        """TD3's gradient steps; the first `actor_starts` of the stage train the critics
+        alone (the actor's parameters take no gradient: its updates are no-ops), so that a
+        good starting policy is judged by a trained critic before it moves."""
+        critic_only = max(0, min(gradient_steps, self.actor_starts - self._n_updates))
+        if critic_only:
+            parameters = list(self.actor.parameters())
+            for p in parameters:
+                p.requires_grad_(False)
+            try:
+                TD3.train(self, critic_only, batch_size)
+            finally:
+                for p in parameters:
+                    p.requires_grad_(True)
+        if gradient_steps > critic_only:
+            TD3.train(self, gradient_steps - critic_only, batch_size)
 
     def finish_round(self) -> None:
         """Waits for the running round, lets the staged transitions in, updates the acting

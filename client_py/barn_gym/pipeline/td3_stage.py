@@ -119,7 +119,8 @@ def build_model(venv: FeatureVecEnv, settings: dict[str, Any], run: dict[str, An
         replay_buffer_kwargs={"n_steps": settings["n_steps"], "gamma": settings["gamma"], "seed": seed},
         policy_delay=settings["policy_delay"], target_policy_noise=settings["target_noise"],
         target_noise_clip=settings["target_noise_clip"], policy_kwargs={"net_arch": list(settings["net"])},
-        overlap=run["overlap"], warmup=settings["warmup"], seed=seed, verbose=0, device="cpu")
+        overlap=run["overlap"], warmup=settings["warmup"], actor_starts=settings["actor_starts"], seed=seed,
+        verbose=0, device="cpu")
 
 
 class StageState:

@@ -122,3 +122,19 @@ def test_an_overlapped_run_is_the_same_for_a_seed_and_trains():
     c, _ = train(overlap=False)
     assert c._n_updates == a._n_updates
     assert not all(torch.equal(p, q) for p, q in zip(a.actor.parameters(), c.actor.parameters(), strict=True))
+
+
+def test_the_actor_waits_for_actor_starts_gradient_steps():
+    env = DummyVecEnv([lambda: gym.make("Pendulum-v1")])
+    model = OverlappedTD3("MlpPolicy", env, learning_starts=32, batch_size=16, train_freq=(1, "step"),
+                          gradient_steps=4, replay_buffer_class=StagedReplayBuffer, actor_starts=40,
+                          policy_kwargs={"net_arch": [8]}, seed=1, device="cpu")
+    start = [p.clone() for p in model.actor.parameters()]
+    critic_start = [p.clone() for p in model.critic.parameters()]
+    model.learn(32 + 10)  # 10 rounds of 4: the first 40 gradient steps
+    assert model._n_updates == 40
+    assert all(torch.equal(p, q) for p, q in zip(model.actor.parameters(), start, strict=True))
+    assert not all(torch.equal(p, q) for p, q in zip(model.critic.parameters(), critic_start, strict=True))
+    assert all(p.requires_grad for p in model.actor.parameters())
+    model.learn(8, reset_num_timesteps=False)
+    assert not all(torch.equal(p, q) for p, q in zip(model.actor.parameters(), start, strict=True))
