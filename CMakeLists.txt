@@ -103,7 +103,7 @@ barn_add_library(barn_planning envs/planning
 # One navigation episode: its configuration and parameters, the three-rate pipeline,
 # rendering, the BARN evaluation.
 barn_add_library(barn_episode envs/episode
-  SOURCES fidelity_params.cc navigation_config.cc parameter_registry.cc navigation_episode.cc
+  SOURCES fidelity_params.cc rc50_params.cc navigation_config.cc parameter_registry.cc navigation_episode.cc
           episode_render.cc evaluation.cc
   DEPENDS barn_planning nlohmann_json::nlohmann_json)
 # The env faces: specs, faces, observations, frozen policies, the face registry.

@@ -36,6 +36,7 @@ ControllerKind ParseController(const std::string& name) {
 
 void NavigationConfig::Validate() const {
   fidelity.Validate();
+  rc50.Validate();
   robot.Validate();
   localization.Validate();
   move_base.Validate();

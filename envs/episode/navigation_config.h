@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "envs/episode/fidelity_params.h"
+#include "envs/episode/rc50_params.h"
 #include "envs/planning/costmap_params.h"
 #include "envs/planning/dwa_params.h"
 #include "envs/planning/global_planner_params.h"
@@ -40,6 +41,7 @@ struct NavigationConfig {
   Profile profile = Profile::kGazebo;  // what ProfileConfig built (reports name it)
   LocalPlannerKind planner = LocalPlannerKind::kTeb;
   FidelityParams fidelity;
+  Rc50Params rc50;
   JackalParams robot;
   LaserParams laser;
   LocalizationParams localization;

@@ -200,6 +200,10 @@ void NavigationEpisode::BeginStep() {
     PlanGlobally();  // the global planner between the planning cycles
   }
   new_plan_ = ActivatePendingPlan();
+  // At the start the tuner has no scan to act on (the first is taken after its tick): it acts
+  // once the first scan and plan are there, its parameters in effect from the next planning
+  // cycle, as the tuning face's first action is.
+  if (k == 0 && tuner_) tuner_(*this);
 }
 
 void NavigationEpisode::FinishStep() {
@@ -556,7 +560,14 @@ void NavigationEpisode::RunController(bool new_plan) {
         double dv = 0, dw = 0;
         feedback_->Feedback(context, &dv, &dw);
         if (!has_band_) dv = dw = 0;
-        BoundedFeedbackCommand(v, w, dv, dw, &v, &w);
+        if (config_.rc50.feedback_limits) {
+          BoundedFeedbackCommand(v, w, dv, dw, &v, &w);
+        } else {
+          v = std::clamp(v + dv, -config_.robot.max_linear_velocity,
+                         config_.robot.max_linear_velocity);
+          w = std::clamp(w + dw, -config_.robot.max_angular_velocity,
+                         config_.robot.max_angular_velocity);
+        }
       }
       SendCommand(v, w);
       return;

@@ -72,8 +72,10 @@ struct PipelineCounters {
 };
 
 class NavigationEpisode;
-// Called at the tuner rate before the planner; may change parameters through
-// episode.SetParameter (the tuning face's policy plugs in here).
+// Called at the tuner rate before the planner, and once more at the start after the first
+// scan and plan (so that a tuner acting on the scan starts when the tuning face's first
+// action does); may change parameters through episode.SetParameter (a frozen tuning policy
+// plugs in here).
 using TunerHook = std::function<void(NavigationEpisode& episode)>;
 
 class NavigationEpisode {

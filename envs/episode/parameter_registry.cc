@@ -39,6 +39,7 @@ std::vector<Entry> BuildEntries(LocalPlannerKind planner) {
             ParameterTarget::kGlobalPlanner);
   AddFields(e, MoveBaseParamFields(), &NavigationConfig::move_base, ParameterTarget::kMoveBase);
   AddFields(e, FidelityParamFields(), &NavigationConfig::fidelity, ParameterTarget::kEpisode);
+  AddFields(e, Rc50ParamFields(), &NavigationConfig::rc50, ParameterTarget::kEpisode);
   return e;
 }
 

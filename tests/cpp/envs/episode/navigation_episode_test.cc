@@ -21,7 +21,7 @@ TEST(NavigationEpisodeTest, CallsPerSimulatedSecondAreExact) {
   EXPECT_EQ(c.controller_calls, 50);
   EXPECT_EQ(c.planner_calls, 10);
   EXPECT_EQ(c.tuner_calls, 1);
-  EXPECT_EQ(tuner_calls, 1);
+  EXPECT_EQ(tuner_calls, 2);     // its tick, and once more after the first scan (see SetTuner)
   EXPECT_EQ(c.global_plans, 1);  // once a second; nothing blocks the path
   episode.Advance(2.0);
   EXPECT_EQ(episode.counters().physics_steps, 600);
@@ -147,6 +147,34 @@ TEST(NavigationEpisodeTest, ParametersChangeBetweenCyclesAndBadOnesAreRejected) 
 
 // Every registered parameter reaching the stack: parameter_registry_test.cc.
 
+// A tuner that acts on the scan: at the start the first scan comes after its tick, so it is
+// asked once more then, and its setting plans from the second planning cycle on, as the
+// tuning face's first action does (the face sets it after the reset's first plan).
+TEST(NavigationEpisodeTest, TheTunerActsOnTheFirstScanFromTheSecondCycle) {
+  const World world = WorldSet::Parse("gen:1:1", std::nullopt).Load(0);
+  NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  NavigationEpisode episode(world, config, 2);
+  std::vector<double> asked;  // times the tuner found a scan
+  episode.SetTuner([&](NavigationEpisode& e) {
+    if (!e.has_scan()) return;
+    asked.push_back(e.time());
+    e.SetParameter("max_vel_x", 1.5);
+  });
+  episode.BeginStep();
+  ASSERT_EQ(asked, std::vector<double>{0.0});
+  EXPECT_DOUBLE_EQ(episode.GetParameter("max_vel_x"), 1.5);
+  episode.Advance(1.0);
+  episode.BeginStep();  // the next tick
+  EXPECT_EQ(asked, (std::vector<double>{0.0, 1.0}));
+  // The same as setting it by hand after the first plan (what the tuning face does).
+  NavigationEpisode by_hand(world, config, 2);
+  by_hand.BeginStep();
+  by_hand.SetParameter("max_vel_x", 1.5);
+  by_hand.Advance(1.0);
+  EXPECT_EQ(by_hand.robot_pose().x, episode.robot_pose().x);
+  EXPECT_EQ(by_hand.robot_pose().y, episode.robot_pose().y);
+}
+
 TEST(NavigationEpisodeTest, Rc50WithoutAPolicyIsAnError) {
   NavigationConfig config = ProfileConfig(Profile::kIdeal);
   config.controller = ControllerKind::kRc50;
@@ -231,6 +259,26 @@ TEST(NavigationEpisodeTest, Rc50BoundsTheFeedbackByThePlannersLimits) {
         w, std::min(ff_w, feedback.previous_angular - config.teb.acc_lim_theta * dt) - tolerance);
   }
   EXPECT_GT(moved_by_feedback, 100);
+}
+
+// rc50_feedback_limits=0 (the ablation): the sum clamped to the robot's limits alone, past
+// the tuner's 0.8 m/s.
+TEST(NavigationEpisodeTest, Rc50FeedbackLimitsOffClampsToTheRobotAlone) {
+  const World world = WorldSet::Parse("gen:1:1", std::nullopt).Load(0);
+  NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  config.controller = ControllerKind::kRc50;
+  SetNavigationParameter(config, "rc50_feedback_limits", 0);
+  NavigationEpisode episode(world, config, 3);
+  episode.SetParameter("max_vel_x", 0.8);
+  SaturatingFeedback feedback(&episode);
+  episode.SetFeedbackPolicy(&feedback);
+  double fastest = 0;
+  for (int k = 0; k < 200 * 2 && !episode.done(); ++k) {
+    episode.Step();
+    fastest = std::max(fastest, episode.last_linear_command());
+  }
+  EXPECT_DOUBLE_EQ(fastest, config.robot.max_linear_velocity);
+  EXPECT_THROW(SetNavigationParameter(config, "rc50_feedback_limits", 2), std::invalid_argument);
 }
 
 // Without a valid trajectory the stack stops the robot, and rc50 adds nothing to the stop.
