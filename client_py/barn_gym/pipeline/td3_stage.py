@@ -205,7 +205,8 @@ INIT_ACTION_LIMIT = 0.95
 
 
 def start_actor_at(model: OverlappedTD3, action: list[float]) -> None:
-    """The actor (and its target) output `action` in every state, at first (init = fixed)."""
+    """The actor (and its target) output `action` in every state, at first (pt's init = fixed,
+    rc's init = zero)."""
     layers = [m for m in model.actor.mu if isinstance(m, torch.nn.Linear)]
     last = layers[-1]
     if last.out_features != len(action):
