@@ -45,8 +45,12 @@ TEST(EnvSpecTest, UnknownKeysAndWrongTypesAreNamed) {
 }
 
 TEST(EnvSpecTest, ArraySizesAndNames) {
-  EXPECT_EQ((ArraySpec{"obs:waypoints", DType::kFloat32, {5, 3}}).size(), 15);
-  EXPECT_EQ((ArraySpec{"info:time", DType::kFloat64, {}}).size(), 1);
+  ArraySpec waypoints;
+  waypoints.shape = {5, 3};
+  EXPECT_EQ(waypoints.size(), 15);
+  ArraySpec scalar;
+  scalar.dtype = DType::kFloat64;
+  EXPECT_EQ(scalar.size(), 1);
   EXPECT_STREQ(DTypeName(DType::kFloat32), "float32");
   EXPECT_STREQ(ConfigTypeName(ConfigValue{std::vector<std::string>{}}), "string list");
 }
