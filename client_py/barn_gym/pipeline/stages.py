@@ -243,7 +243,9 @@ def _td3_stage(root: pathlib.Path, config: dict[str, Any], stage: str, seed: int
             if stage == "pt" and settings["init"] == "fixed":
                 init_action = json.loads(need(root, "fixed", "setting.json").read_text())["action"]
             elif stage == "rc" and settings["init"] == "zero":
-                init_action = [0.0] * int(np.prod(venv.action_space.shape))
+                shape = venv.action_space.shape
+                assert shape is not None  # the compensation face's action is a Box
+                init_action = [0.0] * int(np.prod(shape))
             model, report, check_inputs, best = train_td3(stage, venv, settings, run, seed, folder, init_from,
                                                           validator, export, resume, init_action)
             if best is not None:
