@@ -76,7 +76,7 @@ endfunction()
 # Small utilities every layer uses: geometry, the seeded generator, .npy, images, msgpack
 # reading, command lines.
 barn_add_library(barn_common common
-  SOURCES random.cc npy.cc image.cc msgpack_value.cc command_line.cc
+  SOURCES random.cc npy.cc image.cc msgpack_value.cc command_line.cc number_text.cc
   DEPENDS ZLIB::ZLIB PNG::PNG msgpackc-cxx CLI11::CLI11)
 # World model, BARN dataset loader, generator, difficulty metrics, world sets.
 barn_add_library(barn_worlds worlds
@@ -117,7 +117,7 @@ barn_add_library(barn_faces envs/faces
 barn_add_library(barn_server server
   SOURCES wire.cc env_host.cc worker_main.cc worker_pool.cc in_process_workers.cc
           server_limits.cc data_roots.cc world_set_check.cc reply_ledger.cc request_handlers.cc
-          connection_gate.cc supervisor.cc curve_auth.cc
+          connection_gate.cc supervisor.cc curve_auth.cc bind_endpoint.cc
   DEPENDS barn_faces cppzmq spdlog::spdlog)
 
 add_executable(barn-worlds worlds/barn_worlds_main.cc)

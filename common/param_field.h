@@ -10,6 +10,8 @@
 #include <variant>
 #include <vector>
 
+#include "common/number_text.h"
+
 namespace barn {
 
 template <class Params>
@@ -37,13 +39,12 @@ struct ParamField {
   // the value, when `value` is not finite, outside [min, max] or not whole for an integer.
   void CheckValue(double value, const std::string& owner) const {
     if (!std::isfinite(value) || value < min || value > max) {
-      throw std::invalid_argument(owner + " " + name + " = " + std::to_string(value) +
-                                  " is outside [" + std::to_string(min) + ", " +
-                                  std::to_string(max) + "] " + unit);
+      throw std::invalid_argument(owner + " " + name + " = " + NumberText(value) + " is outside [" +
+                                  NumberText(min) + ", " + NumberText(max) + "] " + unit);
     }
     if (integer() && value != std::floor(value)) {
       throw std::invalid_argument(owner + " " + name + " must be an integer, got " +
-                                  std::to_string(value));
+                                  NumberText(value));
     }
   }
 };

@@ -2,7 +2,7 @@
 //   barn-server [--bind tcp://127.0.0.1:5555] [--workers N] [--data-root DIR]...
 //               [limits: --max-message-bytes B --max-reply-bytes B --max-envs-per-group N ...]
 //               [--idle-timeout S] [--worker-timeout S] [--heartbeat-timeout S]
-//               [--log-level debug|info|warn|error]
+//               [--log-level trace|debug|info|warn|error|critical|off]
 //               [--curve-secret-key FILE --curve-authorized-keys DIR | --insecure-public-bind]
 //   (barn-server --help lists every limit with its default.)
 //   barn-server keygen DIR [--name NAME]     writes DIR/NAME.key and DIR/NAME.key_secret
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
   std::string keygen_dir, keygen_name = "server";
   keygen->add_option("dir", keygen_dir, "folder for the two files")->required();
   keygen->add_option("--name", keygen_name, "file name stem")->capture_default_str();
-  app.add_option("--log-level", log_level, "debug, info, warn or error")
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   // The supervisor re-executes itself with these to start a worker.

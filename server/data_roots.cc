@@ -35,23 +35,33 @@ DataRoots::DataRoots(const std::vector<std::string>& roots) {
 std::string DataRoots::Resolve(const std::string& requested) const {
   std::string allowed;
   for (const std::string& root : roots_) allowed += (allowed.empty() ? "" : ", ") + root;
-  const wire::RequestError refusal(
-      "bad_config",
-      "data_dir '" + requested + "' is not a BARN dataset folder this server serves (" +
-          (roots_.empty() ? std::string("it serves none: start it with --data-root DIR")
-                          : "folders under its --data-root: " + allowed) +
-          ")");
-  if (requested.empty() || requested.front() != '/') throw refusal;
+  const auto refuse = [&requested](const std::string& why) {
+    return wire::RequestError("bad_config", "data_dir '" + requested + "' " + why);
+  };
+  if (roots_.empty())
+    throw refuse("cannot be served: this server serves no dataset (start it with --data-root DIR)");
+  if (requested.empty() || requested.front() != '/') {
+    throw refuse(
+        "is not an absolute path: the server resolves no relative path (its working folder is "
+        "not the client's); give the folder as the server sees it, under " +
+        allowed);
+  }
+  // Whether the folder exists is said only inside the served folders: outside them the
+  // server's file system is not the client's to probe.
   std::error_code error;
-  const std::filesystem::path canonical = std::filesystem::canonical(requested, error);
-  if (error) throw refusal;
+  const std::filesystem::path lexical = std::filesystem::weakly_canonical(requested, error);
   bool inside = false;
+  for (const std::string& root : roots_) inside = inside || (!error && Within(lexical, root));
+  if (!inside) throw refuse("is outside the folders this server serves (" + allowed + ")");
+  const std::filesystem::path canonical = std::filesystem::canonical(requested, error);
+  if (error || !std::filesystem::is_directory(canonical)) throw refuse("is not an existing folder");
+  inside = false;
   for (const std::string& root : roots_) inside = inside || Within(canonical, root);
-  if (!inside) throw refusal;
+  if (!inside) throw refuse("is outside the folders this server serves (" + allowed + ")");
   try {
     BarnDataset check(canonical.string());
-  } catch (const std::exception&) {
-    throw refusal;
+  } catch (const std::exception& why) {
+    throw refuse("is not a BARN dataset folder: " + std::string(why.what()));
   }
   return canonical.string();
 }

@@ -3,13 +3,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/number_text.h"
+
 namespace barn {
 namespace {
 
 void Positive(double value, const char* flag) {
   if (!(value > 0)) {
-    throw std::invalid_argument(std::string(flag) + " must be positive, got " +
-                                std::to_string(value));
+    throw std::invalid_argument(std::string(flag) + " must be positive, got " + NumberText(value));
   }
 }
 

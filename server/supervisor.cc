@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 #include <zmq_addon.hpp>
 
+#include "server/bind_endpoint.h"
 #include "server/curve_auth.h"
 
 namespace barn {
@@ -32,11 +34,25 @@ std::string PeerKey(const zmq::message_t& routing_id, bool req_style) {
 // Requests read per wake-up before the workers are looked at again.
 constexpr int kRequestsPerRound = 64;
 
+// libzmq leaves a named ipc:// endpoint's socket file behind when the socket closes (it
+// unlinks a stale one at the next bind instead); a server that stops cleanly removes its own.
+void RemoveIpcSocketFile(const std::string& endpoint) {
+  const std::string scheme = "ipc://";
+  if (endpoint.rfind(scheme, 0) != 0 || endpoint.size() == scheme.size() ||
+      endpoint[scheme.size()] == '@')  // '@': Linux's abstract namespace, no file
+    return;
+  const std::filesystem::path path = endpoint.substr(scheme.size());
+  std::error_code error;
+  if (std::filesystem::is_socket(path, error)) std::filesystem::remove(path, error);
+  if (error) spdlog::warn("removing {}: {}", path.string(), error.message());
+}
+
 }  // namespace
 
 void Supervisor::RequestStop() { g_stop = true; }
 
 void ServerOptions::Validate() const {
+  CheckBindEndpoint(bind);
   if (curve_secret_key.empty() != curve_authorized_keys.empty()) {
     throw std::invalid_argument(
         "--curve-secret-key and --curve-authorized-keys go together: give both or neither");
@@ -142,7 +158,11 @@ int Supervisor::Run() {
   // file descriptor meanwhile).
   frontend_->set(zmq::sockopt::handshake_ivl, 10000);
   gate_->Watch(*frontend_);
-  frontend_->bind(options_.bind);
+  try {
+    frontend_->bind(options_.bind);
+  } catch (const zmq::error_t& error) {
+    throw std::runtime_error("cannot bind --bind " + options_.bind + ": " + error.what());
+  }
   const std::string endpoint = frontend_->get(zmq::sockopt::last_endpoint);
   workers_->Start();
   spdlog::info("barn-server listening on {} with {} workers (up to {} connections)", endpoint,
@@ -185,6 +205,7 @@ int Supervisor::Run() {
   frontend_->set(zmq::sockopt::linger, 1000);
   workers_->Shutdown();
   frontend_.reset();
+  RemoveIpcSocketFile(endpoint);
   gate_.reset();
   return 0;
 }

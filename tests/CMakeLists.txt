@@ -26,7 +26,8 @@ function(barn_add_tests folder library)
   endforeach()
 endfunction()
 
-barn_add_tests(common barn_common random_test npy_test image_test msgpack_value_test)
+barn_add_tests(common barn_common random_test npy_test image_test msgpack_value_test
+  number_text_test)
 barn_add_tests(worlds barn_worlds
   occupancy_grid_test sdf_world_file_test reference_path_test barn_dataset_test astar_path_test
   world_generator_test difficulty_metrics_align_test world_align_test world_set_test
@@ -45,11 +46,11 @@ barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_episode_test gazebo_profile_test
   evaluation_deterministic_test episode_render_test dwa_episode_test navigation_config_test)
 barn_add_tests(envs/faces barn_faces
-  env_spec_test tuning_face_test compensation_face_test policy_test frozen_policies_test
+  env_spec_test env_face_test tuning_face_test compensation_face_test policy_test frozen_policies_test
   face_registry_test episode_policies_test)
 barn_add_tests(server barn_server
   wire_test env_host_test curve_auth_test request_handlers_test data_roots_test reply_ledger_test
-  connection_gate_test)
+  connection_gate_test bind_endpoint_test)
 
 # The layering holds: a robot-layer file that includes a faces header does not compile.
 add_executable(layering_probe EXCLUDE_FROM_ALL cpp/layering_probe.cc)

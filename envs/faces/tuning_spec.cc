@@ -1,7 +1,9 @@
 #include "envs/faces/tuning_spec.h"
 
+#include <algorithm>
 #include <stdexcept>
 
+#include "common/number_text.h"
 #include "envs/episode/fidelity_params.h"
 #include "envs/episode/parameter_registry.h"
 
@@ -60,6 +62,34 @@ std::vector<ConfigFieldSpec> TuningConfigFields(LocalPlannerKind planner) {
   };
 }
 
+// The tuned parameters with their action ranges: param_low / param_high as given, or, when
+// the config leaves one out, each parameter's default range (the default set's for its
+// members, the parameter table's otherwise), so that tuned_params alone is enough. Throws
+// std::invalid_argument naming an unknown parameter before any range is looked at.
+TunedDefaults TunedRanges(const ConfigMap& config, LocalPlannerKind planner,
+                          const ConfigReader& read) {
+  TunedDefaults tuned{read.DistinctStringList("tuned_params"), {}, {}};
+  if (tuned.params.empty())
+    throw std::invalid_argument("tuned_params must name at least one parameter");
+  const TunedDefaults defaults = DefaultTunedParams(planner);
+  std::vector<double> default_low, default_high;
+  for (const std::string& name : tuned.params) {
+    const ParameterInfo* info = FindNavigationParameter(name, planner);
+    if (!info) {
+      throw std::invalid_argument("tuned_params: unknown parameter '" + name + "' for planner " +
+                                  LocalPlannerName(planner) +
+                                  " (barn-eval --list-params lists them)");
+    }
+    const auto it = std::find(defaults.params.begin(), defaults.params.end(), name);
+    const size_t at = static_cast<size_t>(it - defaults.params.begin());
+    default_low.push_back(it != defaults.params.end() ? defaults.low[at] : info->min);
+    default_high.push_back(it != defaults.params.end() ? defaults.high[at] : info->max);
+  }
+  tuned.low = config.count("param_low") ? read.FloatList("param_low") : default_low;
+  tuned.high = config.count("param_high") ? read.FloatList("param_high") : default_high;
+  return tuned;
+}
+
 }  // namespace
 
 LocalPlannerKind TuningPlanner(const ConfigMap& config) {
@@ -71,10 +101,8 @@ TuningAction TuningActionFor(const ConfigMap& config) {
   const LocalPlannerKind planner = TuningPlanner(config);
   const std::vector<ConfigFieldSpec> fields = TuningConfigFields(planner);
   const ConfigReader read(fields, config);
-  TuningAction action{read.StringList("tuned_params"),
-                      read.FloatList("param_low"),
-                      read.FloatList("param_high"),
-                      {}};
+  TunedDefaults tuned = TunedRanges(config, planner, read);
+  TuningAction action{std::move(tuned.params), std::move(tuned.low), std::move(tuned.high), {}};
   for (const std::string& name : action.params) {
     const ParameterInfo* info = FindNavigationParameter(name, planner);
     action.integer.push_back(info && info->integer);
@@ -108,9 +136,9 @@ FaceSpec TuningSpec(const ConfigMap& config) {
   spec.max_episode_steps = 200;
   spec.config = fields;
   spec.policy_roles = {"compensation"};  // drives controller rc50
-  const std::vector<std::string> tuned = read.DistinctStringList("tuned_params");
-  const std::vector<double> low = read.FloatList("param_low"), high = read.FloatList("param_high");
-  if (tuned.empty()) throw std::invalid_argument("tuned_params must name at least one parameter");
+  const TunedDefaults ranges = TunedRanges(config, planner, read);
+  const std::vector<std::string>& tuned = ranges.params;
+  const std::vector<double>&low = ranges.low, &high = ranges.high;
   if (low.size() != tuned.size() || high.size() != tuned.size()) {
     throw std::invalid_argument("param_low and param_high need one value per tuned parameter (" +
                                 std::to_string(tuned.size()) + "), got " +
@@ -124,9 +152,9 @@ FaceSpec TuningSpec(const ConfigMap& config) {
     }
     if (!(low[i] < high[i]) || low[i] < info->min || high[i] > info->max) {
       throw std::invalid_argument("range of " + tuned[i] + " must satisfy " +
-                                  std::to_string(info->min) +
-                                  " <= low < high <= " + std::to_string(info->max) + ", got [" +
-                                  std::to_string(low[i]) + ", " + std::to_string(high[i]) + "]");
+                                  NumberText(info->min) +
+                                  " <= low < high <= " + NumberText(info->max) + ", got [" +
+                                  NumberText(low[i]) + ", " + NumberText(high[i]) + "]");
     }
   }
   const double clip = read.Float("laser_clip");

@@ -3,13 +3,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/number_text.h"
+
 namespace barn {
 namespace {
 
 void RequirePositive(double value, const char* name) {
   if (!(value > 0) || !std::isfinite(value)) {
     throw std::invalid_argument(std::string("robot parameter ") + name +
-                                " must be a positive number, got " + std::to_string(value));
+                                " must be a positive number, got " + NumberText(value));
   }
 }
 

@@ -242,9 +242,40 @@ def test_bad_command_lines_are_refused():
         result = subprocess.run([exe, *args], capture_output=True, text=True, timeout=30)
         assert result.returncode == 2 and needle in result.stderr
     # A public bind without CURVE keys is refused before anything starts.
-    result = subprocess.run([exe, "--bind", "tcp://256.1.1.1:1", "--workers", "1"], capture_output=True, text=True,
-                            timeout=30)
+    result = subprocess.run([exe, "--bind", "tcp://10.255.255.1:1", "--workers", "1"], capture_output=True,
+                            text=True, timeout=30)
     assert result.returncode == 2 and "without authentication" in result.stderr
-    result = subprocess.run([exe, "--bind", "tcp://256.1.1.1:1", "--workers", "1", "--insecure-public-bind"],
+    # An address this machine does not have: the bind's failure names the endpoint.
+    result = subprocess.run([exe, "--bind", "tcp://10.255.255.1:1", "--workers", "1", "--insecure-public-bind"],
                             capture_output=True, text=True, timeout=30)
-    assert result.returncode == 1 and result.stderr
+    assert result.returncode == 1 and "cannot bind --bind tcp://10.255.255.1:1" in result.stderr
+    # What ZeroMQ refuses without saying why is refused first, with the fix.
+    for bind, needle in (("tcp://localhost:5555", "tcp://127.0.0.1:5555"),
+                         ("localhost:5555", "expected tcp://ADDRESS:PORT")):
+        result = subprocess.run([exe, "--bind", bind, "--workers", "1"], capture_output=True, text=True, timeout=30)
+        assert result.returncode == 2 and f"--bind {bind}: " in result.stderr and needle in result.stderr
+    # The levels --log-level accepts are the ones its help lists.
+    help_text = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=30).stdout
+    described = help_text.split("--log-level", 1)[1].split("\n  -", 1)[0]
+    assert "trace, debug, info, warn, error, critical or off" in " ".join(described.split()), described
+
+
+def test_a_port_in_use_is_named():
+    import subprocess
+    exe = str(build_dir() / "bin" / "barn-server")
+    with Server(workers=1) as s:
+        result = subprocess.run([exe, "--bind", s.endpoint, "--workers", "1"], capture_output=True, text=True,
+                                timeout=30)
+        assert result.returncode == 1 and f"cannot bind --bind {s.endpoint}: Address already in use" in result.stderr
+        assert s.stop() == 0
+
+
+def test_a_clean_stop_removes_its_ipc_socket_file(tmp_path):
+    path = tmp_path / "barn.sock"
+    with Server(workers=1, bind=f"ipc://{path}") as s:
+        c = Client(s.endpoint)
+        assert c.ok(op="stats")["groups"] == 0
+        c.close()
+        assert path.is_socket()
+        assert s.stop() == 0
+    assert not path.exists()

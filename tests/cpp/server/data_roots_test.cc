@@ -29,7 +29,9 @@ std::string Refusal(const DataRoots& roots, const std::string& requested) {
   return "";
 }
 
-TEST(DataRootsTest, AcceptsADatasetUnderARootAndRefusesEverythingElseAlike) {
+// Outside the served folders every refusal is alike (the server's file system is not the
+// client's to probe); inside them, and for a relative path, the refusal says what is wrong.
+TEST(DataRootsTest, AcceptsADatasetUnderARootAndSaysWhyAnythingElseIsRefused) {
   testing::TempDir temp;
   const fs::path root = temp.path() / "root", dataset = root / "barn",
                  outside = temp.path() / "out";
@@ -42,11 +44,23 @@ TEST(DataRootsTest, AcceptsADatasetUnderARootAndRefusesEverythingElseAlike) {
   EXPECT_EQ(roots.Resolve(dataset.string()), fs::canonical(dataset).string());
   EXPECT_EQ(roots.Resolve((root / "barn" / ".." / "barn").string()),
             fs::canonical(dataset).string());
-  const std::string refusal = Refusal(roots, "/etc");
+  const std::string outside_refusal = Refusal(roots, "/etc");
+  EXPECT_NE(outside_refusal.find("is outside the folders this server serves (" +
+                                 fs::canonical(root).string() + ")"),
+            std::string::npos)
+      << outside_refusal;
   for (const std::string& requested :
-       {outside.string(), (root / "escape").string(), (root / "missing").string(), root.string(),
-        (dataset / ".." / ".." / "out").string(), std::string("relative"), std::string("")}) {
-    EXPECT_EQ(Refusal(roots, requested), refusal) << requested;
+       {outside.string(), (root / "escape").string(), (dataset / ".." / ".." / "out").string(),
+        std::string("/no/such/folder")}) {
+    EXPECT_EQ(Refusal(roots, requested), outside_refusal) << requested;
+  }
+  EXPECT_NE(Refusal(roots, (root / "missing").string()).find("is not an existing folder"),
+            std::string::npos);
+  EXPECT_NE(Refusal(roots, root.string()).find("is not a BARN dataset folder: "),
+            std::string::npos);
+  for (const std::string& relative : {std::string("relative/barn"), std::string("")}) {
+    const std::string why = Refusal(roots, relative);
+    EXPECT_NE(why.find("is not an absolute path"), std::string::npos) << why;
   }
 }
 

@@ -88,6 +88,33 @@ TEST(TuningFaceTest, BadConfigsNameTheProblem) {
                std::runtime_error);
 }
 
+// tuned_params alone: each parameter takes the default set's range when it is one of the
+// default set, the parameter table's otherwise; a misspelt name is named before any range.
+TEST(TuningFaceTest, TunedParamsAloneTakeTheirDefaultRanges) {
+  const ConfigMap config{
+      {"tuned_params", std::vector<std::string>{"inflation_radius", "max_vel_x", "acc_lim_x"}}};
+  const TuningAction action = TuningActionFor(config);
+  const ParameterInfo* acc = FindNavigationParameter("acc_lim_x", LocalPlannerKind::kTeb);
+  ASSERT_NE(acc, nullptr);
+  EXPECT_EQ(action.low, (std::vector<double>{0.1, 0.2, acc->min}));
+  EXPECT_EQ(action.high, (std::vector<double>{0.6, 2.0, acc->max}));
+  EXPECT_EQ(TuningSpec(config).action.shape, (std::vector<int64_t>{3}));
+  // One side given: the other keeps its defaults.
+  const TuningAction low_given =
+      TuningActionFor({{"tuned_params", std::vector<std::string>{"max_vel_x"}},
+                       {"param_low", std::vector<double>{0.5}}});
+  EXPECT_EQ(low_given.low, (std::vector<double>{0.5}));
+  EXPECT_EQ(low_given.high, (std::vector<double>{2.0}));
+  ExpectBadConfig({{"tuned_params", std::vector<std::string>{"max_vel_xx"}},
+                   {"param_low", std::vector<double>{0.2, 0.3}}},
+                  "unknown parameter 'max_vel_xx' for planner teb (barn-eval --list-params");
+  // Ranges in messages as written: 0.2, not 0.200000.
+  ExpectBadConfig({{"tuned_params", std::vector<std::string>{"max_vel_x"}},
+                   {"param_low", std::vector<double>{0.05}},
+                   {"param_high", std::vector<double>{0.025}}},
+                  "got [0.05, 0.025]");
+}
+
 TEST(TuningFaceTest, ActionsMapLinearlyOntoTheRanges) {
   TuningFace face({});
   const std::vector<double> low = face.ParametersFor({-1, -1, -1, -1});
