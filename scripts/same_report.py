@@ -55,10 +55,25 @@ def main():
         first = {k: first.get(k) for k in ("worlds", "summary")}
         second = {k: second.get(k) for k in ("worlds", "summary")}
     found = list(differences(first, second, digits=args.digits, ignore=set(args.ignore)))
-    for line in found[:20]:
+    # A field that only one report has is said once, with what to do about it, instead of
+    # once per run (a report made with barn-eval --diagnostics has one per run).
+    one_sided: dict[tuple[str, str], int] = {}
+    listed = []
+    for line in found:
+        path, _, what = line.rpartition(": only in ")
+        if path:
+            key = (path.rsplit(".", 1)[-1], what)
+            one_sided[key] = one_sided.get(key, 0) + 1
+        else:
+            listed.append(line)
+    for (key, which), count in sorted(one_sided.items()):
+        why = " (made with barn-eval --diagnostics)" if key == "diagnostics" else ""
+        print(f"{key}: only in {which} report{why}, {count} place{'s' if count > 1 else ''}; "
+              f"--ignore {key} compares the rest")
+    for line in listed[:20]:
         print(line)
-    if len(found) > 20:
-        print(f"... {len(found) - 20} more")
+    if len(listed) > 20:
+        print(f"... {len(listed) - 20} more")
     print("same results" if not found else f"{len(found)} differences")
     return 0 if not found else 1
 

@@ -24,6 +24,7 @@ request raise, as it does for a single server.
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -111,6 +112,10 @@ class EnvGroup:
             self.env_id = env_ids[face]
             spec = first.call("spec", face=face)["spec"]
             self.config, policies = face_config(self.env_id, face, spec, kwargs)
+            if all(part.address is None for part in self.parts) and self.config.get("data_dir"):
+                # The local server runs on this machine but not in this folder: a relative
+                # dataset path means the caller's folder.
+                self.config["data_dir"] = os.path.abspath(os.path.expanduser(self.config["data_dir"]))
             self.policies = {role: read_policy(role, p) for role, p in policies.items()}
             for part in self.parts:
                 self._make(part)

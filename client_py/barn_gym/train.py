@@ -1,5 +1,6 @@
-"""A short TD3 run on one face, then an evaluation against the untuned baseline: the
-project's main job (`make demo`), and a template for longer runs.
+"""A short TD3 run on one face, then an evaluation against the untuned baseline: a minimal
+example of training against barn-gym and a template for longer runs (the seed paper's whole
+method is barn-train; `make demo` runs that).
 
     python -m barn_gym.train --face tuning --steps 1500 --out out/train
 
@@ -83,16 +84,17 @@ def summarise(results: list[dict[str, Any]]) -> dict[str, float]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m barn_gym.train", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--face", choices=sorted(ENV_IDS), default="tuning")
+    parser.add_argument("--face", choices=sorted(ENV_IDS), default="tuning",
+                        help="the env face to train on (default: tuning)")
     parser.add_argument("--planner", choices=("teb", "dwa"), default="teb",
                         help="local planner: TEB (the seed paper's) or DWA (BARN's baseline)")
     parser.add_argument("--steps", type=int, default=1500, help="TD3 env steps (all envs together)")
     parser.add_argument("--learning-starts", type=int, default=300, help="random steps before learning")
     parser.add_argument("--envs", type=int, default=4, help="server-side envs to train on")
     parser.add_argument("--world-set", default="default", help="training worlds (see barn-worlds)")
-    parser.add_argument("--eval-world-set", default="default")
+    parser.add_argument("--eval-world-set", default="default", help="evaluation worlds (default: the embedded ones)")
     parser.add_argument("--eval-worlds", default="0:10", help="START:COUNT indices into the eval set")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=int, default=0, help="seed of the training and the evaluation episodes")
     parser.add_argument("--address", help="a running barn-server (default: start one)")
     parser.add_argument("--out", default="out/train", help="folder for model.zip and report.json")
     args = parser.parse_args(argv)

@@ -6,6 +6,7 @@ Table I cell as mean ± std over the seeds."""
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
 import os
 import pathlib
@@ -40,6 +41,29 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
+# The first stage that reads each config section: a change there invalidates that stage
+# and every later one (each stage builds on the ones before it).
+FIRST_STAGE_READING = {"run": "vae", "vae": "vae", "fixed": "fixed", "validate": "fixed", "pt": "pt", "rc": "rc",
+                       "pt2": "pt2", "eval": "eval"}
+
+
+def redo_hint(saved_text: str, config: dict[str, Any]) -> str:
+    """`--force --stages ...` for the stages a config change affects (all of them when the
+    saved config cannot be read)."""
+    try:
+        saved = cfg.tomllib.loads(saved_text)
+    except cfg.tomllib.TOMLDecodeError:
+        return "--force to redo its stages"
+    changed = [section for section in config if saved.get(section) != config[section]]
+    changed += [section for section in saved if section not in config]
+    firsts = [cfg.STAGES.index(FIRST_STAGE_READING[s]) for s in changed if s in FIRST_STAGE_READING]
+    if not firsts:
+        return "--force to redo its stages"
+    stages = cfg.STAGES[min(firsts):]
+    sections = ", ".join(f"[{s}]" for s in changed)
+    return f"--force --stages {','.join(stages)} to redo what {sections} changes"
+
+
 def prepare_folder(root: pathlib.Path, config: dict[str, Any], resume: bool, force: bool) -> None:
     """A new run folder, or an earlier run's with the same config when resuming; refuses to
     mix the artefacts of two configs."""
@@ -48,7 +72,7 @@ def prepare_folder(root: pathlib.Path, config: dict[str, Any], resume: bool, for
     if saved.exists():
         if saved.read_text() != text and not force:
             raise cfg.ConfigError(f"{root} holds a run of another config ({saved}); use a new --out, "
-                                  "or --force to redo its stages with this config")
+                                  f"or {redo_hint(saved.read_text(), config)} with this config")
         if not resume and not force:
             raise cfg.ConfigError(f"{root} holds an earlier run: --resume to continue it (finished stages are "
                                   "skipped), --force to redo the stages")
@@ -138,7 +162,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="barn-train", description=__doc__.split("\n\n")[0])
     parser.add_argument("config", help="the TOML config (e.g. the package's configs/demo.toml or paper.toml, "
                         "or 'demo' / 'paper' for those)")
-    parser.add_argument("--out", default="out/train", help="the run folder")
+    parser.add_argument("--out", default="out/train", help="the run folder (default: out/train)")
     parser.add_argument("--stages", default=",".join(cfg.STAGES), help="comma-separated subset of "
                         f"{','.join(cfg.STAGES)} (run in that order)")
     seeds = parser.add_mutually_exclusive_group()
@@ -153,7 +177,12 @@ def main(argv: Sequence[str] | None = None) -> None:
                          "pip install 'barn-gym[train]' (or ./client_py[train] from a checkout); nothing was "
                          "written")
     try:
-        path = cfg.builtin(args.config) if args.config in ("demo", "paper") else pathlib.Path(args.config)
+        path = cfg.builtin(args.config) if args.config in cfg.BUILTIN_CONFIGS else pathlib.Path(args.config)
+        if not path.exists():
+            close = difflib.get_close_matches(args.config, cfg.BUILTIN_CONFIGS, n=1)
+            if close:
+                raise cfg.ConfigError(f"{args.config}: no such config file; did you mean the shipped "
+                                      f"'{close[0]}'?")
         config = cfg.load(path)
         stages = parse_stages(args.stages)
         seed_list = parse_seeds(args.seeds) if args.seeds else [args.seed]

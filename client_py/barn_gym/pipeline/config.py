@@ -279,6 +279,9 @@ def to_toml(config: dict[str, dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+BUILTIN_CONFIGS = ("demo", "paper")
+
+
 def builtin(name: str) -> pathlib.Path:
     """A config shipped with the package (configs/paper.toml, configs/demo.toml)."""
     return pathlib.Path(__file__).resolve().parents[1] / "configs" / f"{name}.toml"

@@ -56,7 +56,8 @@ def test_vector_env_checks_the_batch_shape():
     ({"laser_clip": -1.0}, errors.BadConfig, "laser_clip"),
     ({"controller": "pid"}, errors.BadConfig, "pid"),
     ({"world_set": "barn:9999"}, errors.BadConfig, "9999"),
-    ({"tuned_params": ["max_vel_x"]}, errors.BadConfig, "one value per tuned parameter"),
+    ({"tuned_params": ["max_vel_x"], "param_low": [0.2, 0.3]}, errors.BadConfig, "one value per tuned parameter"),
+    ({"tuned_params": ["max_vel_xx"], "param_low": [0.2, 0.3]}, errors.BadConfig, "unknown parameter 'max_vel_xx'"),
     ({"tuned_params": ["no_such_param"], "param_low": [0], "param_high": [1]}, errors.BadConfig,
      "unknown parameter 'no_such_param'"),
     ({"laser_clip": object()}, errors.BadConfig, "laser_clip"),
@@ -122,3 +123,20 @@ def test_vector_reset_options_are_checked():
     with pytest.raises(barn_gym.BadRequest, match="timeout"):
         gym.make_vec("barn_gym/Compensation-v0", num_envs=2, timeout="5")
     venv.close()
+
+
+def test_a_relative_data_dir_means_the_callers_folder_for_the_local_server(barn_data_dir, monkeypatch):
+    monkeypatch.chdir(barn_data_dir.parent)
+    env = gym.make("barn_gym/Tuning-v0", world_set="barn:0", data_dir=barn_data_dir.name)
+    try:
+        assert env.unwrapped.config["data_dir"] == str(barn_data_dir.resolve())
+        env.reset(seed=0)
+    finally:
+        env.close()
+
+
+def test_a_data_dir_that_is_missing_or_no_dataset_says_which(tmp_path):
+    with pytest.raises(errors.BadConfig, match="is not an existing folder"):
+        gym.make("barn_gym/Tuning-v0", world_set="barn:0", data_dir=str(tmp_path / "missing"))
+    with pytest.raises(errors.BadConfig, match="is not a BARN dataset folder: .*holds no world_0.world"):
+        gym.make("barn_gym/Tuning-v0", world_set="barn:0", data_dir=str(tmp_path))

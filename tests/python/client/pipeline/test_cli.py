@@ -7,6 +7,7 @@ import pytest
 from client_helpers import SMALL_WORLDS
 
 from barn_gym.pipeline import cli
+from barn_gym.pipeline import config as cfg
 
 TINY = f"""
 [run]
@@ -43,6 +44,7 @@ learning_starts = 40
 batch_size = 16
 net = [16]
 w_effort = -0.1
+init = "zero"
 validate_every = 40
 [pt2]
 steps = 32
@@ -136,8 +138,28 @@ def test_resume_skips_finished_stages_and_force_redoes_them(tiny, tmp_path, caps
     # Another config in the same folder is refused.
     other = tmp_path / "other.toml"
     other.write_text(TINY.replace("steps = 48", "steps = 64"))
-    with pytest.raises(SystemExit, match="holds a run of another config"):
+    with pytest.raises(SystemExit, match=r"holds a run of another config .*--force --stages pt,rc,pt2,eval to redo "
+                       r"what \[pt\] changes"):
         cli.main([str(other), "--out", str(out), "--resume"])
+
+
+def test_the_refusal_of_another_config_names_the_stages_it_changes(tiny):
+    config = cfg.load(tiny)
+    saved = cfg.to_toml(config)
+    changed = {section: dict(values) for section, values in config.items()}
+    changed["eval"]["runs"] = 3
+    assert cli.redo_hint(saved, changed) == "--force --stages eval to redo what [eval] changes"
+    changed["validate"]["runs"] = 2
+    assert cli.redo_hint(saved, changed) == ("--force --stages fixed,pt,rc,pt2,eval to redo what [validate], "
+                                             "[eval] changes")
+    assert cli.redo_hint("not = [toml", changed) == "--force to redo its stages"
+
+
+def test_a_near_miss_of_a_shipped_config_name_is_suggested(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit, match="dem: no such config file; did you mean the shipped 'demo'"):
+        cli.main(["dem", "--out", str(tmp_path / "run")])
+    assert not (tmp_path / "run").exists()
 
 
 def test_fewer_scans_than_world_sets_still_collect(tmp_path):
