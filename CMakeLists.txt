@@ -77,6 +77,7 @@ endfunction()
 # reading, command lines.
 barn_add_library(barn_common common
   SOURCES random.cc npy.cc image.cc msgpack_value.cc command_line.cc number_text.cc
+          bitmap_font.cc
   DEPENDS ZLIB::ZLIB PNG::PNG msgpackc-cxx CLI11::CLI11)
 # World model, BARN dataset loader, generator, difficulty metrics, world sets.
 barn_add_library(barn_worlds worlds
@@ -104,7 +105,7 @@ barn_add_library(barn_planning envs/planning
 # rendering, the BARN evaluation.
 barn_add_library(barn_episode envs/episode
   SOURCES fidelity_params.cc rc50_params.cc navigation_config.cc parameter_registry.cc navigation_episode.cc
-          episode_render.cc evaluation.cc
+          episode_render.cc runs_picture.cc evaluation.cc
   DEPENDS barn_planning nlohmann_json::nlohmann_json)
 # The env faces: specs, faces, observations, frozen policies, the face registry.
 barn_add_library(barn_faces envs/faces

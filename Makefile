@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc)
 CMAKE ?= cmake
 VENV_PYTHON := .venv/bin/python
 
-.PHONY: setup configure build test test-cpp test-python test-sanitize fuzz bench demo train lint format clean
+.PHONY: setup configure build build-tools test test-cpp test-python test-sanitize fuzz bench demo train lint format clean
 
 # Set-up runs once, and again only when what it installs changes (the stamp is older than
 # the script or a requirements list); `make setup` forces it.
@@ -29,6 +29,12 @@ configure:
 
 build: $(BUILD_DIR)/CMakeCache.txt
 	$(CMAKE) --build $(BUILD_DIR) -j $(JOBS)
+
+# The executables the demo and barn-train run, without the tests and benchmarks (about half
+# of the object files).
+TOOLS := barn-eval barn-server barn-worlds barn-policy
+build-tools: $(BUILD_DIR)/CMakeCache.txt
+	$(CMAKE) --build $(BUILD_DIR) -j $(JOBS) --target $(TOOLS)
 
 test: build
 	$(MAKE) --no-print-directory test-cpp test-python
@@ -59,12 +65,12 @@ fuzz: $(SETUP_STAMP)
 bench: build
 	./scripts/bench.sh $(BUILD_DIR)
 
-demo: build
+demo: build-tools
 	./scripts/demo.sh $(BUILD_DIR)
 
 # The seed paper's method at paper scale (configs/paper.toml, BARN's worlds; SEEDS=0,1,2 for
 # Table I as mean ± std over three seeds).
-train: build
+train: build-tools
 	./scripts/train.sh $(BUILD_DIR)
 
 lint: $(SETUP_STAMP)

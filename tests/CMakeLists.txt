@@ -27,7 +27,7 @@ function(barn_add_tests folder library)
 endfunction()
 
 barn_add_tests(common barn_common random_test npy_test image_test msgpack_value_test
-  number_text_test)
+  number_text_test bitmap_font_test)
 barn_add_tests(worlds barn_worlds
   occupancy_grid_test sdf_world_file_test reference_path_test barn_dataset_test astar_path_test
   world_generator_test difficulty_metrics_align_test world_align_test world_set_test
@@ -44,7 +44,7 @@ barn_add_tests(envs/planning barn_planning
   trajectory_planner_test dwa_local_planner_test)
 barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_episode_test gazebo_profile_test
-  evaluation_deterministic_test episode_render_test dwa_episode_test navigation_config_test)
+  evaluation_deterministic_test episode_render_test runs_picture_test dwa_episode_test navigation_config_test)
 barn_add_tests(envs/faces barn_faces
   env_spec_test env_face_test tuning_face_test compensation_face_test policy_test frozen_policies_test
   face_registry_test episode_policies_test)

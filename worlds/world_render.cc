@@ -6,23 +6,23 @@ Image RenderWorld(const World& world, const WorldView& view) {
   Image image(view.width_px(), view.height_px(), {245, 245, 245});
   // Goal region first, so everything else draws over it.
   image.FillCircle(view.PixelX(world.goal.x), view.PixelY(world.goal.y),
-                   world.goal_radius * view.pixels_per_meter, {205, 235, 205});
+                   world.goal_radius * view.pixels_per_meter, kGoalRegionColor);
   for (const Cylinder& cylinder : world.cylinders) {
     image.FillCircle(view.PixelX(cylinder.center.x), view.PixelY(cylinder.center.y),
-                     cylinder.radius * view.pixels_per_meter, {39, 97, 184});
+                     cylinder.radius * view.pixels_per_meter, kObstacleColor);
   }
   for (const WallSegment& wall : world.walls) {
     image.DrawLine(view.PixelX(wall.a.x), view.PixelY(wall.a.y), view.PixelX(wall.b.x),
-                   view.PixelY(wall.b.y), 3, {39, 97, 184});
+                   view.PixelY(wall.b.y), 3, kObstacleColor);
   }
   // The path is drawn through the cylinder-cell centres, where it lies among the
   // obstacles (the scoring frame of run.py is offset by one cell and only sets the length).
   std::vector<Point2> path{{world.start.x, world.start.y}};
   for (const GridCell& cell : world.path.cells) path.push_back(BarnCellCenter(cell.r, cell.c));
   path.push_back(world.goal);
-  DrawPolyline(image, view, path, 2, {230, 150, 20});
-  image.FillCircle(view.PixelX(world.start.x), view.PixelY(world.start.y), 6, {40, 160, 40});
-  image.FillCircle(view.PixelX(world.goal.x), view.PixelY(world.goal.y), 6, {200, 40, 40});
+  DrawPolyline(image, view, path, 2, kReferencePathColor);
+  image.FillCircle(view.PixelX(world.start.x), view.PixelY(world.start.y), 6, kStartColor);
+  image.FillCircle(view.PixelX(world.goal.x), view.PixelY(world.goal.y), 6, kGoalColor);
   return image;
 }
 

@@ -22,6 +22,10 @@ struct WorldView {
   int height_px() const { return static_cast<int>((max_y - min_y) * pixels_per_meter); }
 };
 
+// The map's colours (the captions' legends name them).
+constexpr Rgb kObstacleColor{39, 97, 184}, kReferencePathColor{230, 150, 20},
+    kStartColor{40, 160, 40}, kGoalColor{200, 40, 40}, kGoalRegionColor{205, 235, 205};
+
 Image RenderWorld(const World& world, const WorldView& view = {});
 
 // Draws a polyline of world points (e.g. an executed trajectory) onto an image.

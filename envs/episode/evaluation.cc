@@ -15,7 +15,7 @@
 #include <stdexcept>
 
 #include "common/random.h"
-#include "worlds/world_render.h"
+#include "envs/episode/runs_picture.h"
 
 namespace barn {
 namespace {
@@ -27,22 +27,14 @@ NavigationConfig ConfigWithParams(const EvaluationOptions& options) {
   return config;
 }
 
-void RenderWorldRuns(const World& world, const std::vector<std::vector<Point2>>& trajectories,
-                     const std::vector<CollisionEvent>& collisions, const std::string& dir) {
-  WorldView view;
-  Image image = RenderWorld(world, view);
-  const Rgb colours[4] = {{20, 20, 20}, {120, 60, 160}, {30, 140, 140}, {160, 100, 30}};
-  for (size_t r = 0; r < trajectories.size(); ++r)
-    DrawPolyline(image, view, trajectories[r], 2, colours[r % 4]);
-  for (const CollisionEvent& c : collisions) {
-    image.FillCircle(view.PixelX(c.point.x), view.PixelY(c.point.y), 5, {230, 20, 20});
-  }
+void WriteRunsPicture(const World& world, const std::vector<RunPicture>& runs,
+                      const std::string& dir) {
   std::string name = world.id;
   for (char& ch : name) {
     if (ch == ':') ch = '_';
   }
   std::filesystem::create_directories(dir);
-  image.WritePng((std::filesystem::path(dir) / (name + ".png")).string());
+  RenderRuns(world, runs).WritePng((std::filesystem::path(dir) / (name + ".png")).string());
 }
 
 using Json = nlohmann::ordered_json;  // keys in the order written
@@ -139,8 +131,7 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
   const NavigationConfig config = ConfigWithParams(options);
   WorldRecord record;
   record.world = world.id;
-  std::vector<std::vector<Point2>> trajectories;
-  std::vector<CollisionEvent> collisions;
+  std::vector<RunPicture> pictures;
   for (int run = 0; run < options.runs; ++run) {
     NavigationEpisode episode(world, config, EpisodeSeed(options.seed, position, run));
     if (options.prepare_episode) options.prepare_episode(episode);
@@ -166,12 +157,13 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
                            c.longest_infeasible_span};
     record.runs.push_back(outcome);
     if (!options.render_dir.empty()) {
-      trajectories.push_back(episode.trajectory());
-      if (!episode.collisions().empty()) collisions.push_back(episode.collisions().front());
+      RunPicture picture{episode.trajectory(), std::nullopt, result.success, result.collision,
+                         result.time};
+      if (!episode.collisions().empty()) picture.collision = episode.collisions().front().point;
+      pictures.push_back(std::move(picture));
     }
   }
-  if (!options.render_dir.empty())
-    RenderWorldRuns(world, trajectories, collisions, options.render_dir);
+  if (!options.render_dir.empty()) WriteRunsPicture(world, pictures, options.render_dir);
   return record;
 }
 

@@ -94,24 +94,49 @@ def validation_curve(validation_csv: pathlib.Path, png: pathlib.Path, title: str
 
 
 def table_chart(table: dict[str, Any], png: pathlib.Path) -> None:
-    """Success rate and completion time per Table I row, measured beside the paper's."""
+    """table_figure, saved as a PNG."""
+    plt = _pyplot()
+    fig = table_figure(table)
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
+def table_figure(table: dict[str, Any]) -> Any:
+    """Per Table I row: how its runs ended (success, collision, timeout, stacked, with the
+    paper's success rate marked) and the completion time beside the paper's. Error bars (±1
+    std over the seeds) only when there are several seeds; the legends sit below the axes,
+    clear of the bars."""
     plt = _pyplot()
     rows = table["rows"]
     names = [r["method"] for r in rows]
     x = np.arange(len(rows))
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-    for ax, key, label, scale in ((axes[0], "success", "success rate (%)", 100.0),
-                                  (axes[1], "time", "completion time (s)", 1.0)):
+    several = table["seeds_count"] > 1
+
+    def measured(key: str, scale: float) -> tuple[list[float], list[float] | None]:
         mean = [r["measured"][key]["mean"] * scale for r in rows]
         std = [r["measured"][key]["std"] * scale for r in rows]
-        paper = [r["paper"][key] if r["paper"] else np.nan for r in rows]  # in % and s; none for Fixed+FC
-        ax.bar(x - 0.2, mean, 0.4, yerr=std, capsize=3, label="barn-gym (measured)", color="tab:blue")
-        ax.bar(x + 0.2, paper, 0.4, label="paper (Gazebo)", color="tab:gray")
+        return mean, (std if several else None)
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.4))
+    bottom = np.zeros(len(rows))
+    for key, color in (("success", "tab:green"), ("collision", "tab:red"), ("timeout", "tab:orange")):
+        mean, std = measured(key, 100.0)
+        axes[0].bar(x, mean, 0.6, bottom=bottom, yerr=std, capsize=3, color=color, label=f"{key} (measured)")
+        bottom += np.asarray(mean)
+    paper_success = [r["paper"]["success"] if r["paper"] else np.nan for r in rows]  # none for Fixed+FC
+    axes[0].plot(x, paper_success, "kD", markersize=6, label="paper's success (Gazebo)")
+    axes[0].set(ylabel="runs (%)", ylim=(0, 105))
+    mean, std = measured("time", 1.0)
+    axes[1].bar(x - 0.2, mean, 0.4, yerr=std, capsize=3, label="barn-gym (measured)", color="tab:blue")
+    axes[1].bar(x + 0.2, [r["paper"]["time"] if r["paper"] else np.nan for r in rows], 0.4,
+                label="paper (Gazebo)", color="tab:gray")
+    axes[1].set(ylabel="completion time of successful runs (s)")
+    for ax in axes:
         ax.set_xticks(x, names)
-        ax.set(ylabel=label)
         ax.grid(axis="y", alpha=0.3)
-    axes[0].legend(loc="lower right", fontsize=8)
-    fig.suptitle(f"Table I on {table['world_set']} ({table['profile']} profile, {table['seeds_count']} seed(s))")
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8, frameon=False)
+    spread = "mean ± std over the seeds" if several else "one seed: no spread"
+    fig.suptitle(f"Table I on {table['world_set']} ({table['profile']} profile, {table['seeds_count']} "
+                 f"seed(s), {spread})")
     fig.tight_layout()
-    fig.savefig(png, dpi=110)
-    plt.close(fig)
+    return fig

@@ -1,0 +1,92 @@
+#include "envs/episode/runs_picture.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "common/bitmap_font.h"
+
+namespace barn {
+namespace {
+
+constexpr Rgb kCaptionBackground{255, 255, 255};
+constexpr Rgb kTextColor{30, 30, 30};
+constexpr Rgb kCollisionColor{230, 20, 20};
+constexpr int kMargin = 6, kLineHeight = 11;  // px
+
+std::string Outcome(const RunPicture& run) {
+  if (run.success) {
+    char text[32];
+    std::snprintf(text, sizeof text, "success %.1f s", run.time);
+    return text;
+  }
+  return run.collision_end ? "collision" : "timeout";
+}
+
+// A key: a swatch (a line or a dot) then its label; returns the x after it.
+int Key(Image& image, int x, int y, Rgb color, bool dot, const std::string& label) {
+  if (dot)
+    image.FillCircle(x + 4, y + kGlyphHeight / 2.0, 3.5, color);
+  else
+    image.DrawLine(x, y + kGlyphHeight / 2.0, x + 12, y + kGlyphHeight / 2.0, 3, color);
+  return DrawText(image, x + 16, y, label, kTextColor) + 10;
+}
+
+}  // namespace
+
+Rgb RunColor(size_t index) {
+  static constexpr Rgb kColors[4] = {{20, 20, 20}, {120, 60, 160}, {30, 140, 140}, {160, 100, 30}};
+  return kColors[index % 4];
+}
+
+Image RenderRuns(const World& world, const std::vector<RunPicture>& runs, const WorldView& view) {
+  const Image map = RenderWorld(world, view);
+  Image map_with_runs = map;
+  for (size_t r = 0; r < runs.size(); ++r)
+    DrawPolyline(map_with_runs, view, runs[r].path, 2, RunColor(r));
+  for (const RunPicture& run : runs) {
+    if (run.collision) {
+      map_with_runs.FillCircle(view.PixelX(run.collision->x), view.PixelY(run.collision->y), 5,
+                               kCollisionColor);
+    }
+  }
+  int successes = 0, collisions = 0;
+  for (const RunPicture& run : runs) {
+    successes += run.success;
+    collisions += run.collision_end;
+  }
+  const int listed = static_cast<int>(std::min<size_t>(runs.size(), kCaptionRunLines));
+  const bool more = static_cast<int>(runs.size()) > listed;
+  const int lines = 2 + listed + (more ? 1 : 0) + 2;  // title, totals, runs, legend
+  Image image(map.width(), map.height() + 2 * kMargin + lines * kLineHeight, kCaptionBackground);
+  for (int y = 0; y < map.height(); ++y) {
+    for (int x = 0; x < map.width(); ++x) image.Set(x, y, map_with_runs.At(x, y));
+  }
+  int y = map.height() + kMargin;
+  DrawText(image, kMargin, y, world.id, kTextColor);
+  y += kLineHeight;
+  char totals[96];
+  std::snprintf(totals, sizeof totals, "%zu run%s: %d success, %d collision, %d timeout",
+                runs.size(), runs.size() == 1 ? "" : "s", successes, collisions,
+                static_cast<int>(runs.size()) - successes - collisions);
+  DrawText(image, kMargin, y, totals, kTextColor);
+  y += kLineHeight;
+  for (int r = 0; r < listed; ++r) {
+    Key(image, kMargin, y, RunColor(r), false,
+        "run " + std::to_string(r + 1) + ": " + Outcome(runs[r]));
+    y += kLineHeight;
+  }
+  if (more) {
+    DrawText(image, kMargin, y, "(" + std::to_string(runs.size() - listed) + " more runs)",
+             kTextColor);
+    y += kLineHeight;
+  }
+  int x = Key(image, kMargin, y, kReferencePathColor, false, "reference path");
+  x = Key(image, x, y, kStartColor, true, "start");
+  Key(image, x, y, kGoalColor, true, "goal");
+  y += kLineHeight;
+  x = Key(image, kMargin, y, kObstacleColor, true, "obstacle");
+  Key(image, x, y, kCollisionColor, true, "first contact");
+  return image;
+}
+
+}  // namespace barn
