@@ -43,6 +43,7 @@ def main() -> None:
         base[stage]["steps"] = n
         base[stage]["validate_every"] = 0
         base[stage]["learning_starts"] = min(base[stage]["learning_starts"], n // 4)
+    base["pt"]["init"] = "random"  # the fixed stage is not run: it times nothing of the overlap
     base["vae"]["scans"] = min(base["vae"]["scans"], 2000)
     base["vae"]["epochs"] = min(base["vae"]["epochs"], 5)
     rates: dict[tuple[str, bool], list[tuple[float, float]]] = {}

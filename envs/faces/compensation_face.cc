@@ -15,6 +15,7 @@ CompensationFace::CompensationFace(const ConfigMap& config) : spec_(Compensation
   w_tracking_ = read.Float("w_tracking");
   r_collision_ = read.Float("r_collision");
   w_effort_ = read.Float("w_effort");
+  reward_true_pose_ = read.String("reward_pose") == "true";
   nav_ = CompensationNavigation(config);
   if (std::abs(nav_.planner_rate * spec_.step_seconds * kCompensationSteps - 1.0) > 1e-9 ||
       std::abs(nav_.controller_rate * spec_.step_seconds - 1.0) > 1e-9) {
@@ -99,7 +100,8 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
   ++window_.step;
   const EpisodeResult& result = episode_->result();
   StepOutcome out;
-  out.reward = w_tracking_ * error + (result.collision ? r_collision_ : 0.0) +
+  out.reward = w_tracking_ * (reward_true_pose_ ? true_error : error) +
+               (result.collision ? r_collision_ : 0.0) +
                w_effort_ * (static_cast<double>(a[0]) * a[0] + static_cast<double>(a[1]) * a[1]);
   out.terminated = result.collision;
   out.truncated = !out.terminated && (window_.step == kCompensationSteps || episode_->done());

@@ -51,6 +51,7 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
   FaceSpec spec_;
   NavigationConfig nav_;
   double laser_clip_, max_dv_, max_dw_, w_tracking_, r_collision_, w_effort_;
+  bool reward_true_pose_ = false;  // reward_pose = true: the tracking term on the true poses
   std::unique_ptr<WorldPicker> worlds_;
   Random random_{0};
   std::unique_ptr<NavigationEpisode> episode_;

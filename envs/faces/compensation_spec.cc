@@ -26,6 +26,9 @@ std::vector<ConfigFieldSpec> CompensationConfigFields() {
       {"r_collision", -10.0, "1", "reward on a collision"},
       {"w_effort", 0.0, "1",
        "weight of the squared normalised feedback |a|^2 (negative; 0: the paper's reward)"},
+      {"reward_pose", std::string("estimate"), "",
+       "the poses the tracking reward measures: estimate (the stack's localisation, as the "
+       "paper's robot knows them) or true (the simulator's, a training-only signal)"},
       {"laser_clip", 2.0, "m", "scan ranges are clipped to this"},
       {"laser_noise", true, "", "Gaussian laser noise (sigma 1 mm)"},
       {"planner_latency", 0.0, "s", "delay from a plan's state to its command"},
@@ -67,6 +70,10 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
   if (read.Float("w_tracking") > 0)
     throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
   if (read.Float("w_effort") > 0) throw std::invalid_argument("w_effort must be <= 0 (a penalty)");
+  const std::string reward_pose = read.String("reward_pose");
+  if (reward_pose != "estimate" && reward_pose != "true") {
+    throw std::invalid_argument("reward_pose must be estimate or true, got '" + reward_pose + "'");
+  }
   CompensationNavigation(config);  // the stack the face will run: a bad value is named at make
   FaceSpec spec;
   spec.name = "compensation";

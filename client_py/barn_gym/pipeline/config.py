@@ -84,6 +84,9 @@ TUNING_KEYS["init"] = Key("random", "the actor's start: random (TD3's initialisa
 COMPENSATION_KEYS: dict[str, Key] = {
     "w_effort": Key(0.0, "the compensation face's effort weight on |a|^2 (negative; 0: the paper's reward)",
                     low=-100.0, high=0.0),
+    "reward_pose": Key("estimate", "the poses the compensation face's tracking reward measures: estimate (the "
+                       "stack's localisation, the paper's) or true (the simulator's; training only)",
+                       choices=("estimate", "true")),
     "init": Key("random", "the actor's start: random (TD3's initialisation) or zero (its output layer set "
                 "to give no feedback in every state, and to vary little with the state at first: "
                 "the residual starts as the feedforward alone)", choices=("random", "zero")),

@@ -177,7 +177,7 @@ def run_vae(root: pathlib.Path, config: dict[str, Any], seed: int, resume: bool 
 
 
 TUNING_STAGE_FACE_KEYS = ("observe", "stuck_seconds", "timeout_terminates")
-COMPENSATION_STAGE_FACE_KEYS = ("w_effort",)
+COMPENSATION_STAGE_FACE_KEYS = ("w_effort", "reward_pose")
 SELECTED_MODEL = "policy_model.zip"  # the SB3 model whose actor policy.msgpack holds
 
 

@@ -176,6 +176,29 @@ TEST(CompensationFaceTest, TheEffortTermAndTheTruePoseError) {
   }
 }
 
+// reward_pose = true: the tracking term measures the true poses (gazebo, where the
+// estimate and the truth part); a bad value is named.
+TEST(CompensationFaceTest, TheTrackingRewardMayMeasureTheTruePoses) {
+  for (const std::string pose : {"estimate", "true"}) {
+    CompensationFace face({{"world_set", std::string("gen:2:3")}, {"reward_pose", pose}});
+    Observation obs;
+    Info info;
+    face.Reset(3, {}, &obs, &info);
+    bool parted = false;
+    for (int s = 0; s < 40; ++s) {
+      const StepOutcome out = face.Step({0.3f, -0.2f}, &obs, &info);
+      const double error = std::get<double>(info[4].second);
+      const double true_error = std::get<double>(info[5].second);
+      parted = parted || std::abs(error - true_error) > 1e-6;
+      if (!out.terminated)
+        EXPECT_NEAR(out.reward, -10.0 * (pose == "true" ? true_error : error), 1e-9);
+      if (out.terminated || out.truncated) face.Reset(3, {}, &obs, &info);
+    }
+    EXPECT_TRUE(parted) << "the estimate never left the truth: the test shows nothing";
+  }
+  EXPECT_THROW(CompensationSpec({{"reward_pose", std::string("odom")}}), std::invalid_argument);
+}
+
 TEST(CompensationFaceTest, FeedbackChangesTheMotionAndIsScaled) {
   auto final_yaw = [](float dw) {
     CompensationFace face({{"world_set", std::string("gen:2:3")},

@@ -37,6 +37,8 @@ def test_the_shipped_configs_load(name):
     ({"pt": {"w_effort": -1.0}}, "unknown key pt.w_effort"),
     ({"rc": {"w_effort": 0.5}}, "rc.w_effort: 0.5 is outside"),
     ({"rc": {"init": "fixed"}}, "rc.init: 'fixed' is not one of random, zero"),
+    ({"rc": {"reward_pose": "odom"}}, "rc.reward_pose: 'odom' is not one of estimate, true"),
+    ({"pt": {"reward_pose": "true"}}, "unknown key pt.reward_pose"),
     ({"pt": {"init": "zero"}}, "pt.init: 'zero' is not one of random, fixed"),
     ({"pt": {"stuck_seconds": -1.0}}, "pt.stuck_seconds: -1.0 is outside"),
     ({"pt": {"warmup": "demo"}}, "pt.warmup: 'demo' is not one of random, policy"),
