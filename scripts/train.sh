@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # make train: the seed paper's method at paper scale (client_py/barn_gym/configs/paper.toml)
-# on BARN's split, about 1.5 hours per seed on 2 cores. SEEDS=0,1,2 runs three seeds and
+# on BARN's split, about 75 minutes per seed on 2 cores. SEEDS=0,1,2 runs three seeds and
 # reports Table I as mean ± std. A rerun continues where the last one stopped (--resume).
 set -euo pipefail
 cd "$(dirname "$0")/.."
