@@ -26,8 +26,7 @@ bool IsPort(const std::string& port) {
   if (port.empty() || port.size() > 5 ||
       !std::all_of(port.begin(), port.end(), [](unsigned char c) { return std::isdigit(c); }))
     return false;
-  const int value = std::stoi(port);
-  return value >= 1 && value <= 65535;
+  return std::stoi(port) <= 65535;  // 0, like *, asks the system for a free port
 }
 
 [[noreturn]] void Refuse(const std::string& endpoint, const std::string& why) {
@@ -54,7 +53,7 @@ void CheckBindEndpoint(const std::string& endpoint) {
   const size_t colon = rest.rfind(':');
   if (colon == std::string::npos) Refuse(endpoint, "no port; " + forms);
   const std::string host = rest.substr(0, colon), port = rest.substr(colon + 1);
-  if (!IsPort(port)) Refuse(endpoint, "the port '" + port + "' is not 1-65535 or *");
+  if (!IsPort(port)) Refuse(endpoint, "the port '" + port + "' is not 0-65535 or *");
   if (host == "*" || IsIpv4(host) || IsBracketedIpv6(host)) return;
   if (!host.empty() && if_nametoindex(host.c_str()) != 0) return;  // an interface, e.g. eth0
   const std::string loopback =

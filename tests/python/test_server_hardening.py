@@ -304,19 +304,25 @@ def test_a_malformed_world_file_is_named_at_make(dataset_with_a_broken_world):
         client.close()
 
 
-def test_data_dir_is_confined_to_the_data_roots_with_one_error_for_every_refusal(
-        dataset_with_a_broken_world):
+def test_data_dir_is_confined_to_the_data_roots_with_one_error_outside_them(dataset_with_a_broken_world):
+    # Outside the served folders every refusal is alike (the server's file system is not the
+    # client's to probe); inside them, and for a relative path, the refusal says what is wrong.
     root = dataset_with_a_broken_world
     with Server(workers=1, extra=["--data-root", str(root)]) as server:
         client = Client(server.endpoint)
-        messages = set()
-        for requested in ("/etc", "/nonexistent", str(root / "empty"), str(root / "missing"),
-                          str(root / "barn" / ".." / ".." ), "relative/path"):
+
+        def refusal(requested):
             reply = client.call(op="make", face="tuning", count=1,
                                 config={"world_set": "barn:0", "data_dir": requested})
             assert reply["error"]["code"] == "bad_config", requested
-            messages.add(reply["error"]["message"].replace(f"'{requested}'", "'X'"))
-        assert len(messages) == 1, messages
+            return reply["error"]["message"].replace(f"'{requested}'", "'X'")
+
+        outside = {refusal(r) for r in ("/etc", "/nonexistent", str(root / "barn" / ".." / ".."))}
+        assert len(outside) == 1, outside
+        assert "is outside the folders this server serves" in outside.pop()
+        assert "is not a BARN dataset folder" in refusal(str(root / "empty"))
+        assert "is not an existing folder" in refusal(str(root / "missing"))
+        assert "is not an absolute path" in refusal("relative/path")
         client.close()
     with Server(workers=1) as server:  # no root: no client-named dataset at all
         client = Client(server.endpoint)

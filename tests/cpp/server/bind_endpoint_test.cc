@@ -39,9 +39,9 @@ TEST(BindEndpointTest, AMissingSchemeOrPortOrABadPortIsNamed) {
   EXPECT_NE(Refusal("localhost:5555").find("expected tcp://ADDRESS:PORT"), std::string::npos);
   EXPECT_NE(Refusal("udp://127.0.0.1:5").find("expected tcp://ADDRESS:PORT"), std::string::npos);
   EXPECT_NE(Refusal("tcp://127.0.0.1").find("no port"), std::string::npos);
-  EXPECT_NE(Refusal("tcp://127.0.0.1:0").find("the port '0' is not 1-65535 or *"),
+  EXPECT_EQ(Refusal("tcp://127.0.0.1:0"), "");  // any free port, as *
+  EXPECT_NE(Refusal("tcp://127.0.0.1:70000").find("the port '70000' is not 0-65535 or *"),
             std::string::npos);
-  EXPECT_NE(Refusal("tcp://127.0.0.1:70000").find("'70000'"), std::string::npos);
   EXPECT_NE(Refusal("tcp://127.0.0.1:http").find("'http'"), std::string::npos);
   EXPECT_NE(Refusal("ipc://").find("is empty"), std::string::npos);
 }
