@@ -54,7 +54,8 @@ std::string DataRoots::Resolve(const std::string& requested) const {
   for (const std::string& root : roots_) inside = inside || (!error && Within(lexical, root));
   if (!inside) throw refuse("is outside the folders this server serves (" + allowed + ")");
   const std::filesystem::path canonical = std::filesystem::canonical(requested, error);
-  if (error || !std::filesystem::is_directory(canonical)) throw refuse("is not an existing folder");
+  if (error || !std::filesystem::is_directory(canonical, error) || error)
+    throw refuse("is not an existing folder");
   inside = false;
   for (const std::string& root : roots_) inside = inside || Within(canonical, root);
   if (!inside) throw refuse("is outside the folders this server serves (" + allowed + ")");
