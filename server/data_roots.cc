@@ -1,5 +1,6 @@
 #include "server/data_roots.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -48,17 +49,20 @@ std::string DataRoots::Resolve(const std::string& requested) const {
   }
   // Whether the folder exists is said only inside the served folders: outside them the
   // server's file system is not the client's to probe.
+  const auto inside = [this](const std::filesystem::path& path) {
+    return std::any_of(roots_.begin(), roots_.end(),
+                       [&path](const std::string& root) { return Within(path, root); });
+  };
+  const std::string outside = "is outside the folders this server serves (" + allowed + ")";
   std::error_code error;
+  // First the path as written (without following links that do not exist yet), then, once
+  // it exists, where its links lead: a link inside a root may point out of it.
   const std::filesystem::path lexical = std::filesystem::weakly_canonical(requested, error);
-  bool inside = false;
-  for (const std::string& root : roots_) inside = inside || (!error && Within(lexical, root));
-  if (!inside) throw refuse("is outside the folders this server serves (" + allowed + ")");
+  if (error || !inside(lexical)) throw refuse(outside);
   const std::filesystem::path canonical = std::filesystem::canonical(requested, error);
   if (error || !std::filesystem::is_directory(canonical, error) || error)
     throw refuse("is not an existing folder");
-  inside = false;
-  for (const std::string& root : roots_) inside = inside || Within(canonical, root);
-  if (!inside) throw refuse("is outside the folders this server serves (" + allowed + ")");
+  if (!inside(canonical)) throw refuse(outside);
   try {
     BarnDataset check(canonical.string());
   } catch (const std::exception& why) {

@@ -43,8 +43,9 @@ void RemoveIpcSocketFile(const std::string& endpoint) {
     return;
   const std::filesystem::path path = endpoint.substr(scheme.size());
   std::error_code error;
-  if (std::filesystem::is_socket(path, error)) std::filesystem::remove(path, error);
-  if (error) spdlog::warn("removing {}: {}", path.string(), error.message());
+  if (!std::filesystem::is_socket(path, error)) return;  // gone already, or not ours
+  if (!std::filesystem::remove(path, error) && error)
+    spdlog::warn("removing {}: {}", path.string(), error.message());
 }
 
 }  // namespace

@@ -157,8 +157,7 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
                            c.longest_infeasible_span};
     record.runs.push_back(outcome);
     if (!options.render_dir.empty()) {
-      RunPicture picture{episode.trajectory(), std::nullopt, result.success, result.collision,
-                         result.time};
+      RunPicture picture{episode.trajectory(), std::nullopt, result.success, result.time};
       if (!episode.collisions().empty()) picture.collision = episode.collisions().front().point;
       pictures.push_back(std::move(picture));
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "envs/planning/global_planner.h"
@@ -560,14 +561,7 @@ void NavigationEpisode::RunController(bool new_plan) {
         double dv = 0, dw = 0;
         feedback_->Feedback(context, &dv, &dw);
         if (!has_band_) dv = dw = 0;
-        if (config_.rc50.feedback_limits) {
-          BoundedFeedbackCommand(v, w, dv, dw, &v, &w);
-        } else {
-          v = std::clamp(v + dv, -config_.robot.max_linear_velocity,
-                         config_.robot.max_linear_velocity);
-          w = std::clamp(w + dw, -config_.robot.max_angular_velocity,
-                         config_.robot.max_angular_velocity);
-        }
+        BoundedFeedbackCommand(v, w, dv, dw, &v, &w);
       }
       SendCommand(v, w);
       return;
@@ -593,6 +587,12 @@ void NavigationEpisode::BoundedFeedbackCommand(double feedforward_linear,
     max_turn = config_.teb.max_vel_theta;
     acc_linear = config_.teb.acc_lim_x;
     acc_angular = config_.teb.acc_lim_theta;
+  }
+  if (!config_.rc50.feedback_limits) {
+    // The ablation: the robot's limits alone, no acceleration bound.
+    max_forward = max_backward = config_.robot.max_linear_velocity;
+    max_turn = config_.robot.max_angular_velocity;
+    acc_linear = acc_angular = std::numeric_limits<double>::infinity();
   }
   max_forward = std::min(max_forward, config_.robot.max_linear_velocity);
   max_backward = std::min(max_backward, config_.robot.max_linear_velocity);

@@ -19,7 +19,7 @@ std::string Outcome(const RunPicture& run) {
     std::snprintf(text, sizeof text, "success %.1f s", run.time);
     return text;
   }
-  return run.collision_end ? "collision" : "timeout";
+  return run.collision ? "collision" : "timeout";
 }
 
 // A key: a swatch (a line or a dot) then its label; returns the x after it.
@@ -52,7 +52,7 @@ Image RenderRuns(const World& world, const std::vector<RunPicture>& runs, const 
   int successes = 0, collisions = 0;
   for (const RunPicture& run : runs) {
     successes += run.success;
-    collisions += run.collision_end;
+    collisions += run.collision.has_value();
   }
   const int listed = static_cast<int>(std::min<size_t>(runs.size(), kCaptionRunLines));
   const bool more = static_cast<int>(runs.size()) > listed;

@@ -17,8 +17,8 @@ namespace barn {
 
 struct RunPicture {
   std::vector<Point2> path;         // m, the driven path
-  std::optional<Point2> collision;  // m, the first contact
-  bool success = false, collision_end = false;
+  std::optional<Point2> collision;  // m, the first contact (a contact ends the run)
+  bool success = false;
   double time = 0;  // s, the judge's time of a successful run
 };
 

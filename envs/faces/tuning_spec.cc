@@ -145,11 +145,7 @@ FaceSpec TuningSpec(const ConfigMap& config) {
                                 std::to_string(low.size()) + " and " + std::to_string(high.size()));
   }
   for (size_t i = 0; i < tuned.size(); ++i) {
-    const ParameterInfo* info = FindNavigationParameter(tuned[i], planner);
-    if (!info) {
-      throw std::invalid_argument("tuned_params: unknown parameter '" + tuned[i] +
-                                  "' for planner " + LocalPlannerName(planner));
-    }
+    const ParameterInfo* info = FindNavigationParameter(tuned[i], planner);  // TunedRanges: known
     if (!(low[i] < high[i]) || low[i] < info->min || high[i] > info->max) {
       throw std::invalid_argument("range of " + tuned[i] + " must satisfy " +
                                   NumberText(info->min) +

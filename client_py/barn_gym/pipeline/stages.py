@@ -190,7 +190,6 @@ def _td3_stage(root: pathlib.Path, config: dict[str, Any], stage: str, seed: int
     folder.mkdir(parents=True, exist_ok=True)
     run, settings = config["run"], config[stage]
     encoder, laser_clip = load_encoder(root)
-    policies: dict[str, bytes] = {}
     frozen_paths: dict[str, pathlib.Path] = {}
     init_from = None
     if stage == "pt":

@@ -26,7 +26,6 @@ class RunsPictureTest : public ::testing::Test {
     RunPicture run;
     run.path = {{world_.start.x, world_.start.y}, {world_.start.x, world_.start.y + 3}};
     run.success = success;
-    run.collision_end = collision;
     run.time = success ? 12.5 : 0;
     if (collision) run.collision = Point2{world_.start.x, world_.start.y + 3};
     return run;
