@@ -60,17 +60,30 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(PNG REQUIRED)
 
 # One static library per folder, each linked only to the layers below it:
-#   barn_common -> barn_worlds -> barn_robot -> barn_planning -> barn_episode -> barn_faces
-#   -> barn_server
+#   barn_common -> barn_worlds -> barn_robot -> barn_planning -> barn_costmap
+#   -> barn_global_planner, barn_teb, barn_dwa (side by side) -> barn_move_base -> barn_episode
+#   -> barn_faces -> barn_server
 # A library's headers are reachable ("envs/robot/x.h") only through an include root of its
-# own that holds just its folder, so including a higher layer's header fails to compile
-# (tests/cpp/layering_probe.cc checks that it does).
+# own that links just its folder's headers (not its subfolders, which are libraries of their
+# own), so including a higher layer's header, or a sibling's (TEB <-> DWA), fails to compile
+# (tests/cpp/layering_probe_*.cc check that it does).
 function(barn_add_library name folder)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   set(root ${PROJECT_BINARY_DIR}/include/${name})
-  get_filename_component(parent ${root}/${folder} DIRECTORY)
-  file(MAKE_DIRECTORY ${parent})
-  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  # A build tree made when the include root linked the whole folder: remove that link
+  # first, or the header links below would land in the source folder.
+  if(IS_SYMLINK ${root}/${folder})
+    file(REMOVE ${root}/${folder})
+  endif()
+  file(MAKE_DIRECTORY ${root}/${folder})
+  file(GLOB headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/${folder}
+       ${PROJECT_SOURCE_DIR}/${folder}/*.h)
+  foreach(header IN LISTS headers)
+    if(NOT EXISTS ${root}/${folder}/${header})
+      file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder}/${header} ${root}/${folder}/${header}
+           SYMBOLIC)
+    endif()
+  endforeach()
   list(TRANSFORM ARG_SOURCES PREPEND ${folder}/)
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${root})
@@ -94,23 +107,41 @@ barn_add_library(barn_robot envs/robot
   SOURCES robot_params.cc drive_model.cc physics_world.cc laser_params.cc laser_scanner.cc
           localization_params.cc wheel_odometry.cc imu.cc ekf_localizer.cc
   DEPENDS barn_worlds Eigen3::Eigen box2d::box2d)
-# Planning: costmap and footprint, global planner, TEB (its solver, homotopy classes and
-# failure handling), controllers, move_base and its recoveries.
+# Planning, one library per ROS package it ports. The root holds the vocabulary they share:
+# the timed trajectory every local planner produces and the 50 Hz controller's interface.
 barn_add_library(barn_planning envs/planning
-  SOURCES costmap_params.cc costmap.cc footprint.cc global_planner_params.cc global_planner.cc
-          teb_params.cc banded_cholesky.cc timed_elastic_band.cc teb_optimizer.cc
-          point_buckets.cc h_signature.cc h_signature_term_cache.cc roadmap_graph.cc failure_detector.cc
-          homotopy_class_planner.cc
-          teb_local_planner.cc controller.cc move_base_params.cc move_base.cc
-          recovery_behaviors.cc dwa_params.cc distance_grid.cc trajectory_planner.cc
-          dwa_local_planner.cc
-  DEPENDS barn_robot Eigen3::Eigen)
+  SOURCES timed_trajectory.cc controller.cc
+  DEPENDS barn_robot)
+# costmap_2d: the laser-built costmap with its inflation, the padded footprint's cost, the
+# rolling window.
+barn_add_library(barn_costmap envs/planning/costmap
+  SOURCES costmap_params.cc costmap.cc footprint.cc rolling_window.cc
+  DEPENDS barn_planning)
+# global_planner: navfn's cost minimised by A*.
+barn_add_library(barn_global_planner envs/planning/global_planner
+  SOURCES global_planner_params.cc global_planner.cc
+  DEPENDS barn_costmap)
+# teb_local_planner: the band, its solver, homotopy classes, failure handling.
+barn_add_library(barn_teb envs/planning/teb
+  SOURCES teb_params.cc banded_cholesky.cc timed_elastic_band.cc teb_optimizer.cc
+          point_buckets.cc h_signature.cc h_signature_term_cache.cc roadmap_graph.cc
+          failure_detector.cc homotopy_class_planner.cc teb_local_planner.cc
+  DEPENDS barn_costmap Eigen3::Eigen)
+# base_local_planner's TrajectoryPlanner as BARN's DWA baseline runs it.
+barn_add_library(barn_dwa envs/planning/dwa
+  SOURCES dwa_params.cc distance_grid.cc trajectory_planner.cc dwa_local_planner.cc
+  DEPENDS barn_costmap)
+# move_base: its state machine, patience and recoveries (it drives whichever local planner
+# through the episode, so it includes neither).
+barn_add_library(barn_move_base envs/planning/move_base
+  SOURCES move_base_params.cc move_base.cc recovery_behaviors.cc
+  DEPENDS barn_costmap)
 # One navigation episode: its configuration and parameters, the three-rate pipeline,
 # rendering, the BARN evaluation.
 barn_add_library(barn_episode envs/episode
   SOURCES fidelity_params.cc rc50_params.cc navigation_config.cc parameter_registry.cc navigation_episode.cc
           episode_render.cc runs_picture.cc evaluation.cc
-  DEPENDS barn_planning nlohmann_json::nlohmann_json)
+  DEPENDS barn_global_planner barn_teb barn_dwa barn_move_base nlohmann_json::nlohmann_json)
 # The env faces: specs, faces, observations, frozen policies, the face registry.
 barn_add_library(barn_faces envs/faces
   SOURCES env_spec.cc env_face.cc face_observations.cc policy.cc frozen_policies.cc

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/random.h"
-#include "envs/planning/banded_cholesky.h"
+#include "envs/planning/teb/banded_cholesky.h"
 
 namespace barn::bench {
 namespace {

@@ -35,13 +35,16 @@ barn_add_tests(worlds barn_worlds
 barn_add_tests(envs/robot barn_robot
   drive_model_test physics_world_test physics_deterministic_test laser_scanner_test
   wheel_odometry_test imu_test ekf_localizer_test)
-barn_add_tests(envs/planning barn_planning
-  costmap_test footprint_test global_planner_test banded_cholesky_test teb_optimizer_test
-  point_buckets_test
-  move_base_test recovery_behaviors_test failure_detector_test h_signature_test
-  h_signature_term_cache_test
-  homotopy_class_planner_test roadmap_graph_test teb_local_planner_test distance_grid_test
-  trajectory_planner_test dwa_local_planner_test)
+barn_add_tests(envs/planning barn_planning timed_trajectory_test controller_test)
+barn_add_tests(envs/planning/costmap barn_costmap costmap_test footprint_test rolling_window_test)
+barn_add_tests(envs/planning/global_planner barn_global_planner global_planner_test)
+barn_add_tests(envs/planning/teb barn_teb
+  banded_cholesky_test teb_optimizer_test point_buckets_test failure_detector_test
+  h_signature_test h_signature_term_cache_test homotopy_class_planner_test roadmap_graph_test
+  teb_local_planner_test)
+barn_add_tests(envs/planning/dwa barn_dwa
+  distance_grid_test trajectory_planner_test dwa_local_planner_test)
+barn_add_tests(envs/planning/move_base barn_move_base move_base_test recovery_behaviors_test)
 barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_episode_test gazebo_profile_test
   evaluation_deterministic_test episode_render_test runs_picture_test dwa_episode_test navigation_config_test)
@@ -53,10 +56,22 @@ barn_add_tests(server barn_server
   worker_replies_test data_roots_test reply_ledger_test
   connection_gate_test bind_endpoint_test)
 
-# The layering holds: a robot-layer file that includes a faces header does not compile.
-add_executable(layering_probe EXCLUDE_FROM_ALL cpp/layering_probe.cc)
-target_link_libraries(layering_probe PRIVATE barn_robot)
-add_test(NAME LayeringTest.UpwardIncludeFailsToCompile
-         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_probe)
-set_tests_properties(LayeringTest.UpwardIncludeFailsToCompile PROPERTIES
-  PASS_REGULAR_EXPRESSION "envs/faces/env_spec.h: No such file or directory")
+# The layering holds: a file that includes a header of a layer above its own, or of a
+# sibling library (TEB and DWA, ports of two packages that know nothing of each other), does
+# not compile. Each probe is built on its own and must fail for the header's absence.
+function(barn_add_layering_probe name library header)
+  add_executable(${name} EXCLUDE_FROM_ALL cpp/${name}.cc)
+  target_link_libraries(${name} PRIVATE ${library})
+  add_test(NAME LayeringTest.${name}
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target ${name})
+  string(REPLACE "." "\\." header_pattern ${header})
+  set_tests_properties(LayeringTest.${name} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${header_pattern}: No such file or directory")
+endfunction()
+barn_add_layering_probe(layering_probe_robot_includes_faces barn_robot envs/faces/env_spec.h)
+barn_add_layering_probe(layering_probe_teb_includes_dwa barn_teb
+  envs/planning/dwa/trajectory_planner.h)
+barn_add_layering_probe(layering_probe_dwa_includes_teb barn_dwa
+  envs/planning/teb/teb_local_planner.h)
+barn_add_layering_probe(layering_probe_planning_includes_teb barn_planning
+  envs/planning/teb/timed_elastic_band.h)

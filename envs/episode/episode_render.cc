@@ -30,7 +30,7 @@ Image EpisodeRenderer::Render(const NavigationEpisode& episode) {
   const double ppm = view_.pixels_per_meter;
   DrawPolyline(image, view_, episode.trajectory(), 2, kTrajectoryColor);
   DrawPolyline(image, view_, episode.global_plan(), 2, kGlobalPlanColor);
-  if (const TimedElasticBand* band = episode.band()) {
+  if (const TimedTrajectory* band = episode.band()) {
     std::vector<Point2> points;
     for (const Pose2& pose : band->poses) points.push_back({pose.x, pose.y});
     DrawPolyline(image, view_, points, 2, kBandColor);

@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "envs/planning/global_planner.h"
+#include "envs/planning/global_planner/global_planner.h"
 
 namespace barn {
 namespace {
@@ -541,7 +541,7 @@ void NavigationEpisode::RunController(bool new_plan) {
     case ControllerKind::kFc50:
     case ControllerKind::kRc50: {
       double v = 0, w = 0;
-      if (has_band_) SampleBandVelocity(band_, physics_->time() - plan_time_, &v, &w);
+      if (has_band_) SampleTrajectoryVelocity(band_, physics_->time() - plan_time_, &v, &w);
       if (config_.controller == ControllerKind::kRc50) {
         if (!feedback_)
           throw std::logic_error("controller rc50 needs a feedback policy (SetFeedbackPolicy)");

@@ -28,13 +28,13 @@
 #include "envs/episode/navigation_config.h"
 #include "envs/episode/parameter_registry.h"
 #include "envs/planning/controller.h"
-#include "envs/planning/costmap.h"
-#include "envs/planning/dwa_local_planner.h"
-#include "envs/planning/footprint.h"
-#include "envs/planning/global_planner.h"
-#include "envs/planning/move_base.h"
-#include "envs/planning/recovery_behaviors.h"
-#include "envs/planning/teb_local_planner.h"
+#include "envs/planning/costmap/costmap.h"
+#include "envs/planning/costmap/footprint.h"
+#include "envs/planning/dwa/dwa_local_planner.h"
+#include "envs/planning/global_planner/global_planner.h"
+#include "envs/planning/move_base/move_base.h"
+#include "envs/planning/move_base/recovery_behaviors.h"
+#include "envs/planning/teb/teb_local_planner.h"
 #include "envs/robot/ekf_localizer.h"
 #include "envs/robot/imu.h"
 #include "envs/robot/laser_scanner.h"
@@ -150,7 +150,7 @@ class NavigationEpisode {
   bool has_scan() const { return has_scan_; }  // whether a scan was taken (none cast)
   const std::vector<Point2>& global_plan() const { return global_plan_; }
   // The current plan's trajectory: TEB's band, or DWA's chosen rollout as a band.
-  const TimedElasticBand* band() const { return has_band_ ? &band_ : nullptr; }
+  const TimedTrajectory* band() const { return has_band_ ? &band_ : nullptr; }
   double feedforward_linear() const { return plan_linear_; }
   double feedforward_angular() const { return plan_angular_; }
   const std::vector<Point2>& trajectory() const { return trajectory_; }  // robot positions at 10 Hz
@@ -173,7 +173,7 @@ class NavigationEpisode {
   struct LocalPlan {
     bool feasible = false;
     double linear = 0, angular = 0;  // m/s, rad/s
-    TimedElasticBand band;
+    TimedTrajectory band;
   };
   // One local planner cycle from the estimated state.
   LocalPlan PlanLocally();
@@ -253,7 +253,7 @@ class NavigationEpisode {
   };
   std::optional<PendingPlan> pending_plan_;
   long latency_steps_ = 0;
-  TimedElasticBand band_;
+  TimedTrajectory band_;
   bool has_band_ = false;
   double plan_time_ = 0;
   Pose2 plan_pose_;

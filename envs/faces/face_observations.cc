@@ -32,7 +32,7 @@ TrackingWindow StartTrackingWindow(const NavigationEpisode& episode, int steps,
   window.start_pose = episode.estimated_pose();
   window.start_true_pose = episode.robot_pose();
   window.start_time = episode.time();
-  const TimedElasticBand* band = episode.band();
+  const TimedTrajectory* band = episode.band();
   window.active = band != nullptr;
   const double since_plan = episode.time() - episode.plan_time();
   for (int j = 1; j <= steps; ++j) {
@@ -79,8 +79,8 @@ std::map<std::string, std::vector<float>> CompensationObservation(const Navigati
   const BodyTwist twist = episode.robot_twist();
   obs["obs:velocity"] = {static_cast<float>(twist.forward), static_cast<float>(twist.yaw_rate)};
   double v = 0, w = 0;
-  if (const TimedElasticBand* band = episode.band())
-    SampleBandVelocity(*band, episode.time() - episode.plan_time(), &v, &w);
+  if (const TimedTrajectory* band = episode.band())
+    SampleTrajectoryVelocity(*band, episode.time() - episode.plan_time(), &v, &w);
   obs["obs:feedforward"] = {static_cast<float>(v), static_cast<float>(w)};
   return obs;
 }

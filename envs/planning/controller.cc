@@ -4,21 +4,22 @@
 
 namespace barn {
 
-void SampleBandVelocity(const TimedElasticBand& band, double t, double* linear, double* angular) {
+void SampleTrajectoryVelocity(const TimedTrajectory& trajectory, double t, double* linear,
+                              double* angular) {
   *linear = 0;
   *angular = 0;
   double elapsed = 0;
-  for (size_t i = 0; i < band.dts.size(); ++i) {
-    if (t < elapsed + band.dts[i]) {
-      const Pose2& a = band.poses[i];
-      const Pose2& b = band.poses[i + 1];
+  for (size_t i = 0; i < trajectory.dts.size(); ++i) {
+    if (t < elapsed + trajectory.dts[i]) {
+      const Pose2& a = trajectory.poses[i];
+      const Pose2& b = trajectory.poses[i + 1];
       const double dx = b.x - a.x, dy = b.y - a.y;
       const double direction = dx * std::cos(a.yaw) + dy * std::sin(a.yaw) >= 0 ? 1.0 : -1.0;
-      *linear = direction * std::hypot(dx, dy) / band.dts[i];
-      *angular = WrapAngle(b.yaw - a.yaw) / band.dts[i];
+      *linear = direction * std::hypot(dx, dy) / trajectory.dts[i];
+      *angular = WrapAngle(b.yaw - a.yaw) / trajectory.dts[i];
       return;
     }
-    elapsed += band.dts[i];
+    elapsed += trajectory.dts[i];
   }
 }
 

@@ -4,16 +4,17 @@
 
 #include <vector>
 
-#include "envs/planning/timed_elastic_band.h"
-#include "envs/robot/physics_world.h"
+#include "common/body_twist.h"
+#include "envs/planning/timed_trajectory.h"
 
 namespace barn {
 
 struct ControlContext {
-  double time = 0;                         // s, simulated
-  double time_since_plan = 0;              // s since the band was planned
-  const TimedElasticBand* band = nullptr;  // the latest feasible band (null before the first)
-  Pose2 plan_start_pose;                   // robot pose when the band was planned
+  double time = 0;             // s, simulated
+  double time_since_plan = 0;  // s since the band was planned
+  const TimedTrajectory* band =
+      nullptr;            // the latest feasible plan's trajectory (null before the first)
+  Pose2 plan_start_pose;  // robot pose when the band was planned
   Pose2 robot_pose;
   BodyTwist twist;
   double feedforward_linear = 0;             // m/s
@@ -28,8 +29,9 @@ class FeedbackPolicy {
   virtual void Feedback(const ControlContext& context, double* linear, double* angular) = 0;
 };
 
-// The band's velocity at time `t` after its start: the segment containing t gives
+// The trajectory's velocity at time `t` after its start: the segment containing t gives
 // v = |ds| / dT (signed by the heading) and w = dtheta / dT; past the end, zero.
-void SampleBandVelocity(const TimedElasticBand& band, double t, double* linear, double* angular);
+void SampleTrajectoryVelocity(const TimedTrajectory& trajectory, double t, double* linear,
+                              double* angular);
 
 }  // namespace barn

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/body_twist.h"
 #include "envs/robot/drive_model.h"
 #include "envs/robot/robot_params.h"
 #include "worlds/world.h"
@@ -18,13 +19,6 @@ namespace barn {
 struct CollisionEvent {
   double time = 0;  // s, simulated time at the end of the step in which contact began
   Point2 point;     // m, world frame contact point
-};
-
-// Body-frame velocity of the robot.
-struct BodyTwist {
-  double forward = 0;   // m/s
-  double lateral = 0;   // m/s, +left (non-zero means the wheels are scrubbing sideways)
-  double yaw_rate = 0;  // rad/s
 };
 
 class PhysicsWorld {

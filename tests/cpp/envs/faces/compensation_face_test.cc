@@ -73,7 +73,7 @@ TEST(CompensationFaceTest, WaypointsInterpolateTheBandInTheStartFrame) {
     for (int s = 0; s < 5; ++s) face.Step({0.0f, 0.0f}, &obs, &info);
     face.Reset(std::nullopt, {}, &obs, &info);
   }
-  const TimedElasticBand* band = face.episode()->band();
+  const TimedTrajectory* band = face.episode()->band();
   ASSERT_NE(band, nullptr);
   const Pose2 start = face.episode()->estimated_pose();  // the band's (planning) frame
   ASSERT_EQ(obs[1].size(), 15u);

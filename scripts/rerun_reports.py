@@ -1,0 +1,124 @@
+#!/usr/bin/env python3
+"""Runs every committed barn-eval report again from the configuration it records and says,
+per file, whether the new run gives the same results (scripts/same_report.py --results).
+Used to show that a change left behaviour untouched.
+
+  scripts/rerun_reports.py [FOLDER] [--barn-eval PATH] [--out DIR] [--jobs N] [--only NAME]
+
+FOLDER: where the reports are (default benchmarks/results/dev-2core-xeon; every *.json below
+it with worlds, summary and config). Each report's command is rebuilt from its config: world
+set, profile, planner, TEB configuration, controller, runs, seed, laser noise, latency,
+drive, every parameter as --param, and --diagnostics when its runs carry diagnostics. A field
+that the committed report lacks and the new one has (tracking_error_true, added after some
+reports were made) is left out of the comparison and said so. Exit status 0 when every
+report is the same, 1 when one differs or cannot be rerun."""
+import argparse
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from same_report import differences  # noqa: E402
+
+
+def command_of(report: dict, barn_eval: str, out: str, jobs: int) -> list[str]:
+    config = report["config"]
+    if config.get("policies"):
+        raise ValueError("runs with frozen policies are not rerun here (their files are not recorded)")
+    command = [barn_eval, "--quiet", "--out", out, "--jobs", str(jobs),
+               "--worlds", config["worlds"], "--profile", config["profile"],
+               "--planner", config["planner"], "--controller", config["controller"],
+               "--runs", str(config["runs"]), "--seed", str(config["seed"]),
+               "--drive", config["drive"]]
+    if "teb" in config and config["planner"] == "teb":
+        command += ["--teb", config["teb"]]
+    if not config["laser_noise"]:
+        command.append("--no-noise")
+    if config["planner_latency"]:
+        command += ["--latency", repr(config["planner_latency"])]
+    for name, value in config.get("params", {}).items():
+        command += ["--param", f"{name}={value!r}"]
+    first_run = report["worlds"][0]["runs"][0] if report["worlds"] else {}
+    if "diagnostics" in first_run:
+        command.append("--diagnostics")
+    return command
+
+
+def one_sided_keys(new, old, found=None):
+    """Keys the new report has wherever the old one lacks them (to be ignored, and said)."""
+    found = set() if found is None else found
+    if isinstance(new, dict) and isinstance(old, dict):
+        for key in new:
+            if key not in old:
+                found.add(key)
+            else:
+                one_sided_keys(new[key], old[key], found)
+    elif isinstance(new, list) and isinstance(old, list):
+        for x, y in zip(new, old, strict=False):
+            one_sided_keys(x, y, found)
+    return found
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("folder", nargs="?", default="benchmarks/results/dev-2core-xeon")
+    parser.add_argument("--barn-eval", default="build/bin/barn-eval")
+    parser.add_argument("--out", default=None, help="where the new reports go (default: a temporary folder)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--only", action="append", default=[], metavar="NAME",
+                        help="rerun only reports whose path contains NAME (repeatable)")
+    args = parser.parse_args()
+    folder = pathlib.Path(args.folder)
+    if not folder.is_dir():
+        parser.error(f"{folder} is not a folder")
+    if not os.access(args.barn_eval, os.X_OK):
+        parser.error(f"--barn-eval {args.barn_eval} is not an executable (build it first)")
+    out = pathlib.Path(args.out or tempfile.mkdtemp(prefix="rerun_reports_"))
+    out.mkdir(parents=True, exist_ok=True)
+    reports = []
+    for path in sorted(folder.rglob("*.json")):
+        try:
+            report = json.loads(path.read_text())
+        except json.JSONDecodeError:
+            continue
+        is_report = isinstance(report, dict) and {"worlds", "summary", "config"} <= set(report)
+        if is_report and (not args.only or any(name in str(path) for name in args.only)):
+            reports.append((path, report))
+    if not reports:
+        parser.error(f"no barn-eval report under {folder}")
+    failed = 0
+    for path, report in reports:
+        name = path.relative_to(folder)
+        new_path = out / str(name).replace("/", "__")
+        try:
+            command = command_of(report, args.barn_eval, str(new_path), args.jobs)
+        except ValueError as error:
+            print(f"{name}: not rerun: {error}")
+            failed += 1
+            continue
+        run = subprocess.run(command, capture_output=True, text=True)
+        if run.returncode != 0:
+            print(f"{name}: barn-eval failed ({run.returncode}): {run.stderr.strip()[-500:]}")
+            failed += 1
+            continue
+        new = json.loads(new_path.read_text())
+        new_results = {k: new.get(k) for k in ("worlds", "summary")}
+        old_results = {k: report.get(k) for k in ("worlds", "summary")}
+        ignored = one_sided_keys(new_results, old_results)
+        found = list(differences(new_results, old_results, ignore=ignored))
+        note = f" (ignoring {', '.join(sorted(ignored))}: not in the committed report)" if ignored else ""
+        if found:
+            failed += 1
+            print(f"{name}: DIFFERENT{note}, {len(found)} differences, first: {found[0]}")
+        else:
+            episodes = new["summary"].get("episodes")
+            print(f"{name}: same results{note} ({episodes} episodes)")
+    print(f"{len(reports) - failed} of {len(reports)} reports the same; new reports in {out}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
