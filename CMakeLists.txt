@@ -136,10 +136,11 @@ barn_add_library(barn_dwa envs/planning/dwa
 barn_add_library(barn_move_base envs/planning/move_base
   SOURCES move_base_params.cc move_base.cc recovery_behaviors.cc
   DEPENDS barn_costmap)
-# One navigation episode: its configuration and parameters, the three-rate pipeline,
-# rendering, the BARN evaluation.
+# One navigation episode: its configuration and parameters, the navigation stack, the
+# three-rate pipeline, rendering, the BARN evaluation.
 barn_add_library(barn_episode envs/episode
-  SOURCES fidelity_params.cc rc50_params.cc navigation_config.cc parameter_registry.cc navigation_episode.cc
+  SOURCES fidelity_params.cc rc50_params.cc navigation_config.cc parameter_registry.cc
+          navigation_stack.cc navigation_episode.cc
           episode_render.cc runs_picture.cc evaluation.cc
   DEPENDS barn_global_planner barn_teb barn_dwa barn_move_base nlohmann_json::nlohmann_json)
 # The env faces: specs, faces, observations, frozen policies, the face registry.

@@ -1,12 +1,9 @@
 #include "envs/episode/navigation_episode.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include "envs/planning/global_planner/global_planner.h"
 
 namespace barn {
 namespace {
@@ -61,8 +58,9 @@ JackalParams DrivenRobot(const NavigationConfig& config) {
   return robot;
 }
 
-// Fixed streams of an episode's seed for the generators that only some profiles draw from.
-constexpr uint64_t kImuStream = 0x494d55, kRoadmapStream = 0x524f4144;
+// A fixed stream of an episode's seed for the IMU's noise (drawn only with the odometry
+// frame; the roadmap's stream is the stack's).
+constexpr uint64_t kImuStream = 0x494d55;
 
 // `pose`, given in the frame where the robot stood at `from`, carried onto the robot
 // standing at `onto` instead: the same motion relative to the robot.
@@ -86,20 +84,7 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   config_.Validate();
   physics_ = std::make_unique<PhysicsWorld>(world_, DrivenRobot(config_), world_.start);
   laser_ = std::make_unique<LaserScanner>(world_, config_.laser);
-  // The global costmap covers start and goal with 5 m to spare on every side.
-  CostmapParams costmap = config_.costmap;
-  const double span_x = std::abs(world_.goal.x - world_.start.x) + 10,
-               span_y = std::abs(world_.goal.y - world_.start.y) + 10;
-  costmap.width = std::max(costmap.width, span_x);
-  costmap.height = std::max(costmap.height, span_y);
-  costmap_ = std::make_unique<Costmap>(
-      costmap, Point2{(world_.start.x + world_.goal.x) / 2, (world_.start.y + world_.goal.y) / 2});
-  footprint_ = CostmapFootprint(config_.costmap);
-  if (config_.planner == LocalPlannerKind::kDwa) {
-    dwa_ = std::make_unique<DwaLocalPlanner>(config_.dwa, footprint_);
-    local_window_.emplace(config_.local_costmap_size, config_.costmap.resolution);
-  } else
-    teb_ = std::make_unique<TebLocalPlanner>(config_.teb, MixSeed(seed, kRoadmapStream));
+  stack_ = std::make_unique<NavigationStack>(world_, config_, seed, &counters_);
   const double step = config_.robot.physics_step;
   laser_every_ = Divisor(step, config_.laser_rate);
   controller_every_ = Divisor(step, config_.controller_rate);
@@ -114,21 +99,15 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
                                                 world_.start);
     imu_ = std::make_unique<Imu>(config_.localization.imu, MixSeed(seed, kImuStream),
                                  world_.start.yaw);
-    ekf_ = std::make_unique<EkfLocalizer>(config_.localization, world_.start);
   }
-  if (config_.fidelity.move_base)
-    move_base_ = std::make_unique<MoveBase>(MoveBaseParamsAtRates(), 0.0);
+  TellStackTheTruth();
   // Replanning happens on planner ticks: the period is rounded to whole planner periods.
   latency_steps_ = std::lround(config_.planner_latency / step);
   replan_every_ = ReplanEvery();
 }
 
-MoveBaseParams NavigationEpisode::MoveBaseParamsAtRates() const {
-  MoveBaseParams params = config_.move_base;
-  // Without the ROS rates move_base's planner runs at the ideal loop's replanning rate.
-  if (!config_.fidelity.ros_rates)
-    params.planner_frequency = 1.0 / config_.global_planner.replan_period;
-  return params;
+void NavigationEpisode::TellStackTheTruth() {
+  if (!stack_->has_ekf()) stack_->SetTrueState(physics_->robot_pose(), physics_->robot_twist());
 }
 
 long NavigationEpisode::ReplanEvery() const {
@@ -180,18 +159,18 @@ void NavigationEpisode::BeginStep() {
     has_scan_ = true;
     scan_cast_ = false;
   }
-  if (ekf_ && k % localization_every_ == 0) UpdateLocalization();
-  if (move_base_) {
+  if (odometry_ && k % localization_every_ == 0) UpdateLocalization();
+  if (config_.fidelity.move_base) {
     // move_base: the costmap at its rate, the planner thread when due, the control cycle
     // (blocked while a recovery runs), the rotate recovery at its rate.
     ApplyChangedParameters();
-    if (k % costmap_every_ == 0 && has_scan_) UpdateCostmap();
-    if (move_base_->state() != MoveBaseState::kAborted && move_base_->PlannerDue(time())) {
-      const bool got_plan = PlanGlobally();
-      if (move_base_->PlannerFinished(got_plan, time())) PublishZero();
-    }
-    if (rotate_) {
-      if ((k - rotate_start_step_) % rotate_every_ == 0) TickRecovery();
+    if (k % costmap_every_ == 0 && has_scan_) stack_->UpdateCostmap(scan());
+    if (stack_->RunPlannerThread(time())) PublishZero();
+    if (stack_->recovering()) {
+      if ((k - rotate_start_step_) % rotate_every_ == 0) {
+        if (const std::optional<double> angular = stack_->TickRecovery(time()))
+          SendCommand(0, *angular);
+      }
     } else if (k % planner_every_ == 0) {
       RunMoveBaseCycle();
     }
@@ -214,9 +193,10 @@ void NavigationEpisode::FinishStep() {
   const long k = counters_.physics_steps;
   // The controller owns the command except while a recovery turns the robot and after
   // move_base aborted.
-  const bool commanding = !rotate_ && !counters_.aborted;
+  const bool commanding = !stack_->recovering() && !counters_.aborted;
   if (commanding && (k % controller_every_ == 0 || new_plan_)) RunController(new_plan_);
   physics_->Step();
+  TellStackTheTruth();
   if (odometry_) {
     odometry_->Update(physics_->left_wheel_speed(), physics_->right_wheel_speed(),
                       config_.robot.physics_step);
@@ -238,53 +218,13 @@ void NavigationEpisode::RunToEnd() {
   while (!done()) Step();
 }
 
-bool NavigationEpisode::PathBlocked() const {
-  if (global_plan_.empty()) return true;
-  const Pose2 robot = estimated_pose();
-  size_t closest = 0;
-  double best = 1e300;
-  for (size_t i = 0; i < global_plan_.size(); ++i) {
-    const double d = std::hypot(global_plan_[i].x - robot.x, global_plan_[i].y - robot.y);
-    if (d < best) best = d, closest = i;
-  }
-  // Points next to the robot are skipped: the robot itself may be closer than the
-  // inscribed radius to an obstacle, which does not make the path ahead blocked.
-  const double inscribed = config_.costmap.InscribedRadius();
-  const double window = config_.local_costmap_size / 2;
-  for (size_t i = closest; i < global_plan_.size(); ++i) {
-    const double d = std::hypot(global_plan_[i].x - robot.x, global_plan_[i].y - robot.y);
-    if (d > window) break;
-    if (d < 2 * inscribed) continue;
-    if (costmap_->LethalWithin(global_plan_[i], inscribed)) return true;
-  }
-  return false;
-}
-
 void NavigationEpisode::ApplyChangedParameters() {
-  // Changed parameters take effect here, each in the part of the stack it belongs to.
+  // Changed parameters take effect here: in the stack, and in the rates they set.
+  stack_->ApplyChangedParameters(changed_targets_);
   for (const ParameterTarget target : changed_targets_) {
-    switch (target) {
-      case ParameterTarget::kTeb:
-        if (teb_) teb_->SetParams(config_.teb);
-        break;
-      case ParameterTarget::kDwa:
-        if (dwa_) dwa_->SetParams(config_.dwa);
-        break;
-      case ParameterTarget::kCostmap:
-        costmap_->SetInflation(config_.costmap.inflation_radius,
-                               config_.costmap.cost_scaling_factor);
-        break;
-      case ParameterTarget::kGlobalPlanner:
-        replan_every_ = ReplanEvery();
-        if (move_base_) move_base_->SetParams(MoveBaseParamsAtRates());
-        break;
-      case ParameterTarget::kMoveBase:
-        if (move_base_) move_base_->SetParams(MoveBaseParamsAtRates());
-        global_every_ = Divisor(config_.robot.physics_step, config_.move_base.planner_frequency);
-        break;
-      case ParameterTarget::kEpisode:  // refused by SetParameter
-        break;
-    }
+    if (target == ParameterTarget::kGlobalPlanner) replan_every_ = ReplanEvery();
+    if (target == ParameterTarget::kMoveBase)
+      global_every_ = Divisor(config_.robot.physics_step, config_.move_base.planner_frequency);
   }
   changed_targets_.clear();
 }
@@ -298,129 +238,17 @@ const std::vector<float>& NavigationEpisode::scan() const {
   return scan_;
 }
 
-void NavigationEpisode::UpdateCostmap() {
-  // The rolling local costmap moves first, then takes the scan (costmap_2d's updateMap).
-  if (local_window_) local_window_->Follow({estimated_pose().x, estimated_pose().y});
-  costmap_->UpdateFromScan(config_.laser.SensorPose(estimated_pose()), config_.laser, scan());
-}
-
 void NavigationEpisode::UpdateLocalization() {
   const double dt = counters_.physics_steps == 0
                         ? 0.0
                         : static_cast<double>(localization_every_) * config_.robot.physics_step;
   const ImuSample imu = imu_->Sample(physics_->robot_pose().yaw, dt);
-  ekf_->Update(dt, odometry_->twist(), imu);
-}
-
-Pose2 NavigationEpisode::estimated_pose() const {
-  return ekf_ ? ekf_->pose() : physics_->robot_pose();
-}
-
-BodyTwist NavigationEpisode::estimated_twist() const {
-  if (!ekf_) return physics_->robot_twist();
-  return {ekf_->forward_velocity(), ekf_->lateral_velocity(), ekf_->yaw_rate()};
-}
-
-MoveBaseState NavigationEpisode::move_base_state() const {
-  return move_base_ ? move_base_->state() : MoveBaseState::kControlling;
+  stack_->Localize(dt, odometry_->twist(), imu);
 }
 
 bool NavigationEpisode::PlanGlobally() {
-  ++counters_.global_plans;
   last_global_plan_step_ = counters_.physics_steps;
-  const Pose2 robot = estimated_pose();
-  std::optional<std::vector<Point2>> plan =
-      global_planner_.Plan(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
-  if (plan) {
-    global_plan_ = std::move(*plan);
-  } else {
-    ++counters_.failed_global_plans;
-    // move_base keeps its last plan; the ideal loop drops it.
-    if (!move_base_) global_plan_.clear();
-  }
-  // Without move_base every planning result goes straight to the local planner.
-  if (dwa_ && !move_base_) dwa_->SetPlan(global_plan_);
-  return plan.has_value();
-}
-
-NavigationEpisode::LocalPlan NavigationEpisode::PlanLocally() {
-  const auto wall_start = std::chrono::steady_clock::now();
-  LocalPlan plan = dwa_ ? PlanWithDwa() : PlanWithTeb();
-  if (record_planning_times_) {
-    planning_times_.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
-  }
-  return plan;
-}
-
-NavigationEpisode::LocalPlan NavigationEpisode::PlanWithDwa() {
-  DwaPlanInput input;
-  input.robot = estimated_pose();
-  input.twist = estimated_twist();
-  input.costmap = costmap_.get();
-  input.local_costmap_size = config_.local_costmap_size;
-  input.sim_period = 1.0 / config_.planner_rate;
-  const CellWindow window = local_window_->On(*costmap_);
-  input.window = &window;
-  const DwaPlanResult result = dwa_->ComputeVelocityCommands(input);
-  LocalPlan plan;
-  plan.feasible = result.valid;
-  plan.linear = result.linear;
-  plan.angular = result.angular;
-  const DwaTrajectory& rollout = result.trajectory;
-  if (rollout.poses.size() >= 2) {
-    plan.band.poses = rollout.poses;
-    plan.band.dts.assign(rollout.poses.size() - 1, rollout.dt);
-  } else {
-    // No rollout to follow (an escape invalid from its first pose, the stop and turn at
-    // the goal): the command held for one control period.
-    const Pose2 start = input.robot;
-    const double period = input.sim_period;
-    plan.band.poses = {
-        start,
-        {start.x + plan.linear * std::cos(start.yaw) * period,
-         start.y + plan.linear * std::sin(start.yaw) * period, start.yaw + plan.angular * period}};
-    plan.band.dts = {period};
-  }
-  return plan;
-}
-
-NavigationEpisode::LocalPlan NavigationEpisode::PlanWithTeb() {
-  const Pose2 robot = estimated_pose();
-  const BodyTwist twist = estimated_twist();
-  // TEB's obstacles: the rolling local costmap's lethal cells (the ideal loop keeps only
-  // those within reach of the band).
-  const double half = config_.local_costmap_size / 2;
-  std::vector<Point2> obstacles =
-      costmap_->LethalCellsIn({robot.x - half, robot.y - half}, {robot.x + half, robot.y + half});
-  if (!config_.fidelity.teb_failure_handling) {
-    const double reach = config_.teb.max_global_plan_lookahead_dist + 1.5;
-    std::vector<Point2> near;
-    for (const Point2& p : obstacles) {
-      if (std::hypot(p.x - robot.x, p.y - robot.y) <= reach) near.push_back(p);
-    }
-    obstacles = std::move(near);
-  }
-  TebPlanResult result;
-  if (config_.fidelity.teb_failure_handling) {
-    TebPlanInput input;
-    input.robot = robot;
-    input.linear = twist.forward;
-    input.angular = twist.yaw_rate;
-    input.global_plan = &global_plan_;
-    input.obstacles = &obstacles;
-    input.costmap = costmap_.get();
-    input.footprint = &footprint_;
-    input.local_costmap_size = config_.local_costmap_size;
-    input.time = time();
-    result = teb_->Plan(input);
-  } else {
-    result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles, time());
-  }
-  counters_.lm_iterations += result.stats.lm_iterations;
-  counters_.lm_rejected_steps += result.stats.rejected_steps;
-  counters_.bands += result.bands;
-  return {result.feasible, result.linear, result.angular, std::move(result.band)};
+  return stack_->PlanGlobally();
 }
 
 void NavigationEpisode::RunPlanner() {
@@ -430,16 +258,16 @@ void NavigationEpisode::RunPlanner() {
   ApplyChangedParameters();
   // Costmaps from the latest scan.
   const long k = counters_.physics_steps;
-  if (k % costmap_every_ == 0 && has_scan_) UpdateCostmap();
+  if (k % costmap_every_ == 0 && has_scan_) stack_->UpdateCostmap(scan());
   // Global plan: at the planner frequency, or (the ideal loop) once per replan period and
   // whenever the path ahead is blocked.
   if (config_.fidelity.ros_rates) {
     if (k % global_every_ == 0) PlanGlobally();
   } else if (last_global_plan_step_ < 0 || k - last_global_plan_step_ >= replan_every_ ||
-             PathBlocked()) {
+             stack_->PathBlocked()) {
     PlanGlobally();
   }
-  QueuePlan(PlanLocally(), robot);
+  QueuePlan(stack_->PlanLocally(time()), robot);
 }
 
 void NavigationEpisode::QueuePlan(LocalPlan plan, const Pose2& planned_from) {
@@ -452,21 +280,14 @@ void NavigationEpisode::QueuePlan(LocalPlan plan, const Pose2& planned_from) {
 void NavigationEpisode::RunMoveBaseCycle() {
   ++counters_.planner_calls;
   trajectory_.push_back({physics_->robot_pose().x, physics_->robot_pose().y});
-  // A new global plan is handed to the local planner (setPlan); TEB reads the newest
-  // global plan at every cycle anyway.
-  if (move_base_->TakeNewPlan() && dwa_) dwa_->SetPlan(global_plan_);
-  const MoveBaseCommand command = move_base_->ControlCycle();
-  if (command.run_local_planner) {
-    const Pose2 robot = estimated_pose();
-    LocalPlan plan = PlanLocally();
-    move_base_->LocalPlannerResult(plan.feasible, time());
-    QueuePlan(std::move(plan), robot);
-  }
-  if (command.start_recovery) StartRecovery(command.recovery);
-  if (command.aborted) {
-    counters_.aborted = true;
-    PublishZero();
-  }
+  MoveBaseCycle cycle = stack_->ControlCycle(time());
+  // The local planner's plan (or move_base's stop after a failed cycle) drives the robot
+  // once the planning latency has passed.
+  if (cycle.plan) QueuePlan(std::move(*cycle.plan), cycle.planned_from);
+  if (cycle.rotation_started) rotate_start_step_ = counters_.physics_steps;
+  if (cycle.recovery_angular) SendCommand(0, *cycle.recovery_angular);
+  if (cycle.aborted) counters_.aborted = true;
+  if (cycle.publish_zero) PublishZero();
 }
 
 void NavigationEpisode::PublishZero() {
@@ -476,41 +297,11 @@ void NavigationEpisode::PublishZero() {
   tracking_targets_.clear();
 }
 
-void NavigationEpisode::StartRecovery(RecoveryKind kind) {
-  ++counters_.recoveries;
-  switch (kind) {
-    case RecoveryKind::kConservativeReset:
-    case RecoveryKind::kAggressiveReset:
-      ClearCostmapRecovery(*costmap_, estimated_pose(),
-                           kind == RecoveryKind::kConservativeReset
-                               ? config_.move_base.conservative_reset_dist
-                               : config_.move_base.aggressive_reset_dist,
-                           config_.move_base.clearing_layer_matches != 0);
-      move_base_->RecoveryFinished(time());
-      return;
-    case RecoveryKind::kRotate:
-      rotate_.emplace(config_.move_base, footprint_, estimated_pose().yaw);
-      rotate_start_step_ = counters_.physics_steps;
-      TickRecovery();
-      return;
-  }
-}
-
-void NavigationEpisode::TickRecovery() {
-  double angular = 0;
-  if (rotate_->Tick(estimated_pose(), *costmap_, &angular)) {
-    SendCommand(0, angular);
-    return;
-  }
-  rotate_.reset();
-  move_base_->RecoveryFinished(time());
-}
-
 bool NavigationEpisode::ActivatePendingPlan() {
   if (!pending_plan_ || counters_.physics_steps < pending_plan_->activation_step) return false;
   LocalPlan& plan = pending_plan_->plan;
   if (plan.feasible) {
-    band_ = std::move(plan.band);
+    band_ = std::move(plan.trajectory);
     has_band_ = true;
     plan_linear_ = plan.linear;
     plan_angular_ = plan.angular;
@@ -575,7 +366,7 @@ void NavigationEpisode::BoundedFeedbackCommand(double feedforward_linear,
                                                double* angular) const {
   // The limits the planner plans within now (the tuner may have changed them).
   double max_forward, max_backward, max_turn, acc_linear, acc_angular;
-  if (dwa_) {
+  if (config_.planner == LocalPlannerKind::kDwa) {
     max_forward = config_.dwa.max_vel_x;
     max_backward = -config_.dwa.escape_vel;  // DWA backs up only at escape_vel
     max_turn = std::max(config_.dwa.max_vel_theta, -config_.dwa.min_vel_theta);

@@ -10,7 +10,11 @@
 //   50 Hz  laser, EKF (wheel odometry + IMU), controller (fc10 / fc50 / rc50)
 //  200 Hz  physics
 // The stack plans in the frame it estimates (the EKF's odom frame in the gazebo profile, the
-// true pose in the ideal one); the judge uses the true pose.
+// true pose in the ideal one); the judge uses the true pose. The navigation stack itself
+// (localisation, costmap, planners, move_base and its recoveries) is a NavigationStack
+// (navigation_stack.h); the episode owns the world, the physics and the sensors, runs each
+// part at its rate, holds a plan back for the planning latency, runs the 50 Hz controller and
+// judges the run.
 // and the challenge protocol: clock from the first 0.1 m of motion, success within 1 m of
 // the goal, a collision ends the run, 100 s timeout, score = T_opt / clip(T, 2 T_opt, 8 T_opt).
 #pragma once
@@ -26,16 +30,10 @@
 
 #include "common/random.h"
 #include "envs/episode/navigation_config.h"
+#include "envs/episode/navigation_stack.h"
 #include "envs/episode/parameter_registry.h"
+#include "envs/episode/pipeline_counters.h"
 #include "envs/planning/controller.h"
-#include "envs/planning/costmap/costmap.h"
-#include "envs/planning/costmap/footprint.h"
-#include "envs/planning/dwa/dwa_local_planner.h"
-#include "envs/planning/global_planner/global_planner.h"
-#include "envs/planning/move_base/move_base.h"
-#include "envs/planning/move_base/recovery_behaviors.h"
-#include "envs/planning/teb/teb_local_planner.h"
-#include "envs/robot/ekf_localizer.h"
 #include "envs/robot/imu.h"
 #include "envs/robot/laser_scanner.h"
 #include "envs/robot/physics_world.h"
@@ -58,17 +56,6 @@ struct EpisodeResult {
   double true_tracking_error = 0;
   int tracking_samples = 0;
   double sim_seconds = 0;  // s of simulated time, clock start or not
-};
-
-struct PipelineCounters {
-  long physics_steps = 0, laser_scans = 0, controller_calls = 0, planner_calls = 0, tuner_calls = 0;
-  long global_plans = 0, infeasible_plans = 0;
-  long lm_iterations = 0, lm_rejected_steps = 0;            // TEB optimiser totals
-  long failed_global_plans = 0, recoveries = 0, bands = 0;  // bands: summed over TEB cycles
-  bool aborted = false;                                     // move_base gave up on the goal
-  // s, the longest run of consecutive infeasible local plans (from the first of the run to
-  // the next feasible plan or the episode's end)
-  double longest_infeasible_span = 0;
 };
 
 class NavigationEpisode;
@@ -138,71 +125,57 @@ class NavigationEpisode {
   BodyTwist robot_twist() const { return physics_->robot_twist(); }
   // What the stack believes: the EKF's pose and twist in the odom frame (the truth when
   // odometry_frame is off). Controllers, faces' observations and the tracking error use it.
-  Pose2 estimated_pose() const;
-  BodyTwist estimated_twist() const;
+  Pose2 estimated_pose() const { return stack_->estimated_pose(); }
+  BodyTwist estimated_twist() const { return stack_->estimated_twist(); }
   // move_base's state (kControlling when move_base is off).
-  MoveBaseState move_base_state() const;
+  MoveBaseState move_base_state() const { return stack_->move_base_state(); }
   // The latest scan (empty before the first). Cast when first read: under fc10 and fc50
   // four of five 50 Hz scans are never read, and their rays are not cast. The reference
   // holds the scan of the moment of the call (ask again after a step); not for two threads
   // at once (the cast fills a cache).
   const std::vector<float>& scan() const;
   bool has_scan() const { return has_scan_; }  // whether a scan was taken (none cast)
-  const std::vector<Point2>& global_plan() const { return global_plan_; }
+  const std::vector<Point2>& global_plan() const { return stack_->global_plan(); }
   // The current plan's trajectory: TEB's band, or DWA's chosen rollout as a band.
   const TimedTrajectory* band() const { return has_band_ ? &band_ : nullptr; }
   double feedforward_linear() const { return plan_linear_; }
   double feedforward_angular() const { return plan_angular_; }
   const std::vector<Point2>& trajectory() const { return trajectory_; }  // robot positions at 10 Hz
   const std::vector<CollisionEvent>& collisions() const { return physics_->collisions(); }
-  const std::vector<double>& planning_times() const {
-    return planning_times_;
-  }  // s of wall time per local planner cycle
+  // s of wall time per local planner cycle
+  const std::vector<double>& planning_times() const { return stack_->planning_times(); }
+  void set_record_planning_times(bool on) { stack_->set_record_planning_times(on); }
+  const NavigationStack& stack() const { return *stack_; }
   // The DWA planner (nullptr with TEB), for tests and diagnostics.
-  const DwaLocalPlanner* dwa() const { return dwa_.get(); }
-  void set_record_planning_times(bool on) { record_planning_times_ = on; }
+  const DwaLocalPlanner* dwa() const { return stack_->dwa(); }
 
  private:
+  // The ideal loop's planning cycle (no move_base): costmap, global plan and local plan as
+  // their rates and the replanning rule say.
   void RunPlanner();
-  void ApplyChangedParameters();
-  void UpdateCostmap();
-  void UpdateLocalization();
-  // The global plan from the estimated pose; false when there is none.
-  bool PlanGlobally();
-  // What a local planner cycle hands on: its command and trajectory.
-  struct LocalPlan {
-    bool feasible = false;
-    double linear = 0, angular = 0;  // m/s, rad/s
-    TimedTrajectory band;
-  };
-  // One local planner cycle from the estimated state.
-  LocalPlan PlanLocally();
-  // One TEB cycle (the ideal loop's or teb_local_planner_ros's).
-  LocalPlan PlanWithTeb();
-  // One TrajectoryPlannerROS cycle.
-  LocalPlan PlanWithDwa();
-  // move_base's control cycle around the local planner, and the recoveries it runs.
+  // move_base's control cycle, and what it asks for carried out.
   void RunMoveBaseCycle();
-  void StartRecovery(RecoveryKind kind);
-  void TickRecovery();
+  void ApplyChangedParameters();
+  void UpdateLocalization();
+  // The global plan (remembering when, for the ideal loop's replanning rule).
+  bool PlanGlobally();
   // Every velocity command to the robot goes through here (rc50 bounds by the last one).
   void SendCommand(double linear, double angular);
-  // The zero velocity move_base publishes.
+  // The zero velocity move_base publishes: the command, the current trajectory dropped.
   void PublishZero();
   // Makes the pending plan current once its latency has passed; true when it did.
   bool ActivatePendingPlan();
   // fc10 sends the planner's command when a new plan becomes current; fc50 and rc50
-  // sample the current band at every controller tick.
+  // sample the current trajectory at every controller tick.
   void RunController(bool new_plan);
   void CheckTermination();
   // Closes the current run of infeasible plans (the longest-span counter).
   void EndInfeasibleSpan();
-  bool PathBlocked() const;
   // Physics steps between global plans: the replan period rounded to whole planner periods.
   long ReplanEvery() const;
-  // config_.move_base with the planner frequency the rates switch gives.
-  MoveBaseParams MoveBaseParamsAtRates() const;
   void QueuePlan(LocalPlan plan, const Pose2& planned_from);
+  // Without the odometry frame the stack is told the true state after every physics step.
+  void TellStackTheTruth();
   // rc50's command: the feedforward plus the feedback, the feedback bounded so that the sum
   // stays within the planner's current velocity limits and reaches them no faster than its
   // acceleration limits allow from the last command (the feedforward itself is never cut:
@@ -216,17 +189,10 @@ class NavigationEpisode {
   Random random_;
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<LaserScanner> laser_;
-  std::unique_ptr<Costmap> costmap_;
-  GlobalPlanner global_planner_;               // remembers its last search (see global_planner.h)
-  std::unique_ptr<TebLocalPlanner> teb_;       // the one of the two local planners
-  std::unique_ptr<DwaLocalPlanner> dwa_;       // config_.planner runs
-  std::optional<RollingWindow> local_window_;  // DWA's local costmap, moved at its updates
-  std::unique_ptr<WheelOdometry> odometry_;
-  std::unique_ptr<Imu> imu_;
-  std::unique_ptr<EkfLocalizer> ekf_;
-  std::unique_ptr<MoveBase> move_base_;
-  std::optional<RotateRecovery> rotate_;
-  Footprint footprint_;  // the costmap's padded footprint
+  std::unique_ptr<WheelOdometry> odometry_;  // diff_drive_controller's, with the IMU the
+  std::unique_ptr<Imu> imu_;                 // EKF's inputs (the odometry frame only)
+  PipelineCounters counters_;
+  std::unique_ptr<NavigationStack> stack_;  // after config_ and counters_, which it reads
   TunerHook tuner_;
   FeedbackPolicy* feedback_ = nullptr;
 
@@ -242,7 +208,6 @@ class NavigationEpisode {
   bool has_scan_ = false;
   Pose2 scan_pose_;
   std::vector<double> scan_noise_;
-  std::vector<Point2> global_plan_;
   long last_global_plan_step_ = -1;
   struct PendingPlan {
     LocalPlan plan;
@@ -273,12 +238,9 @@ class NavigationEpisode {
   double last_linear_command_ = 0, last_angular_command_ = 0;  // the last command sent
   std::optional<double> clock_start_;
   std::vector<Point2> trajectory_;
-  PipelineCounters counters_;
   EpisodeResult result_;
-  bool record_planning_times_ = false;
   bool begun_ = false;     // BeginStep ran, FinishStep not yet
   bool new_plan_ = false;  // a plan became current in this step
-  std::vector<double> planning_times_;
 };
 
 // Score of one run as the challenge computes it.

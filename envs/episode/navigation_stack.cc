@@ -1,0 +1,273 @@
+#include "envs/episode/navigation_stack.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace barn {
+namespace {
+
+// A fixed stream of an episode's seed for the roadmap's sampler (drawn only with homotopy
+// classes).
+constexpr uint64_t kRoadmapStream = 0x524f4144;
+
+}  // namespace
+
+NavigationStack::NavigationStack(const World& world, const NavigationConfig& config, uint64_t seed,
+                                 PipelineCounters* counters)
+    : world_(world), config_(config), counters_(counters) {
+  CostmapParams costmap = config_.costmap;
+  const double span_x = std::abs(world_.goal.x - world_.start.x) + 10,
+               span_y = std::abs(world_.goal.y - world_.start.y) + 10;
+  costmap.width = std::max(costmap.width, span_x);
+  costmap.height = std::max(costmap.height, span_y);
+  costmap_ = std::make_unique<Costmap>(
+      costmap, Point2{(world_.start.x + world_.goal.x) / 2, (world_.start.y + world_.goal.y) / 2});
+  footprint_ = CostmapFootprint(config_.costmap);
+  if (config_.planner == LocalPlannerKind::kDwa) {
+    dwa_ = std::make_unique<DwaLocalPlanner>(config_.dwa, footprint_);
+    local_window_.emplace(config_.local_costmap_size, config_.costmap.resolution);
+  } else {
+    teb_ = std::make_unique<TebLocalPlanner>(config_.teb, MixSeed(seed, kRoadmapStream));
+  }
+  if (config_.fidelity.odometry_frame)
+    ekf_ = std::make_unique<EkfLocalizer>(config_.localization, world_.start);
+  if (config_.fidelity.move_base)
+    move_base_ = std::make_unique<MoveBase>(MoveBaseParamsAtRates(), 0.0);
+}
+
+NavigationStack::~NavigationStack() = default;
+
+MoveBaseParams NavigationStack::MoveBaseParamsAtRates() const {
+  MoveBaseParams params = config_.move_base;
+  // Without the ROS rates move_base's planner runs at the ideal loop's replanning rate.
+  if (!config_.fidelity.ros_rates)
+    params.planner_frequency = 1.0 / config_.global_planner.replan_period;
+  return params;
+}
+
+void NavigationStack::Localize(double dt, const OdometryTwist& odometry, const ImuSample& imu) {
+  ekf_->Update(dt, odometry, imu);
+}
+
+void NavigationStack::SetTrueState(const Pose2& pose, const BodyTwist& twist) {
+  true_pose_ = pose;
+  true_twist_ = twist;
+}
+
+Pose2 NavigationStack::estimated_pose() const { return ekf_ ? ekf_->pose() : true_pose_; }
+
+BodyTwist NavigationStack::estimated_twist() const {
+  if (!ekf_) return true_twist_;
+  return {ekf_->forward_velocity(), ekf_->lateral_velocity(), ekf_->yaw_rate()};
+}
+
+MoveBaseState NavigationStack::move_base_state() const {
+  return move_base_ ? move_base_->state() : MoveBaseState::kControlling;
+}
+
+void NavigationStack::ApplyChangedParameters(const std::set<ParameterTarget>& targets) {
+  for (const ParameterTarget target : targets) {
+    switch (target) {
+      case ParameterTarget::kTeb:
+        if (teb_) teb_->SetParams(config_.teb);
+        break;
+      case ParameterTarget::kDwa:
+        if (dwa_) dwa_->SetParams(config_.dwa);
+        break;
+      case ParameterTarget::kCostmap:
+        costmap_->SetInflation(config_.costmap.inflation_radius,
+                               config_.costmap.cost_scaling_factor);
+        break;
+      case ParameterTarget::kGlobalPlanner:
+      case ParameterTarget::kMoveBase:
+        if (move_base_) move_base_->SetParams(MoveBaseParamsAtRates());
+        break;
+      case ParameterTarget::kEpisode:  // fixed for an episode
+        break;
+    }
+  }
+}
+
+void NavigationStack::UpdateCostmap(const std::vector<float>& scan) {
+  // The rolling local costmap moves first, then takes the scan (costmap_2d's updateMap).
+  const Pose2 robot = estimated_pose();
+  if (local_window_) local_window_->Follow({robot.x, robot.y});
+  costmap_->UpdateFromScan(config_.laser.SensorPose(robot), config_.laser, scan);
+}
+
+bool NavigationStack::PlanGlobally() {
+  ++counters_->global_plans;
+  const Pose2 robot = estimated_pose();
+  std::optional<std::vector<Point2>> plan =
+      global_planner_.Plan(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
+  if (plan) {
+    global_plan_ = std::move(*plan);
+  } else {
+    ++counters_->failed_global_plans;
+    // move_base keeps its last plan; the ideal loop drops it.
+    if (!move_base_) global_plan_.clear();
+  }
+  // Without move_base every planning result goes straight to the local planner.
+  if (dwa_ && !move_base_) dwa_->SetPlan(global_plan_);
+  return plan.has_value();
+}
+
+bool NavigationStack::PathBlocked() const {
+  if (global_plan_.empty()) return true;
+  const Pose2 robot = estimated_pose();
+  size_t closest = 0;
+  double best = 1e300;
+  for (size_t i = 0; i < global_plan_.size(); ++i) {
+    const double d = std::hypot(global_plan_[i].x - robot.x, global_plan_[i].y - robot.y);
+    if (d < best) best = d, closest = i;
+  }
+  // Points next to the robot are skipped: the robot itself may be closer than the
+  // inscribed radius to an obstacle, which does not make the path ahead blocked.
+  const double inscribed = config_.costmap.InscribedRadius();
+  const double window = config_.local_costmap_size / 2;
+  for (size_t i = closest; i < global_plan_.size(); ++i) {
+    const double d = std::hypot(global_plan_[i].x - robot.x, global_plan_[i].y - robot.y);
+    if (d > window) break;
+    if (d < 2 * inscribed) continue;
+    if (costmap_->LethalWithin(global_plan_[i], inscribed)) return true;
+  }
+  return false;
+}
+
+LocalPlan NavigationStack::PlanLocally(double now) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  LocalPlan plan = dwa_ ? PlanWithDwa() : PlanWithTeb(now);
+  if (record_planning_times_) {
+    planning_times_.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+  }
+  return plan;
+}
+
+LocalPlan NavigationStack::PlanWithDwa() {
+  DwaPlanInput input;
+  input.robot = estimated_pose();
+  input.twist = estimated_twist();
+  input.costmap = costmap_.get();
+  input.local_costmap_size = config_.local_costmap_size;
+  input.sim_period = 1.0 / config_.planner_rate;
+  const CellWindow window = local_window_->On(*costmap_);
+  input.window = &window;
+  const DwaPlanResult result = dwa_->ComputeVelocityCommands(input);
+  LocalPlan plan;
+  plan.feasible = result.valid;
+  plan.linear = result.linear;
+  plan.angular = result.angular;
+  const DwaTrajectory& rollout = result.trajectory;
+  if (rollout.poses.size() >= 2) {
+    plan.trajectory.poses = rollout.poses;
+    plan.trajectory.dts.assign(rollout.poses.size() - 1, rollout.dt);
+  } else {
+    // No rollout to follow (an escape invalid from its first pose, the stop and turn at
+    // the goal): the command held for one control period.
+    const Pose2 start = input.robot;
+    const double period = input.sim_period;
+    plan.trajectory.poses = {
+        start,
+        {start.x + plan.linear * std::cos(start.yaw) * period,
+         start.y + plan.linear * std::sin(start.yaw) * period, start.yaw + plan.angular * period}};
+    plan.trajectory.dts = {period};
+  }
+  return plan;
+}
+
+LocalPlan NavigationStack::PlanWithTeb(double now) {
+  const Pose2 robot = estimated_pose();
+  const BodyTwist twist = estimated_twist();
+  // TEB's obstacles: the rolling local costmap's lethal cells (the ideal loop keeps only
+  // those within reach of the band).
+  const double half = config_.local_costmap_size / 2;
+  std::vector<Point2> obstacles =
+      costmap_->LethalCellsIn({robot.x - half, robot.y - half}, {robot.x + half, robot.y + half});
+  if (!config_.fidelity.teb_failure_handling) {
+    const double reach = config_.teb.max_global_plan_lookahead_dist + 1.5;
+    std::vector<Point2> near;
+    for (const Point2& p : obstacles) {
+      if (std::hypot(p.x - robot.x, p.y - robot.y) <= reach) near.push_back(p);
+    }
+    obstacles = std::move(near);
+  }
+  TebPlanResult result;
+  if (config_.fidelity.teb_failure_handling) {
+    TebPlanInput input;
+    input.robot = robot;
+    input.linear = twist.forward;
+    input.angular = twist.yaw_rate;
+    input.global_plan = &global_plan_;
+    input.obstacles = &obstacles;
+    input.costmap = costmap_.get();
+    input.footprint = &footprint_;
+    input.local_costmap_size = config_.local_costmap_size;
+    input.time = now;
+    result = teb_->Plan(input);
+  } else {
+    result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles, now);
+  }
+  counters_->lm_iterations += result.stats.lm_iterations;
+  counters_->lm_rejected_steps += result.stats.rejected_steps;
+  counters_->bands += result.bands;
+  return {result.feasible, result.linear, result.angular, std::move(result.band)};
+}
+
+bool NavigationStack::RunPlannerThread(double now) {
+  if (move_base_->state() == MoveBaseState::kAborted || !move_base_->PlannerDue(now)) return false;
+  const bool got_plan = PlanGlobally();
+  return move_base_->PlannerFinished(got_plan, now);
+}
+
+MoveBaseCycle NavigationStack::ControlCycle(double now) {
+  MoveBaseCycle cycle;
+  // A new global plan is handed to the local planner (setPlan); TEB reads the newest
+  // global plan at every cycle anyway.
+  if (move_base_->TakeNewPlan() && dwa_) dwa_->SetPlan(global_plan_);
+  const MoveBaseCommand command = move_base_->ControlCycle();
+  if (command.run_local_planner) {
+    cycle.planned_from = estimated_pose();
+    LocalPlan plan = PlanLocally(now);
+    const MoveBaseCommand result = move_base_->LocalPlannerResult(plan.feasible, now);
+    // move_base answers a failed cycle with a zero velocity (publishZeroVelocity): what
+    // drives the robot is that stop, not whatever the failed planner left in its command.
+    if (result.publish_zero) plan = LocalPlan{};
+    cycle.plan = std::move(plan);
+  }
+  if (command.start_recovery) StartRecovery(command.recovery, now, &cycle);
+  cycle.publish_zero = command.publish_zero;
+  cycle.aborted = command.aborted;
+  return cycle;
+}
+
+void NavigationStack::StartRecovery(RecoveryKind kind, double now, MoveBaseCycle* cycle) {
+  ++counters_->recoveries;
+  switch (kind) {
+    case RecoveryKind::kConservativeReset:
+    case RecoveryKind::kAggressiveReset:
+      ClearCostmapRecovery(*costmap_, estimated_pose(),
+                           kind == RecoveryKind::kConservativeReset
+                               ? config_.move_base.conservative_reset_dist
+                               : config_.move_base.aggressive_reset_dist,
+                           config_.move_base.clearing_layer_matches != 0);
+      move_base_->RecoveryFinished(now);
+      return;
+    case RecoveryKind::kRotate:
+      rotate_.emplace(config_.move_base, footprint_, estimated_pose().yaw);
+      cycle->rotation_started = true;
+      cycle->recovery_angular = TickRecovery(now);
+      return;
+  }
+}
+
+std::optional<double> NavigationStack::TickRecovery(double now) {
+  double angular = 0;
+  if (rotate_->Tick(estimated_pose(), *costmap_, &angular)) return angular;
+  rotate_.reset();
+  move_base_->RecoveryFinished(now);
+  return std::nullopt;
+}
+
+}  // namespace barn

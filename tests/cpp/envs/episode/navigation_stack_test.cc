@@ -1,0 +1,101 @@
+#include "envs/episode/navigation_stack.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "tests/cpp/envs/episode/test_worlds.h"
+
+namespace barn {
+namespace {
+
+using test::OpenWorld;
+
+// Without the odometry frame the stack believes what it is told; with it, its EKF, which
+// starts at the world's start.
+TEST(NavigationStackTest, LocalisationIsTheEkfOrTheTruthItIsTold) {
+  const World world = OpenWorld({0, 10});
+  PipelineCounters counters;
+  const NavigationConfig ideal = ProfileConfig(Profile::kIdeal);
+  NavigationStack told(world, ideal, 1, &counters);
+  EXPECT_FALSE(told.has_ekf());
+  told.SetTrueState({1.0, 2.0, 0.5}, {0.3, 0.0, 0.1});
+  EXPECT_EQ(told.estimated_pose().x, 1.0);
+  EXPECT_EQ(told.estimated_pose().yaw, 0.5);
+  EXPECT_EQ(told.estimated_twist().forward, 0.3);
+  const NavigationConfig gazebo = ProfileConfig(Profile::kGazebo);
+  NavigationStack estimated(world, gazebo, 1, &counters);
+  ASSERT_TRUE(estimated.has_ekf());
+  EXPECT_NEAR(estimated.estimated_pose().x, world.start.x, 1e-12);
+  EXPECT_NEAR(estimated.estimated_pose().yaw, world.start.yaw, 1e-12);
+}
+
+// move_base plans globally first; once it controls, a cycle runs the local planner, and its
+// plan comes back with the pose it was planned from.
+TEST(NavigationStackTest, MoveBaseRunsTheLocalPlannerOnceItHasAGlobalPlan) {
+  const World world = OpenWorld({0, 10});
+  PipelineCounters counters;
+  const NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  NavigationStack stack(world, config, 1, &counters);
+  EXPECT_EQ(stack.move_base_state(), MoveBaseState::kPlanning);
+  EXPECT_FALSE(stack.ControlCycle(0.0).plan);  // planning: no local plan yet
+  EXPECT_FALSE(stack.RunPlannerThread(0.0));   // a plan: no zero velocity asked for
+  EXPECT_EQ(counters.global_plans, 1);
+  ASSERT_FALSE(stack.global_plan().empty());
+  EXPECT_EQ(stack.move_base_state(), MoveBaseState::kControlling);
+  const MoveBaseCycle cycle = stack.ControlCycle(0.1);
+  ASSERT_TRUE(cycle.plan);
+  EXPECT_TRUE(cycle.plan->feasible);
+  EXPECT_GE(cycle.plan->trajectory.size(), 2);
+  EXPECT_GT(cycle.plan->linear, 0.0);
+  EXPECT_NEAR(cycle.planned_from.x, world.start.x, 1e-12);
+  EXPECT_FALSE(cycle.publish_zero);
+  EXPECT_FALSE(cycle.aborted);
+}
+
+// A cycle whose plan fails (obstacles 0.25 m around the sensor: the padded footprint touches
+// lethal cells) is answered by move_base with a zero velocity, and the plan that comes back
+// is that stop: no command, no trajectory. move_base goes back to planning.
+TEST(NavigationStackTest, AFailedCycleComesBackAsMoveBasesStop) {
+  const World world = OpenWorld({0, 10});
+  PipelineCounters counters;
+  const NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  NavigationStack stack(world, config, 1, &counters);
+  ASSERT_FALSE(stack.RunPlannerThread(0.0));
+  stack.UpdateCostmap(std::vector<float>(static_cast<size_t>(config.laser.beams), 0.25f));
+  const MoveBaseCycle cycle = stack.ControlCycle(0.1);
+  ASSERT_TRUE(cycle.plan);
+  EXPECT_FALSE(cycle.plan->feasible);
+  EXPECT_EQ(cycle.plan->linear, 0.0);
+  EXPECT_EQ(cycle.plan->angular, 0.0);
+  EXPECT_TRUE(cycle.plan->trajectory.empty());
+  EXPECT_EQ(stack.move_base_state(), MoveBaseState::kPlanning);
+}
+
+// With the obstacles back at every update, move_base runs out of patience, clears (each reset
+// runs at once inside the cycle) and, once the recoveries are used up, aborts and asks for a
+// zero velocity.
+TEST(NavigationStackTest, RecoveriesThenTheAbort) {
+  const World world = OpenWorld({0, 10});
+  PipelineCounters counters;
+  NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  config.move_base.clearing_rotation_allowed = 0;  // the two resets only
+  NavigationStack stack(world, config, 1, &counters);
+  const std::vector<float> blocked(static_cast<size_t>(config.laser.beams), 0.25f);
+  bool aborted = false;
+  double now = 0.0;
+  for (int cycle = 0; cycle < 2000 && !aborted; ++cycle, now += 0.1) {
+    stack.UpdateCostmap(blocked);  // the recoveries clear it: the obstacles come back
+    stack.RunPlannerThread(now);   // its failures count against planner_patience
+    const MoveBaseCycle result = stack.ControlCycle(now);
+    EXPECT_FALSE(result.rotation_started);
+    aborted = result.aborted;
+    if (aborted) EXPECT_TRUE(result.publish_zero);
+  }
+  ASSERT_TRUE(aborted);
+  EXPECT_EQ(counters.recoveries, 2);
+  EXPECT_EQ(stack.move_base_state(), MoveBaseState::kAborted);
+}
+
+}  // namespace
+}  // namespace barn
