@@ -109,7 +109,6 @@ class NavigationEpisode {
   double last_linear_command() const { return last_linear_command_; }
   double last_angular_command() const { return last_angular_command_; }
   double plan_time() const { return plan_time_; }  // s, when the current band was planned
-  Pose2 plan_pose() const { return plan_pose_; }   // robot pose the current band starts from
   // Advances by `seconds` (whole physics steps) or until the episode ends.
   void Advance(double seconds);
   // Runs until the episode ends.

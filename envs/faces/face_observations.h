@@ -10,6 +10,7 @@
 
 #include "envs/episode/navigation_episode.h"
 #include "envs/faces/env_spec.h"
+#include "envs/faces/tuning_action.h"
 
 namespace barn {
 
@@ -50,18 +51,6 @@ std::map<std::string, std::vector<float>> CompensationObservation(const Navigati
                                                                   const TrackingWindow& window,
                                                                   double laser_clip);
 
-// The tuning face's parameterisation: which parameters its action sets and their ranges.
-struct TuningAction {
-  std::vector<std::string> params;
-  std::vector<double> low, high;
-  std::vector<bool> integer;  // integer parameters (vx_samples, ...) take the nearest whole value
-  // Parameter i's value (param units) for an action component a in [-1, 1]: linear from
-  // low (-1) to high (+1).
-  double Value(size_t i, double a) const {
-    const double value = low[i] + (a + 1.0) / 2.0 * (high[i] - low[i]);
-    return i < integer.size() && integer[i] ? std::round(value) : value;
-  }
-};
 // "obs:scan" plus the optional keys in `observe` ("goal", "velocity", "params").
 std::map<std::string, std::vector<float>> TuningObservation(const NavigationEpisode& episode,
                                                             const std::vector<std::string>& observe,

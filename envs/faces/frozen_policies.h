@@ -13,6 +13,7 @@
 #include "envs/episode/navigation_episode.h"
 #include "envs/faces/face_observations.h"
 #include "envs/faces/policy.h"
+#include "envs/faces/tuning_action.h"
 #include "envs/planning/controller.h"
 
 namespace barn {

@@ -6,6 +6,7 @@
 #include "envs/episode/navigation_config.h"
 #include "envs/faces/env_spec.h"
 #include "envs/faces/face_observations.h"
+#include "envs/faces/tuning_action.h"
 
 namespace barn {
 

@@ -83,8 +83,6 @@ class TrajectoryPlanner {
   bool stuck_left() const { return stuck_left_; }
   bool stuck_right() const { return stuck_right_; }
   bool escaping() const { return escaping_; }
-  const DistanceGrid& path_grid() const { return path_grid_; }
-  const DistanceGrid& goal_grid() const { return goal_grid_; }
   // The rolling window of the last FindBestPath (the grids').
   const CellWindow& window() const { return path_grid_.window(); }
 

@@ -90,7 +90,9 @@ TEST(NavigationStackTest, RecoveriesThenTheAbort) {
     const MoveBaseCycle result = stack.ControlCycle(now);
     EXPECT_FALSE(result.rotation_started);
     aborted = result.aborted;
-    if (aborted) EXPECT_TRUE(result.publish_zero);
+    if (aborted) {
+      EXPECT_TRUE(result.publish_zero);
+    }
   }
   ASSERT_TRUE(aborted);
   EXPECT_EQ(counters.recoveries, 2);
