@@ -10,7 +10,7 @@ it with worlds, summary and config). Each report's command is rebuilt from its c
 set, profile, planner, TEB configuration, controller, runs, seed, laser noise, latency,
 drive, every parameter as --param, and --diagnostics when its runs carry diagnostics. A field
 that the committed report lacks and the new one has (tracking_error_true, added after some
-reports were made) is left out of the comparison and said so. Exit status 0 when every
+reports were made) is named, not counted as a difference. Exit status 0 when every
 report is the same, 1 when one differs or cannot be rerun."""
 import argparse
 import json
@@ -45,21 +45,6 @@ def command_of(report: dict, barn_eval: str, out: str, jobs: int) -> list[str]:
     if "diagnostics" in first_run:
         command.append("--diagnostics")
     return command
-
-
-def one_sided_keys(new, old, found=None):
-    """Keys the new report has wherever the old one lacks them (to be ignored, and said)."""
-    found = set() if found is None else found
-    if isinstance(new, dict) and isinstance(old, dict):
-        for key in new:
-            if key not in old:
-                found.add(key)
-            else:
-                one_sided_keys(new[key], old[key], found)
-    elif isinstance(new, list) and isinstance(old, list):
-        for x, y in zip(new, old, strict=False):
-            one_sided_keys(x, y, found)
-    return found
 
 
 def main() -> int:
@@ -107,8 +92,15 @@ def main() -> int:
         new = json.loads(new_path.read_text())
         new_results = {k: new.get(k) for k in ("worlds", "summary")}
         old_results = {k: report.get(k) for k in ("worlds", "summary")}
-        ignored = one_sided_keys(new_results, old_results)
-        found = list(differences(new_results, old_results, ignore=ignored))
+        # A field only the new report has (one the committed report predates) is said, not
+        # counted; wherever both have a field it is compared.
+        found, ignored = [], set()
+        for line in differences(new_results, old_results):
+            path, _, which = line.rpartition(": only in ")
+            if path and which == "the first":
+                ignored.add(path.rsplit(".", 1)[-1])
+            else:
+                found.append(line)
         note = f" (ignoring {', '.join(sorted(ignored))}: not in the committed report)" if ignored else ""
         if found:
             failed += 1

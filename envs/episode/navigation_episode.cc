@@ -84,7 +84,7 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   config_.Validate();
   physics_ = std::make_unique<PhysicsWorld>(world_, DrivenRobot(config_), world_.start);
   laser_ = std::make_unique<LaserScanner>(world_, config_.laser);
-  stack_ = std::make_unique<NavigationStack>(world_, config_, seed, &counters_);
+  stack_ = std::make_unique<NavigationStack>(world_, config_, seed, &counters_, physics_.get());
   const double step = config_.robot.physics_step;
   laser_every_ = Divisor(step, config_.laser_rate);
   controller_every_ = Divisor(step, config_.controller_rate);
@@ -100,14 +100,9 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
     imu_ = std::make_unique<Imu>(config_.localization.imu, MixSeed(seed, kImuStream),
                                  world_.start.yaw);
   }
-  TellStackTheTruth();
   // Replanning happens on planner ticks: the period is rounded to whole planner periods.
   latency_steps_ = std::lround(config_.planner_latency / step);
   replan_every_ = ReplanEvery();
-}
-
-void NavigationEpisode::TellStackTheTruth() {
-  if (!stack_->has_ekf()) stack_->SetTrueState(physics_->robot_pose(), physics_->robot_twist());
 }
 
 long NavigationEpisode::ReplanEvery() const {
@@ -196,7 +191,6 @@ void NavigationEpisode::FinishStep() {
   const bool commanding = !stack_->recovering() && !counters_.aborted;
   if (commanding && (k % controller_every_ == 0 || new_plan_)) RunController(new_plan_);
   physics_->Step();
-  TellStackTheTruth();
   if (odometry_) {
     odometry_->Update(physics_->left_wheel_speed(), physics_->right_wheel_speed(),
                       config_.robot.physics_step);

@@ -144,7 +144,6 @@ class NavigationEpisode {
   // s of wall time per local planner cycle
   const std::vector<double>& planning_times() const { return stack_->planning_times(); }
   void set_record_planning_times(bool on) { stack_->set_record_planning_times(on); }
-  const NavigationStack& stack() const { return *stack_; }
   // The DWA planner (nullptr with TEB), for tests and diagnostics.
   const DwaLocalPlanner* dwa() const { return stack_->dwa(); }
 
@@ -173,8 +172,6 @@ class NavigationEpisode {
   // Physics steps between global plans: the replan period rounded to whole planner periods.
   long ReplanEvery() const;
   void QueuePlan(LocalPlan plan, const Pose2& planned_from);
-  // Without the odometry frame the stack is told the true state after every physics step.
-  void TellStackTheTruth();
   // rc50's command: the feedforward plus the feedback, the feedback bounded so that the sum
   // stays within the planner's current velocity limits and reaches them no faster than its
   // acceleration limits allow from the last command (the feedforward itself is never cut:

@@ -1,7 +1,9 @@
 #include "envs/episode/navigation_stack.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 namespace barn {
@@ -14,8 +16,8 @@ constexpr uint64_t kRoadmapStream = 0x524f4144;
 }  // namespace
 
 NavigationStack::NavigationStack(const World& world, const NavigationConfig& config, uint64_t seed,
-                                 PipelineCounters* counters)
-    : world_(world), config_(config), counters_(counters) {
+                                 PipelineCounters* counters, const PhysicsWorld* ground_truth)
+    : world_(world), config_(config), counters_(counters), ground_truth_(ground_truth) {
   CostmapParams costmap = config_.costmap;
   const double span_x = std::abs(world_.goal.x - world_.start.x) + 10,
                span_y = std::abs(world_.goal.y - world_.start.y) + 10;
@@ -32,6 +34,9 @@ NavigationStack::NavigationStack(const World& world, const NavigationConfig& con
   }
   if (config_.fidelity.odometry_frame)
     ekf_ = std::make_unique<EkfLocalizer>(config_.localization, world_.start);
+  else if (!ground_truth_)
+    throw std::invalid_argument(
+        "NavigationStack: without the odometry frame it needs the ground truth");
   if (config_.fidelity.move_base)
     move_base_ = std::make_unique<MoveBase>(MoveBaseParamsAtRates(), 0.0);
 }
@@ -50,15 +55,12 @@ void NavigationStack::Localize(double dt, const OdometryTwist& odometry, const I
   ekf_->Update(dt, odometry, imu);
 }
 
-void NavigationStack::SetTrueState(const Pose2& pose, const BodyTwist& twist) {
-  true_pose_ = pose;
-  true_twist_ = twist;
+Pose2 NavigationStack::estimated_pose() const {
+  return ekf_ ? ekf_->pose() : ground_truth_->robot_pose();
 }
 
-Pose2 NavigationStack::estimated_pose() const { return ekf_ ? ekf_->pose() : true_pose_; }
-
 BodyTwist NavigationStack::estimated_twist() const {
-  if (!ekf_) return true_twist_;
+  if (!ekf_) return ground_truth_->robot_twist();
   return {ekf_->forward_velocity(), ekf_->lateral_velocity(), ekf_->yaw_rate()};
 }
 

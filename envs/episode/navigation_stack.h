@@ -1,13 +1,12 @@
 // The navigation stack of one episode, what runs on the robot's computer in BARN: the
-// localisation (robot_localization's EKF in the odom frame, or the true state when the
-// odometry frame is off), the costmap, the global planner, the local planner (TEB or DWA),
-// move_base and its recoveries. Odometry, IMU samples, scans and the time come in; commands
-// and trajectories go out. The episode around it (navigation_episode.h) owns the world, the
-// physics and the sensors, and decides when each part runs (the rates), when a plan takes
-// effect (the latency) and how the run ends (the judge).
+// localisation (robot_localization's EKF in the odom frame, or the simulator's true state
+// when the odometry frame is off, as a ground-truth localiser reads it), the costmap, the global
+// planner, the local planner (TEB or DWA), move_base and its recoveries. Odometry, IMU samples,
+// scans and the time come in; commands and trajectories go out. The episode around it
+// (navigation_episode.h) owns the world, the physics and the sensors, and decides when each part
+// runs (the rates), when a plan takes effect (the latency) and how the run ends (the judge).
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -30,6 +29,7 @@
 #include "envs/planning/timed_trajectory.h"
 #include "envs/robot/ekf_localizer.h"
 #include "envs/robot/imu.h"
+#include "envs/robot/physics_world.h"
 #include "envs/robot/wheel_odometry.h"
 #include "worlds/world.h"
 
@@ -59,19 +59,20 @@ struct MoveBaseCycle {
 class NavigationStack {
  public:
   // `config` is the episode's (read at every call: parameter changes reach the stack through
-  // ApplyChangedParameters); `counters` are the episode's, which the stack's parts add to.
-  // The global costmap covers start and goal with 5 m to spare on every side.
+  // ApplyChangedParameters); `counters` are the episode's, which the stack's parts add to;
+  // `ground_truth` is the episode's physics, read for the pose and twist when the odometry
+  // frame is off (and never otherwise). The global costmap covers start and goal with 5 m to
+  // spare on every side.
   NavigationStack(const World& world, const NavigationConfig& config, uint64_t seed,
-                  PipelineCounters* counters);
+                  PipelineCounters* counters, const PhysicsWorld* ground_truth);
   ~NavigationStack();
   NavigationStack(const NavigationStack&) = delete;
   NavigationStack& operator=(const NavigationStack&) = delete;
 
   // Localisation. With the odometry frame the EKF fuses the wheel odometry and the IMU;
-  // without it the stack is told the true state (after every physics step).
+  // without it the stack reads the ground truth.
   bool has_ekf() const { return ekf_ != nullptr; }
   void Localize(double dt, const OdometryTwist& odometry, const ImuSample& imu);
-  void SetTrueState(const Pose2& pose, const BodyTwist& twist);
   // What the stack believes: the EKF's pose and twist in the odom frame (the truth when the
   // odometry frame is off).
   Pose2 estimated_pose() const;
@@ -79,8 +80,6 @@ class NavigationStack {
 
   // Changed parameters take effect, each in the part of the stack it belongs to.
   void ApplyChangedParameters(const std::set<ParameterTarget>& targets);
-  // move_base's parameters with the planner frequency the rates switch gives.
-  MoveBaseParams MoveBaseParamsAtRates() const;
 
   // The costmap (and DWA's rolling local window) from a scan taken at the estimated pose.
   void UpdateCostmap(const std::vector<float>& scan);
@@ -106,7 +105,6 @@ class NavigationStack {
   MoveBaseState move_base_state() const;
 
   const std::vector<Point2>& global_plan() const { return global_plan_; }
-  const Costmap& costmap() const { return *costmap_; }
   // The DWA planner (nullptr with TEB), for tests and diagnostics.
   const DwaLocalPlanner* dwa() const { return dwa_.get(); }
   // s of wall time per local planner cycle, when recorded.
@@ -114,6 +112,8 @@ class NavigationStack {
   void set_record_planning_times(bool on) { record_planning_times_ = on; }
 
  private:
+  // move_base's parameters with the planner frequency the rates switch gives.
+  MoveBaseParams MoveBaseParamsAtRates() const;
   LocalPlan PlanWithTeb(double now);  // the ideal loop's cycle or teb_local_planner_ros's
   LocalPlan PlanWithDwa();            // one TrajectoryPlannerROS cycle
   // Runs a recovery move_base asked for; a rotation's first command goes into `cycle`.
@@ -129,8 +129,7 @@ class NavigationStack {
   std::unique_ptr<DwaLocalPlanner> dwa_;       // config_.planner runs
   std::optional<RollingWindow> local_window_;  // DWA's local costmap, moved at its updates
   std::unique_ptr<EkfLocalizer> ekf_;
-  Pose2 true_pose_;  // without the EKF: the state the episode last told
-  BodyTwist true_twist_;
+  const PhysicsWorld* ground_truth_;  // read without the EKF
   std::unique_ptr<MoveBase> move_base_;
   std::optional<RotateRecovery> rotate_;
   std::vector<Point2> global_plan_;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <vector>
 
 #include "tests/cpp/envs/episode/test_worlds.h"
@@ -11,20 +12,26 @@ namespace {
 
 using test::OpenWorld;
 
-// Without the odometry frame the stack believes what it is told; with it, its EKF, which
-// starts at the world's start.
-TEST(NavigationStackTest, LocalisationIsTheEkfOrTheTruthItIsTold) {
+// Without the odometry frame the stack believes the ground truth, read when it is asked; with
+// it, its EKF, which starts at the world's start and does not read the ground truth.
+TEST(NavigationStackTest, LocalisationIsTheEkfOrTheGroundTruth) {
   const World world = OpenWorld({0, 10});
   PipelineCounters counters;
   const NavigationConfig ideal = ProfileConfig(Profile::kIdeal);
-  NavigationStack told(world, ideal, 1, &counters);
-  EXPECT_FALSE(told.has_ekf());
-  told.SetTrueState({1.0, 2.0, 0.5}, {0.3, 0.0, 0.1});
-  EXPECT_EQ(told.estimated_pose().x, 1.0);
-  EXPECT_EQ(told.estimated_pose().yaw, 0.5);
-  EXPECT_EQ(told.estimated_twist().forward, 0.3);
+  PhysicsWorld physics(world, ideal.robot, world.start);
+  NavigationStack truthful(world, ideal, 1, &counters, &physics);
+  EXPECT_FALSE(truthful.has_ekf());
+  for (int i = 0; i < 100; ++i) {  // the robot moves: the stack follows
+    physics.SetCommand(0.5, 0.3);
+    physics.Step();
+  }
+  EXPECT_EQ(truthful.estimated_pose().x, physics.robot_pose().x);
+  EXPECT_EQ(truthful.estimated_pose().yaw, physics.robot_pose().yaw);
+  EXPECT_EQ(truthful.estimated_twist().forward, physics.robot_twist().forward);
+  EXPECT_GT(truthful.estimated_twist().forward, 0.1);
+  EXPECT_THROW(NavigationStack(world, ideal, 1, &counters, nullptr), std::invalid_argument);
   const NavigationConfig gazebo = ProfileConfig(Profile::kGazebo);
-  NavigationStack estimated(world, gazebo, 1, &counters);
+  NavigationStack estimated(world, gazebo, 1, &counters, nullptr);
   ASSERT_TRUE(estimated.has_ekf());
   EXPECT_NEAR(estimated.estimated_pose().x, world.start.x, 1e-12);
   EXPECT_NEAR(estimated.estimated_pose().yaw, world.start.yaw, 1e-12);
@@ -36,7 +43,7 @@ TEST(NavigationStackTest, MoveBaseRunsTheLocalPlannerOnceItHasAGlobalPlan) {
   const World world = OpenWorld({0, 10});
   PipelineCounters counters;
   const NavigationConfig config = ProfileConfig(Profile::kGazebo);
-  NavigationStack stack(world, config, 1, &counters);
+  NavigationStack stack(world, config, 1, &counters, nullptr);
   EXPECT_EQ(stack.move_base_state(), MoveBaseState::kPlanning);
   EXPECT_FALSE(stack.ControlCycle(0.0).plan);  // planning: no local plan yet
   EXPECT_FALSE(stack.RunPlannerThread(0.0));   // a plan: no zero velocity asked for
@@ -60,7 +67,7 @@ TEST(NavigationStackTest, AFailedCycleComesBackAsMoveBasesStop) {
   const World world = OpenWorld({0, 10});
   PipelineCounters counters;
   const NavigationConfig config = ProfileConfig(Profile::kGazebo);
-  NavigationStack stack(world, config, 1, &counters);
+  NavigationStack stack(world, config, 1, &counters, nullptr);
   ASSERT_FALSE(stack.RunPlannerThread(0.0));
   stack.UpdateCostmap(std::vector<float>(static_cast<size_t>(config.laser.beams), 0.25f));
   const MoveBaseCycle cycle = stack.ControlCycle(0.1);
@@ -80,7 +87,7 @@ TEST(NavigationStackTest, RecoveriesThenTheAbort) {
   PipelineCounters counters;
   NavigationConfig config = ProfileConfig(Profile::kGazebo);
   config.move_base.clearing_rotation_allowed = 0;  // the two resets only
-  NavigationStack stack(world, config, 1, &counters);
+  NavigationStack stack(world, config, 1, &counters, nullptr);
   const std::vector<float> blocked(static_cast<size_t>(config.laser.beams), 0.25f);
   bool aborted = false;
   double now = 0.0;

@@ -5,15 +5,13 @@
 #include <cmath>
 
 #include "envs/planning/costmap/costmap.h"
+#include "tests/cpp/envs/planning/test_costmaps.h"
 
 namespace barn {
 namespace {
 
-CostmapParams BarnMap() {
-  CostmapParams params = BarnCostmapParams();  // 0.05 m cells
-  params.width = params.height = 6;            // m, centred on the origin
-  return params;
-}
+// BARN's costmap, 6 m on a side around the origin.
+CostmapParams BarnMap() { return test::BarnCostmapOfSide(6); }
 
 TEST(RollingWindowTest, TheWindowIsSnappedToTheGridBelowTheRobot) {
   const Costmap costmap(BarnMap(), {0, 0});

@@ -6,15 +6,13 @@
 #include <random>
 
 #include "envs/planning/costmap/costmap.h"
+#include "tests/cpp/envs/planning/test_costmaps.h"
 
 namespace barn {
 namespace {
 
-CostmapParams BarnMap() {
-  CostmapParams params = BarnCostmapParams();  // 0.05 m cells
-  params.width = params.height = 6;            // m, centred on the origin
-  return params;
-}
+// BARN's costmap, 6 m on a side around the origin.
+CostmapParams BarnMap() { return test::BarnCostmapOfSide(6); }
 
 TEST(DistanceGridTest, APlanIsDensifiedToOnePointPerCell) {
   const std::vector<Point2> dense = DensifyPlan({{0, 0}, {0.5, 0}, {0.52, 0}}, 0.05);

@@ -5,15 +5,13 @@
 #include <cmath>
 
 #include "envs/planning/costmap/costmap.h"
+#include "tests/cpp/envs/planning/test_costmaps.h"
 
 namespace barn {
 namespace {
 
-CostmapParams BarnMap() {
-  CostmapParams params = BarnCostmapParams();
-  params.width = params.height = 20;
-  return params;
-}
+// BARN's costmap, 20 m on a side around the origin.
+CostmapParams BarnMap() { return test::BarnCostmapOfSide(20); }
 
 std::vector<Point2> Line(Point2 from, Point2 to, double step) {
   std::vector<Point2> plan;

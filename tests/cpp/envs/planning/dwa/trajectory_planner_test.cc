@@ -6,15 +6,13 @@
 #include <cmath>
 
 #include "envs/planning/costmap/costmap.h"
+#include "tests/cpp/envs/planning/test_costmaps.h"
 
 namespace barn {
 namespace {
 
-CostmapParams BarnMap() {
-  CostmapParams params = BarnCostmapParams();
-  params.width = params.height = 12;  // m, centred on the origin
-  return params;
-}
+// BARN's costmap, 20 m on a side around the origin.
+CostmapParams BarnMap() { return test::BarnCostmapOfSide(20); }
 
 // A straight plan along +x from the robot.
 std::vector<Point2> PlanAlongX(double from, double to) {
