@@ -115,7 +115,7 @@ barn_add_library(barn_planning envs/planning
 # costmap_2d: the laser-built costmap with its inflation, the padded footprint's cost, the
 # rolling window.
 barn_add_library(barn_costmap envs/planning/costmap
-  SOURCES costmap_params.cc costmap.cc footprint.cc rolling_window.cc
+  SOURCES costmap_params.cc polygon_cells.cc costmap.cc footprint.cc rolling_window.cc
   DEPENDS barn_planning)
 # global_planner: navfn's cost minimised by A*.
 barn_add_library(barn_global_planner envs/planning/global_planner

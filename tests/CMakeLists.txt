@@ -36,7 +36,8 @@ barn_add_tests(envs/robot barn_robot
   drive_model_test physics_world_test physics_deterministic_test laser_scanner_test
   wheel_odometry_test imu_test ekf_localizer_test)
 barn_add_tests(envs/planning barn_planning timed_trajectory_test controller_test)
-barn_add_tests(envs/planning/costmap barn_costmap costmap_test footprint_test rolling_window_test)
+barn_add_tests(envs/planning/costmap barn_costmap polygon_cells_test costmap_test footprint_test
+  rolling_window_test)
 barn_add_tests(envs/planning/global_planner barn_global_planner global_planner_test)
 barn_add_tests(envs/planning/teb barn_teb
   banded_cholesky_test teb_optimizer_test point_buckets_test failure_detector_test

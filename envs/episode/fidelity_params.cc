@@ -28,6 +28,9 @@ const std::vector<ParamField<FidelityParams>>& FidelityParamFields() {
        &P::gazebo_drive},
       {"ros_rates", "0/1", 0, 1,
        "the global planner at planner_frequency (else every global_replan_period)", &P::ros_rates},
+      {"footprint_clearing", "0/1", 0, 1,
+       "the obstacle layer clears the padded footprint's cells at every costmap update",
+       &P::footprint_clearing},
   };
   return fields;
 }

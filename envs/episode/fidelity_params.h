@@ -35,6 +35,10 @@ struct FidelityParams {
   // the ideal loop's global_replan_period, and without move_base also whenever the path
   // ahead is blocked, as the ideal loop replans).
   int ros_rates = 1;  // 0/1
+  // costmap_2d's obstacle layer clears the robot's padded footprint at every update
+  // (footprint_clearing_enabled, true by default and not set by BARN or applr): after the
+  // scan's marks, the cells of the footprint polygon at the estimated pose become free.
+  int footprint_clearing = 1;  // 0/1
   // (Homotopy-class planning is TEB's own enable_homotopy_class_planning.)
 
   void Validate() const;

@@ -74,7 +74,8 @@ NavigationConfig ProfileConfig(Profile profile, LocalPlannerKind planner) {
   NavigationConfig config;
   if (profile == Profile::kIdeal) {
     config.profile = Profile::kIdeal;
-    config.fidelity = {0, 0, 0, 0, 0};
+    // Every Gazebo mechanism off.
+    for (const ParamField<FidelityParams>& field : FidelityParamFields()) field.Set(config.fidelity, 0);
     config.robot = IdealJackalParams();
     config.costmap = IdealCostmapParams();
     config.teb = IdealTebParams();

@@ -96,6 +96,9 @@ void NavigationStack::UpdateCostmap(const std::vector<float>& scan) {
   const Pose2 robot = estimated_pose();
   if (local_window_) local_window_->Follow({robot.x, robot.y});
   costmap_->UpdateFromScan(config_.laser.SensorPose(robot), config_.laser, scan);
+  // The obstacle layer's updateCosts clears the padded footprint at the pose of this update,
+  // after the scan's marks (updateBounds) and before the inflation is combined in.
+  if (config_.fidelity.footprint_clearing) costmap_->ClearConvexPolygon(footprint_.At(robot));
 }
 
 bool NavigationStack::PlanGlobally() {

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "envs/planning/costmap/polygon_cells.h"
+
 namespace barn {
 
 Costmap::Costmap(const CostmapParams& params, Point2 center) : params_(params) {
@@ -121,6 +123,26 @@ void Costmap::UpdateInflation() const {
 void Costmap::MarkLethalAt(double x, double y) {
   int cx, cy;
   if (WorldToCell(x, y, &cx, &cy)) MarkLethal(Index(cx, cy));
+}
+
+int Costmap::ClearConvexPolygon(const std::vector<Point2>& polygon) {
+  std::vector<GridCell> vertex_cells(polygon.size());
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    if (!WorldToCell(polygon[i].x, polygon[i].y, &vertex_cells[i].first, &vertex_cells[i].second))
+      return 0;
+  }
+  if (vertex_cells.size() < 3) return 0;  // convexFillCells needs a triangle at least
+  std::vector<GridCell> cells;
+  AppendPolygonOutlineCells(vertex_cells, &cells);
+  ConvexFillCells(&cells);
+  int cleared = 0;
+  for (const auto& [x, y] : cells) {
+    const int index = Index(x, y);
+    if (!obstacle_[index]) continue;
+    ClearLethal(index);
+    ++cleared;
+  }
+  return cleared;
 }
 
 int Costmap::ClearLethalOutside(Point2 min, Point2 max) {

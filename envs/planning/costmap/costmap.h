@@ -41,6 +41,13 @@ class Costmap {
   // grid): obstacles placed by hand in tests.
   void MarkLethalAt(double x, double y);
 
+  // The obstacle layer's footprint clearing (costmap_2d ObstacleLayer::updateCosts with
+  // footprint_clearing_enabled): every cell of the convex polygon (world vertices, in order),
+  // as Costmap2D::setConvexPolygonCost fills it, becomes free. Nothing is cleared when a
+  // vertex lies off the grid, as upstream refuses the polygon then. Returns how many lethal
+  // cells it freed.
+  int ClearConvexPolygon(const std::vector<Point2>& polygon);
+
   // Frees every lethal cell outside the axis-aligned box [min, max] (a clearing
   // recovery); returns how many it freed.
   int ClearLethalOutside(Point2 min, Point2 max);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "envs/planning/costmap/costmap.h"
+#include "envs/planning/costmap/polygon_cells.h"
 #include "envs/planning/costmap/rolling_window.h"
 
 namespace barn {
@@ -50,31 +51,6 @@ Footprint CostmapFootprint(const CostmapParams& params) {
 Footprint BarnCostmapFootprint() { return CostmapFootprint(CostmapParams{}); }
 
 namespace {
-
-// Visits the cells of Bresenham's line from (x0, y0) to (x1, y1), both ends included
-// (base_local_planner's LineIterator and FootprintHelper::getLineCells visit the same
-// cells), until `visit` returns false.
-template <class Visit>
-void ForEachLineCell(int x0, int y0, int x1, int y1, Visit visit) {
-  const int dx = std::abs(x1 - x0), dy = std::abs(y1 - y0);
-  const int sx = x1 >= x0 ? 1 : -1, sy = y1 >= y0 ? 1 : -1;
-  // The longer axis drives; the error term decides the steps of the shorter one.
-  const bool x_major = dx >= dy;
-  const int steps = x_major ? dx : dy;
-  int error = 0, x = x0, y = y0;
-  for (int i = 0; i <= steps; ++i) {
-    if (!visit(x, y)) return;
-    if (x_major) {
-      x += sx;
-      error += dy;
-      if (2 * error >= dx) y += sy, error -= dx;
-    } else {
-      y += sy;
-      error += dx;
-      if (2 * error >= dy) x += sx, error -= dy;
-    }
-  }
-}
 
 // The highest cost on the line, or kFootprintLethal at its first lethal cell (`costs` and
 // `lethal` are the costmap's row-major arrays, `nx` cells a row).
@@ -135,45 +111,6 @@ double FootprintCost(const Costmap& costmap, const Pose2& pose, double c, double
   return highest;
 }
 
-namespace {
-
-// The cells of Bresenham's line from (x0, y0) to (x1, y1), both ends included, appended.
-void AppendLineCells(int x0, int y0, int x1, int y1, std::vector<std::pair<int, int>>* cells) {
-  ForEachLineCell(x0, y0, x1, y1, [&](int x, int y) {
-    cells->emplace_back(x, y);
-    return true;
-  });
-}
-
-// FootprintHelper::getFillCells, step for step: the outline sorted by x (stably), then for
-// each column from the lowest x a pair of cells (with the further cells of that column when
-// they follow) gives the span [low y, high y) that is appended. The list grows while it is
-// walked, so appended cells can be read as later pairs, as in the helper.
-void AppendFillCells(std::vector<std::pair<int, int>>* cells) {
-  std::vector<std::pair<int, int>>& fp = *cells;
-  if (fp.size() < 2) return;
-  std::stable_sort(fp.begin(), fp.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  const int min_x = fp.front().first, max_x = fp.back().first;
-  size_t i = 0;
-  for (int x = min_x; x <= max_x; ++x) {
-    if (i >= fp.size() - 1) break;
-    std::pair<int, int> low = fp[i], high = fp[i + 1];
-    if (!(fp[i].second < fp[i + 1].second)) std::swap(low, high);
-    i += 2;
-    while (i < fp.size() && fp[i].first == x) {
-      if (fp[i].second < low.second)
-        low = fp[i];
-      else if (fp[i].second > high.second)
-        high = fp[i];
-      ++i;
-    }
-    for (int y = low.second; y < high.second; ++y) fp.emplace_back(x, y);
-  }
-}
-
-}  // namespace
-
 std::vector<std::pair<int, int>> FootprintCells(const Costmap& costmap, const CellWindow& window,
                                                 const Pose2& pose, const Footprint& footprint) {
   std::vector<std::pair<int, int>> cells;
@@ -190,7 +127,7 @@ std::vector<std::pair<int, int>> FootprintCells(const Costmap& costmap, const Ce
     if (!window.WorldToCell(costmap, corners[(i + 1) % n], &x1, &y1)) return cells;
     AppendLineCells(x0, y0, x1, y1, &cells);
   }
-  AppendFillCells(&cells);
+  ConvexFillCells(&cells);
   return cells;
 }
 

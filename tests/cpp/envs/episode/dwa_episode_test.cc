@@ -56,12 +56,13 @@ TEST(DwaEpisodeTest, ACorridorIsDrivenAtMaxVelX) {
   }
 }
 
-// A post touching the padded footprint's front edge: every rollout is invalid from the
-// first pose, so DWA backs up at escape_vel (the escape), then drives around the post.
+// A post a cell beyond the padded footprint's front edge (outside the cells the obstacle
+// layer's footprint clearing frees): every rollout forward or turning in place touches it,
+// so DWA backs up at escape_vel (the escape), then drives around the post.
 TEST(DwaEpisodeTest, AnObstacleAtTheFrontEdgeTriggersTheEscape) {
   World world = OpenWorld({0, 6});
   world.id = "post ahead";
-  world.cylinders.push_back({{0.0, 0.32}, 0.01});
+  world.cylinders.push_back({{0.0, 0.38}, 0.01});
   NavigationEpisode episode(world, ProfileConfig(Profile::kGazebo, LocalPlannerKind::kDwa), 1);
   bool escaped = false;
   double lowest_y = 0;
@@ -81,6 +82,14 @@ TEST(DwaEpisodeTest, AnObstacleAtTheFrontEdgeTriggersTheEscape) {
 // finishes a plan between any two control cycles and sets CONTROLLING over CLEARING, so
 // no recovery runs and the run times out; with the planner slower than the controller,
 // CLEARING survives to a control cycle and the recoveries run, then move_base aborts.
+// The obstacle layer's footprint clearing would free the post's cell at every update, so
+// these runs switch it off: what they test is move_base's answer to failing cycles.
+NavigationConfig DwaWithoutFootprintClearing() {
+  NavigationConfig config = ProfileConfig(Profile::kGazebo, LocalPlannerKind::kDwa);
+  config.fidelity.footprint_clearing = 0;
+  return config;
+}
+
 World PostInsideTheFootprint() {
   World world = OpenWorld({0, 6});
   world.id = "post inside";
@@ -89,8 +98,7 @@ World PostInsideTheFootprint() {
 }
 
 TEST(DwaEpisodeTest, NoTrajectoryMeansFailuresAndTheRaceKeepsRecoveriesAway) {
-  NavigationEpisode episode(PostInsideTheFootprint(),
-                            ProfileConfig(Profile::kGazebo, LocalPlannerKind::kDwa), 1);
+  NavigationEpisode episode(PostInsideTheFootprint(), DwaWithoutFootprintClearing(), 1);
   episode.Advance(30.0);
   const PipelineCounters& c = episode.counters();
   EXPECT_FALSE(episode.done());
@@ -102,7 +110,7 @@ TEST(DwaEpisodeTest, NoTrajectoryMeansFailuresAndTheRaceKeepsRecoveriesAway) {
 }
 
 TEST(DwaEpisodeTest, NoTrajectoryWithASlowerPlannerEndsInRecoveriesAndAbort) {
-  NavigationConfig config = ProfileConfig(Profile::kGazebo, LocalPlannerKind::kDwa);
+  NavigationConfig config = DwaWithoutFootprintClearing();
   config.move_base.planner_frequency = 5;  // Hz, below the 20 Hz control cycle
   NavigationEpisode episode(PostInsideTheFootprint(), config, 1);
   episode.RunToEnd();

@@ -60,13 +60,41 @@ TEST(NavigationStackTest, MoveBaseRunsTheLocalPlannerOnceItHasAGlobalPlan) {
   EXPECT_FALSE(cycle.aborted);
 }
 
+// The gazebo profile with the footprint clearing off: scans that mark cells around the robot
+// then block it (move_base's tests below need a cycle that fails).
+NavigationConfig GazeboWithoutFootprintClearing() {
+  NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  config.fidelity.footprint_clearing = 0;
+  return config;
+}
+
+// Hits 0.25 m around the sensor all lie within the padded footprint (+-0.31 x +-0.265 m): the
+// obstacle layer clears them at the update that marked them, and the cycle plans; without
+// the clearing they stay lethal on the footprint's outline and the cycle fails.
+TEST(NavigationStackTest, TheFootprintClearingFreesTheRobotsOwnCells) {
+  const World world = OpenWorld({0, 10});
+  const std::vector<float> hits_under_the_robot(
+      static_cast<size_t>(ProfileConfig(Profile::kGazebo).laser.beams), 0.25f);
+  for (const int clearing : {1, 0}) {
+    PipelineCounters counters;
+    NavigationConfig config = ProfileConfig(Profile::kGazebo);
+    config.fidelity.footprint_clearing = clearing;
+    NavigationStack stack(world, config, 1, &counters, nullptr);
+    ASSERT_FALSE(stack.RunPlannerThread(0.0));
+    stack.UpdateCostmap(hits_under_the_robot);
+    const MoveBaseCycle cycle = stack.ControlCycle(0.1);
+    ASSERT_TRUE(cycle.plan);
+    EXPECT_EQ(cycle.plan->feasible, clearing == 1) << "footprint_clearing " << clearing;
+  }
+}
+
 // A cycle whose plan fails (obstacles 0.25 m around the sensor: the padded footprint touches
 // lethal cells) is answered by move_base with a zero velocity, and the plan that comes back
 // is that stop: no command, no trajectory. move_base goes back to planning.
 TEST(NavigationStackTest, AFailedCycleComesBackAsMoveBasesStop) {
   const World world = OpenWorld({0, 10});
   PipelineCounters counters;
-  const NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  const NavigationConfig config = GazeboWithoutFootprintClearing();
   NavigationStack stack(world, config, 1, &counters, nullptr);
   ASSERT_FALSE(stack.RunPlannerThread(0.0));
   stack.UpdateCostmap(std::vector<float>(static_cast<size_t>(config.laser.beams), 0.25f));
@@ -85,7 +113,7 @@ TEST(NavigationStackTest, AFailedCycleComesBackAsMoveBasesStop) {
 TEST(NavigationStackTest, RecoveriesThenTheAbort) {
   const World world = OpenWorld({0, 10});
   PipelineCounters counters;
-  NavigationConfig config = ProfileConfig(Profile::kGazebo);
+  NavigationConfig config = GazeboWithoutFootprintClearing();
   config.move_base.clearing_rotation_allowed = 0;  // the two resets only
   NavigationStack stack(world, config, 1, &counters, nullptr);
   const std::vector<float> blocked(static_cast<size_t>(config.laser.beams), 0.25f);

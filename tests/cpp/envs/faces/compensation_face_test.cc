@@ -155,7 +155,7 @@ TEST(CompensationFaceTest, WindowsWithoutATrajectoryAreSkipped) {
     if (face.episode()->time() < start) break;  // a new navigation episode
     skipped += face.episode()->time() - start - 0.1;
   }
-  EXPECT_GT(skipped, 1.0);
+  EXPECT_GT(skipped, 0.5);  // s: at least five planning cycles had no trajectory
 }
 
 // w_effort adds a penalty on the squared normalised feedback; the true-pose error is the

@@ -144,6 +144,60 @@ TEST(CostmapTest, LethalWithinAndWindows) {
   EXPECT_EQ(costmap.CostAt(100, 100), kCostFree);  // outside: unknown is free
 }
 
+// The obstacle layer's footprint clearing: every lethal cell the padded footprint's fill
+// covers becomes free (and its inflation goes), cells outside it stay; a polygon with a vertex
+// off the grid clears nothing, as setConvexPolygonCost refuses it.
+TEST(CostmapTest, ClearingAConvexPolygonFreesItsCellsOnly) {
+  Costmap costmap(SmallMap(), {0, 0});
+  const double res = costmap.params().resolution;
+  // Lethal cells everywhere within 0.6 m of the origin.
+  for (double x = -0.6; x <= 0.6; x += res) {
+    for (double y = -0.6; y <= 0.6; y += res) costmap.MarkLethalAt(x + res / 2, y + res / 2);
+  }
+  const int before = costmap.lethal_count();
+  const Pose2 robot{0.02, -0.03, 0.7};
+  const double half_length = 0.31, half_width = 0.265;
+  const std::vector<Point2> polygon = {
+      {robot.x + std::cos(robot.yaw) * -half_length - std::sin(robot.yaw) * -half_width,
+       robot.y + std::sin(robot.yaw) * -half_length + std::cos(robot.yaw) * -half_width},
+      {robot.x + std::cos(robot.yaw) * -half_length - std::sin(robot.yaw) * half_width,
+       robot.y + std::sin(robot.yaw) * -half_length + std::cos(robot.yaw) * half_width},
+      {robot.x + std::cos(robot.yaw) * half_length - std::sin(robot.yaw) * half_width,
+       robot.y + std::sin(robot.yaw) * half_length + std::cos(robot.yaw) * half_width},
+      {robot.x + std::cos(robot.yaw) * half_length - std::sin(robot.yaw) * -half_width,
+       robot.y + std::sin(robot.yaw) * half_length + std::cos(robot.yaw) * -half_width}};
+  const int cleared = costmap.ClearConvexPolygon(polygon);
+  EXPECT_GT(cleared, 0);
+  EXPECT_EQ(costmap.lethal_count(), before - cleared);
+  auto inside = [&](Point2 p, double margin) {
+    const double dx = p.x - robot.x, dy = p.y - robot.y;
+    const double u = std::cos(robot.yaw) * dx + std::sin(robot.yaw) * dy;
+    const double v = -std::sin(robot.yaw) * dx + std::cos(robot.yaw) * dy;
+    return std::abs(u) <= half_length + margin && std::abs(v) <= half_width + margin;
+  };
+  for (int cx = 0; cx < costmap.size_x(); ++cx) {
+    for (int cy = 0; cy < costmap.size_y(); ++cy) {
+      const Point2 centre = costmap.CellCenter(cx, cy);
+      if (std::hypot(centre.x, centre.y) > 0.55) continue;
+      // Cells well inside are free; cells more than a cell's diagonal outside kept.
+      if (inside(centre, -res)) {
+        EXPECT_FALSE(costmap.Lethal(cx, cy)) << centre.x << ", " << centre.y;
+      }
+      if (!inside(centre, 1.5 * res)) {
+        EXPECT_TRUE(costmap.Lethal(cx, cy)) << centre.x << ", " << centre.y;
+      }
+    }
+  }
+  // The inflation follows: the robot's centre is no longer lethal.
+  EXPECT_LT(costmap.CostAt(robot.x, robot.y), kCostLethal);
+  // A vertex off the grid: nothing is cleared.
+  std::vector<Point2> off_grid = polygon;
+  off_grid[0] = {100, 100};
+  costmap.MarkLethalAt(robot.x, robot.y);
+  EXPECT_EQ(costmap.ClearConvexPolygon(off_grid), 0);
+  EXPECT_EQ(costmap.CostAt(robot.x, robot.y), kCostLethal);
+}
+
 TEST(CostmapTest, BadParametersAreRejected) {
   CostmapParams params = IdealCostmapParams();
   params.resolution = 0;
