@@ -140,7 +140,7 @@ barn_add_library(barn_move_base envs/planning/move_base
 # three-rate pipeline, rendering, the BARN evaluation.
 barn_add_library(barn_episode envs/episode
   SOURCES fidelity_params.cc rc50_params.cc navigation_config.cc parameter_registry.cc
-          navigation_stack.cc navigation_episode.cc
+          navigation_stack.cc infeasible_spans.cc navigation_episode.cc
           episode_render.cc runs_picture.cc evaluation.cc
   DEPENDS barn_global_planner barn_teb barn_dwa barn_move_base nlohmann_json::nlohmann_json)
 # The env faces: specs, faces, observations, frozen policies, the face registry.

@@ -47,7 +47,8 @@ barn_add_tests(envs/planning/dwa barn_dwa
   distance_grid_test trajectory_planner_test dwa_local_planner_test)
 barn_add_tests(envs/planning/move_base barn_move_base move_base_test recovery_behaviors_test)
 barn_add_tests(envs/episode barn_episode
-  parameter_registry_test navigation_stack_test navigation_episode_test gazebo_profile_test
+  parameter_registry_test navigation_stack_test infeasible_spans_test navigation_episode_test
+  gazebo_profile_test
   evaluation_deterministic_test episode_render_test runs_picture_test dwa_episode_test navigation_config_test)
 barn_add_tests(envs/faces barn_faces
   env_spec_test env_face_test tuning_face_test compensation_face_test policy_test frozen_policies_test

@@ -48,13 +48,45 @@ double ReportNumber(double value) {
   return std::strtod(buffer, nullptr);
 }
 
+constexpr std::array<const char*, 3> kRecoveryKindNames = {"conservative_reset", "rotate",
+                                                            "aggressive_reset"};
+
 Json DiagnosticsToJson(const RunDiagnostics& d) {
+  Json ends = Json::object();
+  for (int i = 0; i < kLoopEndKinds; ++i)
+    ends[LoopEndName(static_cast<LoopEnd>(i))] = d.loops.ends[static_cast<size_t>(i)];
+  Json by_kind = Json::object();
+  for (size_t i = 0; i < kRecoveryKindNames.size(); ++i)
+    by_kind[kRecoveryKindNames[i]] = d.recoveries_by_kind[i];
   return {{"local_planner_failures", d.local_planner_failures},
           {"failed_global_plans", d.failed_global_plans},
           {"recoveries", d.recoveries},
+          {"recoveries_by_kind", std::move(by_kind)},
           {"aborted", d.aborted},
           {"mean_bands", d.mean_bands},
-          {"longest_infeasible_span", d.longest_infeasible_span}};
+          {"longest_infeasible_span", d.longest_infeasible_span},
+          {"infeasible_loops", d.loops.loops},
+          {"loop_seconds", d.loops.seconds},
+          {"loop_ends", std::move(ends)}};
+}
+
+RunDiagnostics DiagnosticsFromJson(const Json& d) {
+  RunDiagnostics out;
+  out.local_planner_failures = d.at("local_planner_failures").get<long>();
+  out.failed_global_plans = d.at("failed_global_plans").get<long>();
+  out.recoveries = d.at("recoveries").get<long>();
+  for (size_t i = 0; i < kRecoveryKindNames.size(); ++i)
+    out.recoveries_by_kind[i] = d.at("recoveries_by_kind").at(kRecoveryKindNames[i]).get<long>();
+  out.aborted = d.at("aborted").get<bool>();
+  out.mean_bands = d.at("mean_bands").get<double>();
+  out.longest_infeasible_span = d.at("longest_infeasible_span").get<double>();
+  out.loops.loops = d.at("infeasible_loops").get<long>();
+  out.loops.seconds = d.at("loop_seconds").get<double>();
+  for (int i = 0; i < kLoopEndKinds; ++i) {
+    out.loops.ends[static_cast<size_t>(i)] =
+        d.at("loop_ends").at(LoopEndName(static_cast<LoopEnd>(i))).get<long>();
+  }
+  return out;
 }
 
 Json RunToJson(const RunRecord& r) {
@@ -94,12 +126,7 @@ bool DecodeRecord(const std::string& line, int* position, WorldRecord* record) {
       run.tracking_error = r.at("tracking_error").get<double>();
       run.tracking_error_true = r.at("tracking_error_true").get<double>();
       run.sim_seconds = r.at("sim_seconds").get<double>();
-      run.diagnostics = {d.at("local_planner_failures").get<long>(),
-                         d.at("failed_global_plans").get<long>(),
-                         d.at("recoveries").get<long>(),
-                         d.at("aborted").get<bool>(),
-                         d.at("mean_bands").get<double>(),
-                         d.at("longest_infeasible_span").get<double>()};
+      run.diagnostics = DiagnosticsFromJson(d);
       record->runs.push_back(run);
     }
   } catch (const Json::exception&) {
@@ -147,14 +174,17 @@ WorldRecord EvaluateWorld(const WorldSet& set, int position, const EvaluationOpt
     outcome.tracking_error = result.tracking_error;
     outcome.tracking_error_true = result.true_tracking_error;
     outcome.sim_seconds = result.sim_seconds;
-    outcome.diagnostics = {c.infeasible_plans,
-                           c.failed_global_plans,
-                           c.recoveries,
-                           c.aborted,
-                           c.planner_calls > 0
-                               ? static_cast<double>(c.bands) / static_cast<double>(c.planner_calls)
-                               : 0.0,
-                           c.longest_infeasible_span};
+    RunDiagnostics& d = outcome.diagnostics;
+    d.local_planner_failures = c.infeasible_plans;
+    d.failed_global_plans = c.failed_global_plans;
+    d.recoveries = c.recoveries;
+    d.recoveries_by_kind = c.recoveries_by_kind;
+    d.aborted = c.aborted;
+    d.mean_bands = c.planner_calls > 0
+                       ? static_cast<double>(c.bands) / static_cast<double>(c.planner_calls)
+                       : 0.0;
+    d.longest_infeasible_span = episode.infeasible_spans().longest();
+    d.loops = episode.infeasible_spans().loops();
     record.runs.push_back(outcome);
     if (!options.render_dir.empty()) {
       RunPicture picture{episode.trajectory(), std::nullopt, result.success, result.time};
@@ -341,6 +371,7 @@ std::string ReportToJson(const EvaluationReport& report, const EvaluationOptions
         Json d = DiagnosticsToJson(r.diagnostics);
         d["mean_bands"] = ReportNumber(r.diagnostics.mean_bands);
         d["longest_infeasible_span"] = ReportNumber(r.diagnostics.longest_infeasible_span);
+        d["loop_seconds"] = ReportNumber(r.diagnostics.loops.seconds);
         run["diagnostics"] = std::move(d);
       }
       runs.push_back(std::move(run));

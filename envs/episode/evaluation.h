@@ -3,6 +3,7 @@
 // over its runs, then over worlds; time over successful runs only).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -44,6 +45,9 @@ struct RunDiagnostics {
   bool aborted = false;                // move_base gave up on the goal
   double mean_bands = 0;               // TEB bands (homotopy classes) per cycle
   double longest_infeasible_span = 0;  // s, the longest run of consecutive infeasible plans
+  LoopStats loops;                     // the stuck loops and what ended them
+  // Recoveries started, by kind: conservative reset, rotate, aggressive reset.
+  std::array<long, 3> recoveries_by_kind{};
 };
 
 struct RunRecord {

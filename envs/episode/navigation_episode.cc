@@ -305,10 +305,10 @@ bool NavigationEpisode::ActivatePendingPlan() {
     tracking_targets_.push_back({target,
                                  CarryOnto(plan_pose_, pending_plan_->planned_from_true, target),
                                  plan_time_ + config_.tracking_horizon});
-    EndInfeasibleSpan();
+    spans_.Feasible(physics_->time(), Marks());
   } else {
     ++counters_.infeasible_plans;
-    if (!infeasible_since_) infeasible_since_ = physics_->time();
+    spans_.Infeasible(physics_->time(), Marks());
     has_band_ = false;
     plan_linear_ = plan_angular_ = 0;
     tracking_targets_.clear();
@@ -411,11 +411,8 @@ bool NavigationEpisode::at_rest() const {
          std::abs(twist.yaw_rate) < kRestAngular;
 }
 
-void NavigationEpisode::EndInfeasibleSpan() {
-  if (!infeasible_since_) return;
-  counters_.longest_infeasible_span =
-      std::max(counters_.longest_infeasible_span, physics_->time() - *infeasible_since_);
-  infeasible_since_.reset();
+StackMarks NavigationEpisode::Marks() const {
+  return {physics_->robot_pose(), counters_.recoveries, counters_.global_plan_changes};
 }
 
 void NavigationEpisode::CheckTermination() {
@@ -458,7 +455,7 @@ void NavigationEpisode::CheckTermination() {
   result_.tracking_error = mean_tracking_error();
   result_.true_tracking_error = mean_true_tracking_error();
   result_.sim_seconds = t;
-  EndInfeasibleSpan();
+  spans_.RunEnded(t);
   trajectory_.push_back({pose.x, pose.y});
 }
 

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "common/random.h"
+#include "envs/episode/infeasible_spans.h"
 #include "envs/episode/navigation_config.h"
 #include "envs/episode/navigation_stack.h"
 #include "envs/episode/parameter_registry.h"
@@ -102,7 +103,9 @@ class NavigationEpisode {
   double judge_elapsed() const { return clock_start_ ? time() - *clock_start_ : time(); }
   // s since the first of the current run of infeasible local plans became current; 0 while
   // the current plan is feasible (or none was planned yet).
-  double infeasible_for() const { return infeasible_since_ ? time() - *infeasible_since_ : 0.0; }
+  double infeasible_for() const { return spans_.current(time()); }
+  // The runs of infeasible plans so far, and the stuck loops among them.
+  const InfeasibleSpans& infeasible_spans() const { return spans_; }
   // Whether the robot is at rest (true twist below 1 mm/s and 1 mrad/s).
   bool at_rest() const;
   // The last velocity command sent to the robot (m/s, rad/s).
@@ -167,8 +170,8 @@ class NavigationEpisode {
   // sample the current trajectory at every controller tick.
   void RunController(bool new_plan);
   void CheckTermination();
-  // Closes the current run of infeasible plans (the longest-span counter).
-  void EndInfeasibleSpan();
+  // The stack as the loop diagnostics mark it (infeasible_spans.h).
+  StackMarks Marks() const;
   // Physics steps between global plans: the replan period rounded to whole planner periods.
   long ReplanEvery() const;
   void QueuePlan(LocalPlan plan, const Pose2& planned_from);
@@ -230,7 +233,7 @@ class NavigationEpisode {
   };
   std::deque<TrackingTarget> tracking_targets_;
   double tracking_sum_ = 0, true_tracking_sum_ = 0;
-  std::optional<double> infeasible_since_;
+  InfeasibleSpans spans_;
   double last_linear_command_ = 0, last_angular_command_ = 0;  // the last command sent
   std::optional<double> clock_start_;
   std::vector<Point2> trajectory_;

@@ -13,6 +13,11 @@ namespace {
 // classes).
 constexpr uint64_t kRoadmapStream = 0x524f4144;
 
+bool SamePlan(const std::vector<Point2>& a, const std::vector<Point2>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](Point2 p, Point2 q) { return p.x == q.x && p.y == q.y; });
+}
+
 }  // namespace
 
 NavigationStack::NavigationStack(const World& world, const NavigationConfig& config, uint64_t seed,
@@ -107,6 +112,7 @@ bool NavigationStack::PlanGlobally() {
   std::optional<std::vector<Point2>> plan =
       global_planner_.Plan(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
   if (plan) {
+    if (!SamePlan(*plan, global_plan_)) ++counters_->global_plan_changes;
     global_plan_ = std::move(*plan);
   } else {
     ++counters_->failed_global_plans;
@@ -249,6 +255,7 @@ MoveBaseCycle NavigationStack::ControlCycle(double now) {
 
 void NavigationStack::StartRecovery(RecoveryKind kind, double now, MoveBaseCycle* cycle) {
   ++counters_->recoveries;
+  ++counters_->recoveries_by_kind[static_cast<size_t>(kind)];
   switch (kind) {
     case RecoveryKind::kConservativeReset:
     case RecoveryKind::kAggressiveReset:

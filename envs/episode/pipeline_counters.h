@@ -2,6 +2,8 @@
 // counts its rates' calls, the navigation stack its plans, solver iterations and recoveries.
 #pragma once
 
+#include <array>
+
 namespace barn {
 
 struct PipelineCounters {
@@ -10,9 +12,9 @@ struct PipelineCounters {
   long lm_iterations = 0, lm_rejected_steps = 0;            // TEB optimiser totals
   long failed_global_plans = 0, recoveries = 0, bands = 0;  // bands: summed over TEB cycles
   bool aborted = false;                                     // move_base gave up on the goal
-  // s, the longest run of consecutive infeasible local plans (from the first of the run to
-  // the next feasible plan or the episode's end)
-  double longest_infeasible_span = 0;
+  // Recoveries started, by kind: conservative reset, rotate, aggressive reset.
+  std::array<long, 3> recoveries_by_kind{};
+  long global_plan_changes = 0;  // global plans that differed from the plan before them
 };
 
 }  // namespace barn

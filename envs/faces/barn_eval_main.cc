@@ -8,6 +8,7 @@
 //   barn-eval --list-params [--planner teb|dwa]
 #include <unistd.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +49,32 @@ std::pair<std::string, double> ParseAssignment(const std::string& assignment,
                      " (see --list-params --planner " + LocalPlannerName(planner) + ")");
   }
   return {name, ParseNumber(text, "--param " + name)};
+}
+
+// With --diagnostics: how the failed runs ended and what ended the stuck loops, over all runs.
+void PrintLoopSummary(const EvaluationReport& report) {
+  long failed = 0, failed_in_loop = 0, loops = 0, recoveries = 0;
+  std::array<long, kLoopEndKinds> ends{};
+  std::array<long, 3> by_kind{};
+  for (const WorldRecord& world : report.worlds) {
+    for (const RunRecord& run : world.runs) {
+      const RunDiagnostics& d = run.diagnostics;
+      if (!run.success) {
+        ++failed;
+        failed_in_loop += d.loops.ends[static_cast<size_t>(LoopEnd::kRunEnd)] > 0;
+      }
+      loops += d.loops.loops;
+      for (size_t i = 0; i < ends.size(); ++i) ends[i] += d.loops.ends[i];
+      recoveries += d.recoveries;
+      for (size_t i = 0; i < by_kind.size(); ++i) by_kind[i] += d.recoveries_by_kind[i];
+    }
+  }
+  std::printf("failed runs     %8ld  (%ld ended in a stuck loop)\n", failed, failed_in_loop);
+  std::printf("stuck loops     %8ld  ended by:", loops);
+  for (int i = 0; i < kLoopEndKinds; ++i)
+    std::printf(" %s %ld", LoopEndName(static_cast<LoopEnd>(i)), ends[static_cast<size_t>(i)]);
+  std::printf("\nrecoveries      %8ld  (conservative reset %ld, rotate %ld, aggressive reset %ld)\n",
+              recoveries, by_kind[0], by_kind[1], by_kind[2]);
 }
 
 int Run(EvaluationOptions options, const std::string& out, const std::string& data_dir,
@@ -101,6 +128,7 @@ int Run(EvaluationOptions options, const std::string& out, const std::string& da
   std::printf("%-16s %8.4f\n", "score", s.score);
   std::printf("%-16s %8.4f m\n", "tracking_error", s.tracking_error);
   std::printf("%-16s %8.4f m  (true poses)\n", "", s.tracking_error_true);
+  if (options.diagnostics) PrintLoopSummary(report);
   std::printf("simulated %.0f s in %.1f s wall with %d jobs (%.0fx real time)\n", s.sim_seconds,
               s.wall_seconds, options.jobs, s.sim_seconds / s.wall_seconds);
   std::printf("report: %s\n", out.c_str());

@@ -126,6 +126,7 @@ void CompensationFace::Describe(Info* info, double error, double true_error) con
   info->emplace_back("collision", r.collision);
   info->emplace_back("timeout", r.timeout);
   info->emplace_back("navigation_done", episode_->done());
+  info->emplace_back("stuck_for", episode_->infeasible_for());
   info->emplace_back("tracking_error", error);
   info->emplace_back("tracking_error_true", true_error);
   info->emplace_back("time", episode_->done() ? r.time : episode_->clock_time());

@@ -115,6 +115,8 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
       {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
       {"info:timeout", DType::kBool, {}, 0, 1, "", "the navigation episode hit its time limit"},
       {"info:navigation_done", DType::kBool, {}, 0, 1, "", "the navigation episode ended"},
+      {"info:stuck_for", DType::kFloat64, {}, 0, 1e9, "s",
+       "how long every local plan has been infeasible (0 while the plan is feasible)"},
       {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "distance to this step's waypoint"},
       {"info:tracking_error_true",
        DType::kFloat64,

@@ -118,6 +118,7 @@ void TuningFace::Describe(Info* info) const {
   info->emplace_back("collision", r.collision);
   info->emplace_back("timeout", r.timeout);
   info->emplace_back("stuck", stuck_);
+  info->emplace_back("stuck_for", episode_->infeasible_for());
   info->emplace_back("time", episode_->done() ? r.time : episode_->clock_time());
   info->emplace_back("score", r.score);
   info->emplace_back("tracking_error", episode_->mean_tracking_error());

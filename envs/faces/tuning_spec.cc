@@ -197,6 +197,8 @@ FaceSpec TuningSpec(const ConfigMap& config) {
       {"info:collision", DType::kBool, {}, 0, 1, "", "touched an obstacle"},
       {"info:timeout", DType::kBool, {}, 0, 1, "", "hit the 100 s limit"},
       {"info:stuck", DType::kBool, {}, 0, 1, "", "ended as stuck (stuck_seconds)"},
+      {"info:stuck_for", DType::kFloat64, {}, 0, 1e9, "s",
+       "how long every local plan has been infeasible (0 while the plan is feasible)"},
       {"info:time", DType::kFloat64, {}, 0, 1e9, "s", "time since the clock started"},
       {"info:score", DType::kFloat64, {}, 0, 0.5, "1", "BARN score (at the end)"},
       {"info:tracking_error", DType::kFloat64, {}, 0, 1e9, "m", "mean tracking error so far"},

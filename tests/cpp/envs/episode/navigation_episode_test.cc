@@ -305,7 +305,12 @@ TEST(NavigationEpisodeTest, Rc50WithholdsTheFeedbackWithoutATrajectory) {
   }
   EXPECT_GT(without_band, 1000);
   EXPECT_TRUE(episode.at_rest());
-  EXPECT_GT(episode.counters().longest_infeasible_span, 50.0);
+  EXPECT_GT(episode.infeasible_spans().longest(), 50.0);
+  // The run ended in a stuck loop, which the diagnostics name.
+  const LoopStats& loops = episode.infeasible_spans().loops();
+  EXPECT_GE(loops.loops, 1);
+  EXPECT_EQ(loops.ends[static_cast<size_t>(LoopEnd::kRunEnd)], 1);
+  EXPECT_GT(loops.seconds, 50.0);
   EXPECT_TRUE(episode.result().timeout);
 }
 

@@ -4,10 +4,13 @@
 
 #include <cmath>
 
+#include "tests/cpp/envs/faces/info_at.h"
 #include "worlds/world_set.h"
 
 namespace barn {
 namespace {
+
+using test::InfoAt;
 
 TEST(CompensationFaceTest, SpecHasThePapersKeys) {
   const FaceSpec spec = CompensationSpec({});
@@ -24,7 +27,8 @@ TEST(CompensationFaceTest, SpecHasThePapersKeys) {
   for (const ArraySpec& a : spec.info) info.push_back(a.key);
   EXPECT_EQ(info,
             (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
-                                      "info:navigation_done", "info:tracking_error",
+                                      "info:navigation_done", "info:stuck_for",
+                                      "info:tracking_error",
                                       "info:tracking_error_true", "info:time", "info:world"}));
   EXPECT_THROW(CompensationSpec({{"w_tracking", 3.0}}), std::invalid_argument);
   EXPECT_THROW(CompensationSpec({{"w_effort", 0.5}}), std::invalid_argument);
@@ -54,7 +58,7 @@ TEST(CompensationFaceTest, FiveStepEpisodesOverANavigationEpisodeThatRunsOn) {
       EXPECT_FALSE(out.terminated);
       EXPECT_EQ(obs[2][0], static_cast<float>(step));
       EXPECT_NEAR(face.episode()->time(), t0 + 0.02 * step, 1e-9);
-      EXPECT_NEAR(out.reward, -10.0 * std::get<double>(info[4].second),
+      EXPECT_NEAR(out.reward, -10.0 * InfoAt<double>(info, "tracking_error"),
                   1e-12);  // w_tracking * error
     }
     EXPECT_THROW(face.Step({0.0f, 0.0f}, &obs, &info), std::invalid_argument);
@@ -170,9 +174,9 @@ TEST(CompensationFaceTest, TheEffortTermAndTheTruePoseError) {
   const std::vector<float> action = {0.5f, -0.25f};
   for (int s = 0; s < 5; ++s) {
     const StepOutcome out = face.Step(action, &obs, &info);
-    const double error = std::get<double>(info[4].second);
+    const double error = InfoAt<double>(info, "tracking_error");
     EXPECT_NEAR(out.reward, -10.0 * error - 2.0 * (0.25 + 0.0625), 1e-9);
-    EXPECT_NEAR(std::get<double>(info[5].second), error, 1e-12);
+    EXPECT_NEAR(InfoAt<double>(info, "tracking_error_true"), error, 1e-12);
   }
 }
 
@@ -187,8 +191,8 @@ TEST(CompensationFaceTest, TheTrackingRewardMayMeasureTheTruePoses) {
     bool parted = false;
     for (int s = 0; s < 40; ++s) {
       const StepOutcome out = face.Step({0.3f, -0.2f}, &obs, &info);
-      const double error = std::get<double>(info[4].second);
-      const double true_error = std::get<double>(info[5].second);
+      const double error = InfoAt<double>(info, "tracking_error");
+      const double true_error = InfoAt<double>(info, "tracking_error_true");
       parted = parted || std::abs(error - true_error) > 1e-6;
       if (!out.terminated) {
         EXPECT_NEAR(out.reward, -10.0 * (pose == "true" ? true_error : error), 1e-9);

@@ -4,20 +4,14 @@
 
 #include <cmath>
 
+#include "tests/cpp/envs/faces/info_at.h"
+
 namespace barn {
 namespace {
 
 std::string Key(const ArraySpec& spec) { return spec.key; }
 
-// An info value by its key (the info is an ordered list of key-value pairs).
-template <class T>
-T InfoValue(const Info& info, const std::string& key) {
-  for (const auto& [name, value] : info) {
-    if (name == key) return std::get<T>(value);
-  }
-  ADD_FAILURE() << "no info '" << key << "'";
-  return T{};
-}
+using test::InfoAt;
 
 TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
   const FaceSpec spec = TuningSpec({});
@@ -34,7 +28,8 @@ TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
   std::vector<std::string> info;
   for (const ArraySpec& a : spec.info) info.push_back(Key(a));
   EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
-                                            "info:stuck", "info:time", "info:score",
+                                            "info:stuck", "info:stuck_for", "info:time",
+                                            "info:score",
                                             "info:tracking_error", "info:world", "info:params"}));
   // The judge ends every episode (at most 100 s after the clock starts within the first
   // 100 s): the step bound never cuts one short.
@@ -183,7 +178,7 @@ TEST(TuningFaceTest, StepsAreOneSecondAndRewardTracksProgress) {
     before = distance();
   }
   EXPECT_DOUBLE_EQ(face.episode()->GetParameter("max_vel_x"), 1.1);  // the mid-range action
-  EXPECT_EQ(InfoValue<std::vector<double>>(info, "params")[0], 1.1);
+  EXPECT_EQ(InfoAt<std::vector<double>>(info, "params")[0], 1.1);
 }
 
 TEST(TuningFaceTest, ReachingTheGoalTerminatesWithTheArrivalReward) {
@@ -198,9 +193,9 @@ TEST(TuningFaceTest, ReachingTheGoalTerminatesWithTheArrivalReward) {
     ++steps;
   } while (!out.terminated && !out.truncated && steps < 100);
   ASSERT_TRUE(out.terminated);
-  EXPECT_TRUE(InfoValue<bool>(info, "success"));
+  EXPECT_TRUE(InfoAt<bool>(info, "success"));
   EXPECT_NEAR(out.reward, -1 + 20, 1e-12);
-  EXPECT_GT(InfoValue<double>(info, "score"), 0.1);
+  EXPECT_GT(InfoAt<double>(info, "score"), 0.1);
   EXPECT_THROW(face.Step({0, 0, 0, 0}, &obs, &info), std::invalid_argument);  // must reset
 }
 
@@ -224,9 +219,9 @@ TEST(TuningFaceTest, TheTimeLimitEndsTheEpisodeAsTheJudgeDoes) {
     } while (!out.terminated && !out.truncated && steps < 300);
     EXPECT_EQ(out.terminated, terminates);
     EXPECT_EQ(out.truncated, !terminates);
-    EXPECT_TRUE(InfoValue<bool>(info, "timeout"));
-    EXPECT_FALSE(InfoValue<bool>(info, "stuck"));
-    EXPECT_DOUBLE_EQ(InfoValue<double>(info, "time"), 100.0);  // the judge's clock
+    EXPECT_TRUE(InfoAt<bool>(info, "timeout"));
+    EXPECT_FALSE(InfoAt<bool>(info, "stuck"));
+    EXPECT_DOUBLE_EQ(InfoAt<double>(info, "time"), 100.0);  // the judge's clock
     EXPECT_GE(steps, 100);
     EXPECT_LE(steps, 200);
   }
@@ -257,12 +252,13 @@ TEST(TuningFaceTest, AStuckRobotEndsTheEpisodeWithTheRestOfItsPenalties) {
       after = distance();
       ++steps;
     } while (!out.terminated && !out.truncated);
-    if (!InfoValue<bool>(info, "stuck")) continue;
+    if (!InfoAt<bool>(info, "stuck")) continue;
     EXPECT_TRUE(out.terminated);
     EXPECT_FALSE(out.truncated);
-    EXPECT_FALSE(InfoValue<bool>(info, "timeout"));
+    EXPECT_FALSE(InfoAt<bool>(info, "timeout"));
     EXPECT_TRUE(face.episode()->at_rest());
     EXPECT_GE(face.episode()->infeasible_for(), 5.0 - 1e-9);
+    EXPECT_DOUBLE_EQ(InfoAt<double>(info, "stuck_for"), face.episode()->infeasible_for());
     EXPECT_LT(steps, 100);
     // This step's reward, and the penalties of the seconds left until the 100 s limit.
     const double left = 100.0 - face.episode()->judge_elapsed();
@@ -285,7 +281,7 @@ TEST(TuningFaceTest, SameSeedSameEpisode) {
       face.Step({0.5f, -0.2f, 0.1f, 0.3f}, &obs, &info);
       trace.insert(trace.end(), obs[0].begin(), obs[0].end());
     }
-    return std::make_pair(trace, InfoValue<std::string>(info, "world"));
+    return std::make_pair(trace, InfoAt<std::string>(info, "world"));
   };
   const auto a = run(11), b = run(11), c = run(12);
   EXPECT_EQ(a.first, b.first);
