@@ -40,7 +40,8 @@ barn_add_tests(envs/planning/costmap barn_costmap polygon_cells_test costmap_tes
   rolling_window_test)
 barn_add_tests(envs/planning/global_planner barn_global_planner global_planner_test)
 barn_add_tests(envs/planning/teb barn_teb
-  banded_cholesky_test teb_optimizer_test point_buckets_test failure_detector_test
+  banded_cholesky_test timed_elastic_band_test teb_optimizer_test point_buckets_test
+  failure_detector_test
   h_signature_test h_signature_term_cache_test homotopy_class_planner_test roadmap_graph_test
   teb_local_planner_test)
 barn_add_tests(envs/planning/dwa barn_dwa

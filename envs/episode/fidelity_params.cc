@@ -31,6 +31,9 @@ const std::vector<ParamField<FidelityParams>>& FidelityParamFields() {
       {"footprint_clearing", "0/1", 0, 1,
        "the obstacle layer clears the padded footprint's cells at every costmap update",
        &P::footprint_clearing},
+      {"teb_released", "0/1", 0, 1,
+       "teb_local_planner as released (0.8.4/0.9.1), else the earlier noetic-devel-like port",
+       &P::teb_released},
   };
   return fields;
 }

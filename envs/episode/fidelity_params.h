@@ -39,6 +39,9 @@ struct FidelityParams {
   // (footprint_clearing_enabled, true by default and not set by BARN or applr): after the
   // scan's marks, the cells of the footprint polygon at the estimated pose become free.
   int footprint_clearing = 1;  // 0/1
+  // teb_local_planner as its released binaries run (0.8.4 in Melodic, BARN's container;
+  // Noetic's 0.9.1, applr's, the same for everything modelled): TebParams::released.
+  int teb_released = 1;  // 0/1
   // (Homotopy-class planning is TEB's own enable_homotopy_class_planning.)
 
   void Validate() const;

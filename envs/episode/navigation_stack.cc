@@ -13,6 +13,10 @@ namespace {
 // classes).
 constexpr uint64_t kRoadmapStream = 0x524f4144;
 
+// The move_base goal's heading: BARN's run.py (and applr's Teb_move_base.py) send the goal
+// with the identity quaternion in odom, whose axes are the world's (docs/reference/barn.md).
+constexpr double kGoalYaw = 0.0;  // rad
+
 bool SamePlan(const std::vector<Point2>& a, const std::vector<Point2>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(),
                     [](Point2 p, Point2 q) { return p.x == q.x && p.y == q.y; });
@@ -35,7 +39,7 @@ NavigationStack::NavigationStack(const World& world, const NavigationConfig& con
     dwa_ = std::make_unique<DwaLocalPlanner>(config_.dwa, footprint_);
     local_window_.emplace(config_.local_costmap_size, config_.costmap.resolution);
   } else {
-    teb_ = std::make_unique<TebLocalPlanner>(config_.teb, MixSeed(seed, kRoadmapStream));
+    teb_ = std::make_unique<TebLocalPlanner>(TebParamsOfConfig(), MixSeed(seed, kRoadmapStream));
   }
   if (config_.fidelity.odometry_frame)
     ekf_ = std::make_unique<EkfLocalizer>(config_.localization, world_.start);
@@ -47,6 +51,12 @@ NavigationStack::NavigationStack(const World& world, const NavigationConfig& con
 }
 
 NavigationStack::~NavigationStack() = default;
+
+TebParams NavigationStack::TebParamsOfConfig() const {
+  TebParams params = config_.teb;
+  params.released = config_.fidelity.teb_released != 0;
+  return params;
+}
 
 MoveBaseParams NavigationStack::MoveBaseParamsAtRates() const {
   MoveBaseParams params = config_.move_base;
@@ -77,7 +87,7 @@ void NavigationStack::ApplyChangedParameters(const std::set<ParameterTarget>& ta
   for (const ParameterTarget target : targets) {
     switch (target) {
       case ParameterTarget::kTeb:
-        if (teb_) teb_->SetParams(config_.teb);
+        if (teb_) teb_->SetParams(TebParamsOfConfig());
         break;
       case ParameterTarget::kDwa:
         if (dwa_) dwa_->SetParams(config_.dwa);
@@ -216,6 +226,9 @@ LocalPlan NavigationStack::PlanWithTeb(double now) {
     input.footprint = &footprint_;
     input.local_costmap_size = config_.local_costmap_size;
     input.time = now;
+    input.goal_yaw = kGoalYaw;
+    // The odom frame begins where the robot started (robot_localization's first state).
+    input.odom_origin = {world_.start.x, world_.start.y};
     result = teb_->Plan(input);
   } else {
     result = teb_->Plan(robot, twist.forward, twist.yaw_rate, global_plan_, obstacles, now);

@@ -114,6 +114,8 @@ class NavigationStack {
  private:
   // move_base's parameters with the planner frequency the rates switch gives.
   MoveBaseParams MoveBaseParamsAtRates() const;
+  // TEB's parameters with the version the fidelity switch teb_released picks.
+  TebParams TebParamsOfConfig() const;
   LocalPlan PlanWithTeb(double now);  // the ideal loop's cycle or teb_local_planner_ros's
   LocalPlan PlanWithDwa();            // one TrajectoryPlannerROS cycle
   // Runs a recovery move_base asked for; a rotation's first command goes into `cycle`.

@@ -192,7 +192,7 @@ void HomotopyClassPlanner::Plan(const Pose2& start, const std::vector<Point2>& i
   }
   last_goal_ = goal;
   has_last_goal_ = true;
-  for (BandCandidate& c : candidates_) c.band.UpdateAndPrune(start, goal, params.min_samples);
+  for (BandCandidate& c : candidates_) c.band.UpdateAndPrune(start, goal, params);
 
   const HSignatureContext context(problem.obstacles, {start.x, start.y}, {goal.x, goal.y},
                                   params.h_signature_prescaler);

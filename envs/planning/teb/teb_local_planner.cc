@@ -53,7 +53,7 @@ TebOptimizerStats TebLocalPlanner::OptimizeSingleBand(const Pose2& robot,
           params_.force_reinit_new_goal_dist &&
       std::abs(WrapAngle(goal.yaw - last_goal_.yaw)) < params_.force_reinit_new_goal_angular;
   if (goal_close) {
-    band_.UpdateAndPrune(robot, goal, params_.min_samples);
+    band_.UpdateAndPrune(robot, goal, params_);
   } else {
     band_.InitFromPlan(robot, local_plan, goal, params_);
   }
@@ -295,32 +295,61 @@ TebPlanResult TebLocalPlanner::Plan(const TebPlanInput& input) {
       break;
     }
   }
+  const double reach = 0.85 * input.local_costmap_size / 2;
+  auto squared_distance = [&](size_t i) {
+    const double dx = global_plan[i].x - robot.x, dy = global_plan[i].y - robot.y;
+    return dx * dx + dy * dy;
+  };
   size_t closest = begin;
   double best = 1e300;
-  for (size_t i = begin; i < global_plan.size(); ++i) {
-    const double dx = global_plan[i].x - robot.x, dy = global_plan[i].y - robot.y;
-    const double d2 = dx * dx + dy * dy;
-    if (d2 < best) {
-      best = d2, closest = i;
-    } else if (best < 0.05) {
-      break;
-    }
-  }
-  const double reach = 0.85 * input.local_costmap_size / 2;
   std::vector<Point2> transformed;
   size_t goal_idx = closest;
-  double length = 0;
-  for (size_t i = closest; i < global_plan.size(); ++i) {
-    if (i > closest) {
-      length += std::hypot(global_plan[i].x - global_plan[i - 1].x,
-                           global_plan[i].y - global_plan[i - 1].y);
+  if (params_.released) {
+    // 0.8.4's transformGlobalPlan: the nearest point among those up to the first outside
+    // the circle; then each point is taken and tested after, so the first one beyond the
+    // circle or the lookahead length is the last taken (its segment from the point before
+    // counts, the first included, unless the plan begins there).
+    for (size_t i = begin; i < global_plan.size(); ++i) {
+      const double d2 = squared_distance(i);
+      if (d2 > reach * reach) break;
+      if (d2 < best) best = d2, closest = i;
     }
-    if (std::hypot(global_plan[i].x - robot.x, global_plan[i].y - robot.y) > reach ||
-        length > params_.max_global_plan_lookahead_dist) {
-      break;
+    double length = 0;
+    size_t i = closest;
+    for (double d2 = best; i < global_plan.size() && d2 <= reach * reach &&
+                           length <= params_.max_global_plan_lookahead_dist;
+         ++i) {
+      transformed.push_back(global_plan[i]);
+      d2 = squared_distance(i);
+      if (i > begin) {
+        length += std::hypot(global_plan[i].x - global_plan[i - 1].x,
+                             global_plan[i].y - global_plan[i - 1].y);
+      }
     }
-    transformed.push_back(global_plan[i]);
-    goal_idx = i;
+    if (!transformed.empty()) goal_idx = i - 1;
+  } else {
+    for (size_t i = begin; i < global_plan.size(); ++i) {
+      const double d2 = squared_distance(i);
+      if (d2 < best) {
+        best = d2, closest = i;
+      } else if (best < 0.05) {
+        break;
+      }
+    }
+    goal_idx = closest;
+    double length = 0;
+    for (size_t i = closest; i < global_plan.size(); ++i) {
+      if (i > closest) {
+        length += std::hypot(global_plan[i].x - global_plan[i - 1].x,
+                             global_plan[i].y - global_plan[i - 1].y);
+      }
+      if (std::hypot(global_plan[i].x - robot.x, global_plan[i].y - robot.y) > reach ||
+          length > params_.max_global_plan_lookahead_dist) {
+        break;
+      }
+      transformed.push_back(global_plan[i]);
+      goal_idx = i;
+    }
   }
   if (transformed.empty()) {  // the global goal is injected
     transformed.push_back(global_plan.back());
@@ -328,6 +357,7 @@ TebPlanResult TebLocalPlanner::Plan(const TebPlanInput& input) {
   }
   // 2. Via points along the transformed plan, at least global_plan_viapoint_sep apart.
   TebProblem problem;
+  problem.odom_origin = input.odom_origin;
   problem.start_linear_velocity = input.linear;
   problem.start_angular_velocity = input.angular;
   if (params_.global_plan_viapoint_sep > 0) {
@@ -363,7 +393,12 @@ TebPlanResult TebLocalPlanner::Plan(const TebPlanInput& input) {
   const Point2 goal_point = transformed.back();
   double goal_yaw = robot.yaw;
   const size_t goal_in_plan = goal_idx;
-  if (goal_in_plan + 1 < global_plan.size()) {
+  // estimateLocalGoalOrientation (released): within the last moving-average length + 1
+  // points of the (pruned) plan the goal's own heading, the move_base goal's.
+  constexpr size_t kMovingAverageLength = 3;
+  if (params_.released && goal_in_plan + kMovingAverageLength + 2 > global_plan.size()) {
+    goal_yaw = input.goal_yaw;
+  } else if (goal_in_plan + 1 < global_plan.size()) {
     std::vector<double> headings;
     const size_t count = std::min<size_t>(3, global_plan.size() - goal_in_plan - 1);
     for (size_t k = 0; k < count; ++k) {

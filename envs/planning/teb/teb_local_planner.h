@@ -50,6 +50,10 @@ struct TebPlanInput {
   const Footprint* footprint = nullptr;            // the costmap's padded footprint
   double local_costmap_size = 8;                   // m (the plan is transformed within it)
   double time = 0;                                 // s, for the backup modes' timers
+  // The move_base goal's heading (rad): the released planner turns the local goal to it once
+  // the local goal is the plan's last few points.
+  double goal_yaw = 0;
+  Point2 odom_origin;  // where ROS's odom frame begins, in the planning frame (TebProblem)
 };
 
 class TebLocalPlanner {

@@ -68,6 +68,13 @@ class TebGraph {
   }
 
   int obstacle_edges() const { return obstacle_edges_; }
+  std::vector<std::pair<int, int>> ViaPointEdges() const {
+    std::vector<std::pair<int, int>> out;
+    for (const Edge& e : edges_) {
+      if (e.kind == EdgeKind::kViaPoint) out.emplace_back(e.i, e.other);
+    }
+    return out;
+  }
   std::vector<std::pair<int, int>> ObstacleEdges() const {
     std::vector<std::pair<int, int>> out;
     for (const Edge& e : edges_) {
@@ -245,21 +252,27 @@ class TebGraph {
               return;
             }
             if (d > cutoff) return;
-            const bool on_left = hx * (q.y - pose.y) - hy * (q.x - pose.x) > 0;
+            // The side: of the line through the pose along its heading (noetic-devel), or
+            // of the parallel line through the odom frame's origin, as the released planner
+            // takes cross2d(heading, obstacle position) in odom coordinates.
+            const Point2 from = params_.released ? problem_.odom_origin : Point2{pose.x, pose.y};
+            const bool on_left = hx * (q.y - from.y) - hy * (q.x - from.x) > 0;
             if (on_left && (d < left_d || (d == left_d && o < left))) left_d = d, left = o;
             if (!on_left && (d < right_d || (d == right_d && o < right))) right_d = d, right = o;
           });
       std::sort(forced.begin(), forced.end());
-      for (int o : forced) {
+      auto add = [&](int o) {
         edges_.push_back({EdgeKind::kObstacle, i, o});
         ++obstacle_edges_;
-      }
+      };
+      // The released planner adds the nearest left and right first, then the forced ones.
+      if (!params_.released)
+        for (int o : forced) add(o);
       for (int o : {left, right}) {
-        if (o >= 0) {
-          edges_.push_back({EdgeKind::kObstacle, i, o});
-          ++obstacle_edges_;
-        }
+        if (o >= 0) add(o);
       }
+      if (params_.released)
+        for (int o : forced) add(o);
     }
   }
 
@@ -267,6 +280,20 @@ class TebGraph {
     if (params_.weight_viapoint <= 0 || vars.n() < 3) return;
     for (int v = 0; v < static_cast<int>(problem_.via_points.size()); ++v) {
       const Point2 via = problem_.via_points[v];
+      if (params_.released) {
+        // findClosestTrajectoryPose over every pose; the goal's index moves to the pose
+        // before it, and a via point nearest the robot's pose is skipped.
+        int best = 0;
+        double best_d = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < vars.n(); ++i) {
+          const Pose2 pose = vars.PoseAt(i);
+          const double d = Norm(pose.x - via.x, pose.y - via.y);
+          if (d < best_d) best_d = d, best = i;
+        }
+        best = std::min(best, vars.n() - 2);
+        if (best >= 1) edges_.push_back({EdgeKind::kViaPoint, best, v});
+        continue;
+      }
       int best = 1;
       double best_d = std::numeric_limits<double>::infinity();
       for (int i = 1; i + 1 < vars.n(); ++i) {
@@ -429,6 +456,14 @@ std::vector<std::pair<int, int>> TebObstacleAssociation(const TimedElasticBand& 
   if (band.size() < 3) return {};
   return WithGraphOf(band, problem, params,
                      [](const TebGraph& graph, Variables&) { return graph.ObstacleEdges(); });
+}
+
+std::vector<std::pair<int, int>> TebViaPointAssociation(const TimedElasticBand& band,
+                                                        const TebProblem& problem,
+                                                        const TebParams& params) {
+  if (band.size() < 3) return {};
+  return WithGraphOf(band, problem, params,
+                     [](const TebGraph& graph, Variables&) { return graph.ViaPointEdges(); });
 }
 
 double TebJacobianError(const TimedElasticBand& band, const TebProblem& problem,

@@ -19,6 +19,10 @@ struct TebProblem {
   double start_angular_velocity = 0;  // rad/s
   std::vector<Point2> obstacles;      // point obstacles (world frame)
   std::vector<Point2> via_points;     // attracted to the closest pose
+  // The origin of the frame the planner runs in, ROS's odom frame (where the robot started),
+  // in the frame of `obstacles`: the released planner's side test measures an obstacle's
+  // position from it (TebParams::released).
+  Point2 odom_origin;
   // teb_local_planner's oscillation recovery: +1 prefer turning left, -1 right, 0 none (an
   // edge on the first three pose pairs penalises turning the other way).
   int preferred_rotation = 0;
@@ -58,6 +62,12 @@ TebOptimizerStats OptimizeTeb(TimedElasticBand& band, const TebProblem& problem,
 // The obstacle edges the optimiser's association makes for the band as it stands, as
 // (pose index, obstacle index) in the order they enter the graph (for tests).
 std::vector<std::pair<int, int>> TebObstacleAssociation(const TimedElasticBand& band,
+                                                        const TebProblem& problem,
+                                                        const TebParams& params);
+
+// The via-point edges the association makes for the band, as (pose index, via-point index)
+// in graph order (for tests).
+std::vector<std::pair<int, int>> TebViaPointAssociation(const TimedElasticBand& band,
                                                         const TebProblem& problem,
                                                         const TebParams& params);
 

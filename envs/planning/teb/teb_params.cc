@@ -95,6 +95,7 @@ TebParams IdealTebParams() {
   params.enable_homotopy_class_planning = 0;
   params.shrink_horizon_backup = 0;
   params.oscillation_recovery = 0;
+  params.released = false;  // the earlier port, as the ideal loop has always run it
   return params;
 }
 

@@ -103,6 +103,16 @@ struct TebParams {
   double length_start_orientation_vector = 0.4;     // m
   double max_ratio_detours_duration_best_duration = 3.0;
 
+  // Not a ROS parameter: which teb_local_planner this is (the episode sets it from the
+  // fidelity switch teb_released). true: the released 0.8.4 that Melodic's binary is (and
+  // Noetic's 0.9.1, the same for everything modelled here): autoResize's single sweep,
+  // updateAndPruneTEB's and initTrajectoryToGoal's rules, the obstacle side test against the
+  // odom frame's origin, via points tied to the nearest of all poses, transformGlobalPlan's
+  // nearest point and loop, the goal's own orientation near the plan's end
+  // (docs/reference/teb.md, "Released versions"). false: the earlier port, which followed
+  // noetic-devel in the side test and the nearest point and its own rules elsewhere.
+  bool released = true;
+
   void Validate() const;  // throws std::invalid_argument naming the bad field
 };
 
@@ -111,7 +121,7 @@ const std::vector<ParamField<TebParams>>& TebParamFields();
 
 // The TEB the ideal profile runs (the loop before the Gazebo mechanisms): applr's values
 // with the costmap's base footprint (+-0.21 x +-0.165 m) as its model, 5 poses checked,
-// obstacles kept 1.5 m behind, one band.
+// obstacles kept 1.5 m behind, one band, the earlier port's rules (released false).
 TebParams IdealTebParams();
 // The second candidate for the seed paper's TEB (docs/reference/move_base.md): TEB's own
 // defaults, which BARN's dyna_barn launch loads (point robot model, max_vel_x 0.4 m/s, ...).

@@ -4,9 +4,98 @@
 #include <cmath>
 
 namespace barn {
+namespace {
+
+// PoseSE2::average: the midpoint, its heading the mean of the unit vectors' angles (0 when
+// they cancel).
+Pose2 AveragePose(const Pose2& a, const Pose2& b) {
+  const double x = std::cos(a.yaw) + std::cos(b.yaw), y = std::sin(a.yaw) + std::sin(b.yaw);
+  return {(a.x + b.x) / 2, (a.y + b.y) / 2, x == 0 && y == 0 ? 0.0 : std::atan2(y, x)};
+}
+
+// estimateDeltaT: the time at the velocity limits, the larger of moving and turning.
+double EstimateDeltaT(const Pose2& from, const Pose2& to, const TebParams& params) {
+  double dt = 0.1;
+  if (params.max_vel_x > 0) dt = std::hypot(to.x - from.x, to.y - from.y) / params.max_vel_x;
+  if (params.max_vel_theta > 0)
+    dt = std::max(dt, std::abs(WrapAngle(to.yaw - from.yaw)) / params.max_vel_theta);
+  return dt;
+}
+
+// The released planner's rules (teb_local_planner 0.8.4 timed_elastic_band.cpp).
+void ReleasedInitFromPlan(const Pose2& start, const std::vector<Point2>& plan, const Pose2& goal,
+                          const TebParams& params, TimedElasticBand* band) {
+  band->poses = {start};
+  band->dts.clear();
+  auto add = [&](const Pose2& pose) {
+    band->dts.push_back(EstimateDeltaT(band->poses.back(), pose, params));
+    band->poses.push_back(pose);
+  };
+  for (size_t i = 1; i + 1 < plan.size(); ++i) {
+    const Point2 next = plan[i + 1];
+    add({plan[i].x, plan[i].y, std::atan2(next.y - plan[i].y, next.x - plan[i].x)});
+  }
+  // Fewer than min_samples: midpoints between the last pose and the goal, then the goal.
+  while (static_cast<int>(band->poses.size()) < params.min_samples - 1)
+    add(AveragePose(band->poses.back(), goal));
+  add(goal);
+}
+
+void ReleasedAutoResize(const TebParams& params, TimedElasticBand* band) {
+  std::vector<double>& dts = band->dts;
+  std::vector<Pose2>& poses = band->poses;
+  for (int i = 0; i < static_cast<int>(dts.size()); ++i) {
+    const int intervals = static_cast<int>(dts.size());
+    if (dts[i] > params.dt_ref + params.dt_hysteresis && intervals < params.max_samples) {
+      // Halve the interval around the mean pose; the loop goes on with the second half.
+      const double half = dts[i] / 2;
+      dts[i] = half;
+      poses.insert(poses.begin() + i + 1, AveragePose(poses[i], poses[i + 1]));
+      dts.insert(dts.begin() + i + 1, half);
+    } else if (dts[i] < params.dt_ref - params.dt_hysteresis && intervals > params.min_samples) {
+      if (i < intervals - 1) {
+        dts[i + 1] += dts[i];
+        dts.erase(dts.begin() + i);
+        poses.erase(poses.begin() + i + 1);
+      } else {  // the last interval goes into the one before; the goal stays
+        dts[i - 1] += dts[i];
+        dts.erase(dts.begin() + i);
+        poses.erase(poses.begin() + i);
+      }
+    }
+  }
+}
+
+void ReleasedUpdateAndPrune(const Pose2& start, const Pose2& goal, int min_samples,
+                            TimedElasticBand* band) {
+  // The nearest pose to the new start among the next few, the scan stopping as soon as the
+  // distance stops falling; the poses before it (not pose 0, which the start overwrites)
+  // go with the time steps after pose 0.
+  double nearest = std::hypot(start.x - band->poses[0].x, start.y - band->poses[0].y);
+  const int lookahead = std::min(band->size() - min_samples, 10);
+  int nearest_index = 0;
+  for (int i = 1; i <= lookahead; ++i) {
+    const double d = std::hypot(start.x - band->poses[i].x, start.y - band->poses[i].y);
+    if (!(d < nearest)) break;
+    nearest = d;
+    nearest_index = i;
+  }
+  if (nearest_index > 0) {
+    band->poses.erase(band->poses.begin() + 1, band->poses.begin() + 1 + nearest_index);
+    band->dts.erase(band->dts.begin() + 1, band->dts.begin() + 1 + nearest_index);
+  }
+  band->poses.front() = start;
+  band->poses.back() = goal;
+}
+
+}  // namespace
 
 void TimedElasticBand::InitFromPlan(const Pose2& start, const std::vector<Point2>& plan,
                                     const Pose2& goal, const TebParams& params) {
+  if (params.released) {
+    ReleasedInitFromPlan(start, plan, goal, params, this);
+    return;
+  }
   poses.clear();
   dts.clear();
   poses.push_back(start);
@@ -38,6 +127,10 @@ void TimedElasticBand::InitFromPlan(const Pose2& start, const std::vector<Point2
 }
 
 void TimedElasticBand::AutoResize(const TebParams& params) {
+  if (params.released) {
+    ReleasedAutoResize(params, this);
+    return;
+  }
   bool modified = true;
   for (int repetition = 0; repetition < 100 && modified; ++repetition) {
     modified = false;
@@ -80,8 +173,14 @@ void TimedElasticBand::AutoResize(const TebParams& params) {
   }
 }
 
-void TimedElasticBand::UpdateAndPrune(const Pose2& start, const Pose2& goal, int min_samples) {
+void TimedElasticBand::UpdateAndPrune(const Pose2& start, const Pose2& goal,
+                                      const TebParams& params) {
   if (empty()) return;
+  if (params.released) {
+    ReleasedUpdateAndPrune(start, goal, params.min_samples, this);
+    return;
+  }
+  const int min_samples = params.min_samples;
   // Find the closest pose among the first ten; everything before it is behind the robot.
   const int closest = ClosestPose({start.x, start.y}, 10);
   const int removable = std::max(0, std::min(closest, size() - std::max(2, min_samples)));

@@ -244,10 +244,11 @@ class TebRosTest : public ::testing::Test {
     params_.enable_homotopy_class_planning = 0;
     plan_ = StraightPlan(4);
   }
-  TebPlanResult Cycle(TebLocalPlanner& planner, double time) {
+  TebPlanResult Cycle(TebLocalPlanner& planner, double time, double goal_yaw = 0) {
     std::vector<Point2> obstacles = costmap_.LethalCellsIn({-5, -5}, {5, 5});
     TebPlanInput input;
     input.robot = {0, 0, 0};
+    input.goal_yaw = goal_yaw;
     input.global_plan = &plan_;
     input.obstacles = &obstacles;
     input.costmap = &costmap_;
@@ -316,6 +317,36 @@ TEST_F(TebRosTest, AStartInCollisionFailsWithoutOptimising) {
   const TebPlanResult result = Cycle(planner, 0.0);
   EXPECT_TRUE(result.feasible);
   EXPECT_GT(result.stats.lm_iterations, 0);
+}
+
+// Within the last points of the plan the released planner turns the local goal to the
+// move_base goal's own heading (estimateLocalGoalOrientation; BARN's goal faces +x while the
+// robot drives +y); the earlier port kept the plan's direction.
+TEST_F(TebRosTest, NearTheGoalTheReleasedPlannerTakesTheGoalsHeading) {
+  plan_ = StraightPlan(2);  // the global goal lies within the 3 m lookahead
+  for (bool released : {true, false}) {
+    params_.released = released;
+    TebLocalPlanner planner(params_);
+    const TebPlanResult result = Cycle(planner, 0.0, /*goal_yaw=*/M_PI / 2);
+    ASSERT_TRUE(result.feasible) << released;
+    EXPECT_NEAR(result.band.poses.back().yaw, released ? M_PI / 2 : 0.0, 1e-9) << released;
+  }
+}
+
+// transformGlobalPlan as released takes a point before testing it, so the first point past
+// the lookahead length is the local goal; the earlier port stopped a point short.
+TEST_F(TebRosTest, TheReleasedTransformTakesThePointPastTheLookahead) {
+  plan_ = StraightPlan(6);
+  double last_x[2];
+  for (bool released : {true, false}) {
+    params_.released = released;
+    TebLocalPlanner planner(params_);
+    const TebPlanResult result = Cycle(planner, 0.0);
+    ASSERT_TRUE(result.feasible) << released;
+    last_x[released] = result.band.poses.back().x;
+  }
+  EXPECT_NEAR(last_x[1] - last_x[0], 0.05, 1e-9);  // one plan point further
+  EXPECT_GT(last_x[1], params_.max_global_plan_lookahead_dist);
 }
 
 }  // namespace

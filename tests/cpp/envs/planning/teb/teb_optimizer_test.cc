@@ -48,44 +48,55 @@ std::vector<std::pair<int, int>> AssociationByFullPass(const TimedElasticBand& b
   for (int i = 1; i + 1 < band.size(); ++i) {
     const Pose2& pose = band.poses[static_cast<size_t>(i)];
     const double hx = std::cos(pose.yaw), hy = std::sin(pose.yaw);
+    // The side is taken from the pose (noetic-devel) or from the odom origin (released).
+    const Point2 from = params.released ? problem.odom_origin : Point2{pose.x, pose.y};
     int left = -1, right = -1;
     double left_d = 1e300, right_d = 1e300;
+    std::vector<int> forced;
     for (int o = 0; o < static_cast<int>(problem.obstacles.size()); ++o) {
       const Point2 q = problem.obstacles[static_cast<size_t>(o)];
       if (std::abs(q.x - pose.x) > cutoff + 0.5 || std::abs(q.y - pose.y) > cutoff + 0.5) continue;
       const double d = FootprintDistance(params, pose, q);
       if (d < force) {
-        edges.emplace_back(i, o);
+        forced.push_back(o);
         continue;
       }
       if (d > cutoff) continue;
-      const bool on_left = hx * (q.y - pose.y) - hy * (q.x - pose.x) > 0;
+      const bool on_left = hx * (q.y - from.y) - hy * (q.x - from.x) > 0;
       if (on_left && d < left_d) left_d = d, left = o;
       if (!on_left && d < right_d) right_d = d, right = o;
     }
+    // Forced first (noetic-devel), or after the nearest left and right (released).
+    if (!params.released)
+      for (int o : forced) edges.emplace_back(i, o);
     for (int o : {left, right}) {
       if (o >= 0) edges.emplace_back(i, o);
     }
+    if (params.released)
+      for (int o : forced) edges.emplace_back(i, o);
   }
   return edges;
 }
 
 // The bucketed association makes exactly the full pass's edges in the full pass's order,
 // for every footprint model, forced inclusion inside or beyond the cutoff, obstacles on a
-// grid (equal distances) and scattered, and duplicated obstacles.
+// grid (equal distances) and scattered, and duplicated obstacles, with either side test.
 TEST(TebOptimizerTest, ObstacleAssociationEqualsAFullPass) {
   Random random(8);
   for (FootprintModel model :
        {FootprintModel::kRectangle, FootprintModel::kCircle, FootprintModel::kPoint}) {
     for (double force_factor : {1.5, 6.0}) {
       for (double min_obstacle_dist : {0.15, 0.5}) {
+       for (bool released : {true, false}) {
         TebParams params;
+        params.released = released;
         params.footprint = model;
         params.obstacle_association_force_inclusion_factor = force_factor;
         params.min_obstacle_dist = min_obstacle_dist;
         for (int trial = 0; trial < 10; ++trial) {
           const TimedElasticBand band = RandomBand(random);
           TebProblem problem;
+          problem.odom_origin = {0.7, -1.3};
           for (int gx = -10; gx <= 60; gx += 3) {
             for (int gy = -20; gy <= 20; gy += 4)
               problem.obstacles.push_back({0.05 * gx, 0.05 * gy});
@@ -96,11 +107,55 @@ TEST(TebOptimizerTest, ObstacleAssociationEqualsAFullPass) {
           const auto expected = AssociationByFullPass(band, problem, params);
           ASSERT_FALSE(expected.empty());
           EXPECT_EQ(TebObstacleAssociation(band, problem, params), expected)
-              << "trial " << trial << " force factor " << force_factor;
+              << "trial " << trial << " force factor " << force_factor << " released "
+              << released;
         }
+       }
       }
     }
   }
+}
+
+// The released planner's side test looks from the odom frame's origin, not from the pose: an
+// obstacle left of the pose's heading line but right of the parallel line through the origin
+// is on the right.
+TEST(TebOptimizerTest, TheReleasedSideTestLooksFromTheOdomOrigin) {
+  TimedElasticBand band;
+  band.poses = {{0, 0, M_PI / 2}, {1.0, 0.5, M_PI / 2}, {1.0, 1.0, M_PI / 2}};
+  band.dts = {0.3, 0.3};
+  TebProblem problem;
+  problem.odom_origin = {0, 0};
+  problem.obstacles = {{0.5, 0.5}, {1.5, 0.5}};  // 0.5 m left and right of pose 1 (heading +y)
+  TebParams params;
+  params.footprint = FootprintModel::kPoint;
+  params.min_obstacle_dist = 0.15;  // force-included below 0.225 m, cut off beyond 0.75 m
+  params.released = false;
+  // Seen from the pose: one on each side, both kept.
+  EXPECT_EQ(TebObstacleAssociation(band, problem, params),
+            (std::vector<std::pair<int, int>>{{1, 0}, {1, 1}}));
+  // Seen from the origin (x = 0 line): both on the right, only the nearer (the first of
+  // two equally near) kept.
+  params.released = true;
+  EXPECT_EQ(TebObstacleAssociation(band, problem, params),
+            (std::vector<std::pair<int, int>>{{1, 0}}));
+}
+
+// Via points: the released planner ties each to the nearest of all poses, moves one nearest
+// the goal to the pose before it and skips one nearest the robot's pose; the earlier port
+// took the nearest of the free poses and never skipped.
+TEST(TebOptimizerTest, TheReleasedViaPointsSkipThoseAtTheRobot) {
+  TimedElasticBand band;
+  for (int i = 0; i <= 5; ++i) band.poses.push_back({0.2 * i, 0, 0});
+  band.dts.assign(5, 0.3);
+  TebProblem problem;
+  problem.via_points = {{-0.1, 0.05}, {0.41, 0.1}, {1.3, 0}};
+  TebParams params;
+  params.released = true;
+  EXPECT_EQ(TebViaPointAssociation(band, problem, params),
+            (std::vector<std::pair<int, int>>{{2, 1}, {4, 2}}));
+  params.released = false;
+  EXPECT_EQ(TebViaPointAssociation(band, problem, params),
+            (std::vector<std::pair<int, int>>{{1, 0}, {2, 1}, {4, 2}}));
 }
 
 // The analytic Jacobians of every edge kind agree with finite differences on random bands
