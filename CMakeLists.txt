@@ -134,7 +134,7 @@ barn_add_library(barn_dwa envs/planning/dwa
 # move_base: its state machine, patience and recoveries (it drives whichever local planner
 # through the episode, so it includes neither).
 barn_add_library(barn_move_base envs/planning/move_base
-  SOURCES move_base_params.cc move_base.cc recovery_behaviors.cc
+  SOURCES move_base_params.cc planner_thread.cc move_base.cc recovery_behaviors.cc
   DEPENDS barn_costmap)
 # One navigation episode: its configuration and parameters, the navigation stack, the
 # three-rate pipeline, rendering, the BARN evaluation.

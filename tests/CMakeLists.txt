@@ -46,7 +46,8 @@ barn_add_tests(envs/planning/teb barn_teb
   teb_local_planner_test)
 barn_add_tests(envs/planning/dwa barn_dwa
   distance_grid_test trajectory_planner_test dwa_local_planner_test)
-barn_add_tests(envs/planning/move_base barn_move_base move_base_test recovery_behaviors_test)
+barn_add_tests(envs/planning/move_base barn_move_base planner_thread_test move_base_test
+  recovery_behaviors_test)
 barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_stack_test infeasible_spans_test navigation_episode_test
   gazebo_profile_test

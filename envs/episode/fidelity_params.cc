@@ -34,6 +34,9 @@ const std::vector<ParamField<FidelityParams>>& FidelityParamFields() {
       {"teb_released", "0/1", 0, 1,
        "teb_local_planner as released (0.8.4/0.9.1), else the earlier noetic-devel-like port",
        &P::teb_released},
+      {"move_base_timing", "0/1", 0, 1,
+       "move_base's planner thread and control loop in time (plan duration, timer lateness)",
+       &P::move_base_timing},
   };
   return fields;
 }

@@ -42,6 +42,13 @@ struct FidelityParams {
   // teb_local_planner as its released binaries run (0.8.4 in Melodic, BARN's container;
   // Noetic's 0.9.1, applr's, the same for everything modelled): TebParams::released.
   int teb_released = 1;  // 0/1
+  // move_base's two threads in time: a global plan takes plan_duration and its result counts
+  // when it ends, the planner's timer fires up to timer_poll late (so its phase drifts
+  // against the control loop and a controller-triggered CLEARING can outlast a planner
+  // period, as in ROS), a notify while it plans is lost; the control loop starts again at
+  // once after a rotate recovery; rotate_recovery's loop tests the heading it read the loop
+  // before (docs/reference/move_base.md, "The two threads").
+  int move_base_timing = 1;  // 0/1
   // (Homotopy-class planning is TEB's own enable_homotopy_class_planning.)
 
   void Validate() const;

@@ -87,6 +87,10 @@ NavigationConfig ProfileConfig(Profile profile, LocalPlannerKind planner) {
     config.planner_rate = 20;         // move_base_params.yaml controller_frequency
     config.costmap_update_rate = 20;  // local_costmap_params.yaml update_frequency
     config.local_costmap_size = 10;   // local_costmap_params.yaml width, height
+    // navfn on BARN's 40 x 40 m global costmap at 0.05 m (800 x 800 cells): 1.1-3.5 ms a
+    // plan measured (docs/reference/move_base.md, "The two threads"); the lower end, a map
+    // with its obstacles seen, is the typical one.
+    config.move_base.plan_duration = 0.0015;  // s
   }
   return config;
 }

@@ -161,13 +161,25 @@ void NavigationEpisode::BeginStep() {
     ApplyChangedParameters();
     if (k % costmap_every_ == 0 && has_scan_) stack_->UpdateCostmap(scan());
     if (stack_->RunPlannerThread(time())) PublishZero();
+    const bool timed = config_.fidelity.move_base_timing != 0;
+    bool cycle = IsControlStep(k);
     if (stack_->recovering()) {
+      cycle = false;
       if ((k - rotate_start_step_) % rotate_every_ == 0) {
-        if (const std::optional<double> angular = stack_->TickRecovery(time()))
+        if (const std::optional<double> angular = stack_->TickRecovery(time())) {
           SendCommand(0, *angular);
+        } else if (timed) {
+          // The rotation blocked executeCycle for more than a control period, so ros::Rate
+          // starts its grid again now and the next cycle runs at once.
+          control_phase_ = k % planner_every_;
+          cycle = true;
+        }
       }
-    } else if (k % planner_every_ == 0) {
+    }
+    if (cycle) {
       RunMoveBaseCycle();
+      // A plan the cycle asked for starts now, from this moment's costmap and pose.
+      if (timed && stack_->RunPlannerThread(time())) PublishZero();
     }
   } else if (k % planner_every_ == 0) {
     RunPlanner();
@@ -199,9 +211,11 @@ void NavigationEpisode::FinishStep() {
   CheckTermination();
 }
 
-bool NavigationEpisode::IsPlannerTick() const {
-  return counters_.physics_steps % planner_every_ == 0;
+bool NavigationEpisode::IsControlStep(long step) const {
+  return (step - control_phase_) % planner_every_ == 0;
 }
+
+bool NavigationEpisode::IsPlannerTick() const { return IsControlStep(counters_.physics_steps); }
 
 void NavigationEpisode::Advance(double seconds) {
   const long steps = std::lround(seconds / config_.robot.physics_step);

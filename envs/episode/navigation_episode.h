@@ -172,6 +172,8 @@ class NavigationEpisode {
   void CheckTermination();
   // The stack as the loop diagnostics mark it (infeasible_spans.h).
   StackMarks Marks() const;
+  // Whether `step` carries a planning (control) cycle.
+  bool IsControlStep(long step) const;
   // Physics steps between global plans: the replan period rounded to whole planner periods.
   long ReplanEvery() const;
   void QueuePlan(LocalPlan plan, const Pose2& planned_from);
@@ -199,6 +201,9 @@ class NavigationEpisode {
        replan_every_ = 0, costmap_every_ = 0, localization_every_ = 0, global_every_ = 0,
        rotate_every_ = 0;
   long rotate_start_step_ = 0;
+  // The physics step (mod planner_every_) on which the planning cycles fall: 0, until move_base
+  // in time restarts its control loop after a rotate recovery.
+  long control_phase_ = 0;
   // The latest scan, cast lazily: the pose it is taken from and its noise draws are fixed
   // when it is taken (so the noise stream advances as if every scan were cast), its rays
   // cast by scan() when something reads it.

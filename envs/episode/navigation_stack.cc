@@ -9,9 +9,10 @@
 namespace barn {
 namespace {
 
-// A fixed stream of an episode's seed for the roadmap's sampler (drawn only with homotopy
-// classes).
+// Fixed streams of an episode's seed: the roadmap's sampler (drawn only with homotopy
+// classes) and the planner thread's timer lateness (move_base_timing only).
 constexpr uint64_t kRoadmapStream = 0x524f4144;
+constexpr uint64_t kPlannerTimerStream = 0x504c4e54;
 
 // The move_base goal's heading: BARN's run.py (and applr's Teb_move_base.py) send the goal
 // with the identity quaternion in odom, whose axes are the world's (docs/reference/barn.md).
@@ -46,8 +47,11 @@ NavigationStack::NavigationStack(const World& world, const NavigationConfig& con
   else if (!ground_truth_)
     throw std::invalid_argument(
         "NavigationStack: without the odometry frame it needs the ground truth");
-  if (config_.fidelity.move_base)
-    move_base_ = std::make_unique<MoveBase>(MoveBaseParamsAtRates(), 0.0);
+  if (config_.fidelity.move_base) {
+    std::optional<uint64_t> timed;
+    if (config_.fidelity.move_base_timing) timed = MixSeed(seed, kPlannerTimerStream);
+    move_base_ = std::make_unique<MoveBase>(MoveBaseParamsAtRates(), 0.0, timed);
+  }
 }
 
 NavigationStack::~NavigationStack() = default;
@@ -116,11 +120,15 @@ void NavigationStack::UpdateCostmap(const std::vector<float>& scan) {
   if (config_.fidelity.footprint_clearing) costmap_->ClearConvexPolygon(footprint_.At(robot));
 }
 
-bool NavigationStack::PlanGlobally() {
-  ++counters_->global_plans;
+bool NavigationStack::PlanGlobally() { return DeliverGlobalPlan(ComputeGlobalPlan()); }
+
+std::optional<std::vector<Point2>> NavigationStack::ComputeGlobalPlan() {
   const Pose2 robot = estimated_pose();
-  std::optional<std::vector<Point2>> plan =
-      global_planner_.Plan(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
+  return global_planner_.Plan(*costmap_, {robot.x, robot.y}, world_.goal, config_.global_planner);
+}
+
+bool NavigationStack::DeliverGlobalPlan(std::optional<std::vector<Point2>> plan) {
+  ++counters_->global_plans;
   if (plan) {
     if (!SamePlan(*plan, global_plan_)) ++counters_->global_plan_changes;
     global_plan_ = std::move(*plan);
@@ -240,9 +248,29 @@ LocalPlan NavigationStack::PlanWithTeb(double now) {
 }
 
 bool NavigationStack::RunPlannerThread(double now) {
-  if (move_base_->state() == MoveBaseState::kAborted || !move_base_->PlannerDue(now)) return false;
-  const bool got_plan = PlanGlobally();
-  return move_base_->PlannerFinished(got_plan, now);
+  if (!move_base_->timed()) {
+    if (move_base_->state() == MoveBaseState::kAborted || !move_base_->PlannerDue(now))
+      return false;
+    const bool got_plan = PlanGlobally();
+    return move_base_->PlannerFinished(got_plan, now);
+  }
+  // In time: the plans that end by now take effect at their end; a plan that starts by now is
+  // made from the costmap and the pose of now (makePlan holds the costmap while it plans).
+  bool zero = false;
+  for (;;) {
+    if (const std::optional<double> finish = move_base_->PlanFinish(now)) {
+      const bool got_plan = DeliverGlobalPlan(std::move(pending_global_plan_));
+      pending_global_plan_.reset();
+      zero = move_base_->PlannerFinished(got_plan, *finish) || zero;
+      continue;
+    }
+    if (const std::optional<double> start = move_base_->PlanStart(now)) {
+      pending_global_plan_ = ComputeGlobalPlan();
+      move_base_->PlanStarted(*start);
+      continue;
+    }
+    return zero;
+  }
 }
 
 MoveBaseCycle NavigationStack::ControlCycle(double now) {
@@ -250,7 +278,7 @@ MoveBaseCycle NavigationStack::ControlCycle(double now) {
   // A new global plan is handed to the local planner (setPlan); TEB reads the newest
   // global plan at every cycle anyway.
   if (move_base_->TakeNewPlan() && dwa_) dwa_->SetPlan(global_plan_);
-  const MoveBaseCommand command = move_base_->ControlCycle();
+  const MoveBaseCommand command = move_base_->ControlCycle(now);
   if (command.run_local_planner) {
     cycle.planned_from = estimated_pose();
     LocalPlan plan = PlanLocally(now);
@@ -280,7 +308,8 @@ void NavigationStack::StartRecovery(RecoveryKind kind, double now, MoveBaseCycle
       move_base_->RecoveryFinished(now);
       return;
     case RecoveryKind::kRotate:
-      rotate_.emplace(config_.move_base, footprint_, estimated_pose().yaw);
+      rotate_.emplace(config_.move_base, footprint_, estimated_pose().yaw,
+                      config_.fidelity.move_base_timing != 0);
       cycle->rotation_started = true;
       cycle->recovery_angular = TickRecovery(now);
       return;

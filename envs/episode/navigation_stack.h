@@ -86,13 +86,18 @@ class NavigationStack {
   // The global plan from the estimated pose; false when there is none (move_base keeps its
   // last plan then, the ideal loop drops it).
   bool PlanGlobally();
+  // The two halves of PlanGlobally, for the planner thread in time: the search, and its
+  // result taking effect.
+  std::optional<std::vector<Point2>> ComputeGlobalPlan();
+  bool DeliverGlobalPlan(std::optional<std::vector<Point2>> plan);
   // Whether the global plan ahead of the robot is blocked (the ideal loop replans then).
   bool PathBlocked() const;
   // One local planner cycle from the estimated state at `now` (s).
   LocalPlan PlanLocally(double now);
 
   // move_base (only when the configuration has it). Its planner thread at `now`: plans when
-  // due; true when move_base then asks for a zero velocity (it gave up planning).
+  // due (with move_base_timing: the plans that ended by `now` take effect, one due by `now`
+  // starts); true when move_base then asks for a zero velocity (it gave up planning).
   bool RunPlannerThread(double now);
   // One control cycle at `now`: the local planner, a recovery or the abort, as move_base's
   // state asks.
@@ -135,6 +140,7 @@ class NavigationStack {
   std::unique_ptr<MoveBase> move_base_;
   std::optional<RotateRecovery> rotate_;
   std::vector<Point2> global_plan_;
+  std::optional<std::vector<Point2>> pending_global_plan_;  // a timed plan in progress
   bool record_planning_times_ = false;
   std::vector<double> planning_times_;
 };

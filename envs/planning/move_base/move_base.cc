@@ -2,8 +2,12 @@
 
 namespace barn {
 
-MoveBase::MoveBase(const MoveBaseParams& params, double now)
+MoveBase::MoveBase(const MoveBaseParams& params, double now, std::optional<uint64_t> timed_seed)
     : params_(params), last_valid_control_(now), last_valid_plan_(now), next_plan_time_(now) {
+  if (timed_seed) {
+    thread_.emplace(*timed_seed);
+    thread_->Notify(now);  // executeCb wakes the planner for the goal
+  }
   recoveries_.push_back(RecoveryKind::kConservativeReset);
   if (params_.clearing_rotation_allowed) recoveries_.push_back(RecoveryKind::kRotate);
   recoveries_.push_back(RecoveryKind::kAggressiveReset);
@@ -14,8 +18,33 @@ bool MoveBase::PlannerDue(double now) const {
   return run_planner_ && (planner_woken_ || now >= next_plan_time_ - 1e-9);
 }
 
+void MoveBase::WakePlanner(double now) {
+  run_planner_ = true;
+  planner_woken_ = true;
+  if (thread_) thread_->Notify(now);
+}
+
+void MoveBase::StopPlanner() {
+  run_planner_ = false;
+  if (thread_) thread_->Stop();
+}
+
+std::optional<double> MoveBase::PlanStart(double now) const {
+  if (!thread_ || !run_planner_ || state_ == MoveBaseState::kAborted) return std::nullopt;
+  return thread_->DueStart(now);
+}
+
+void MoveBase::PlanStarted(double at) { thread_->Start(at, params_.plan_duration); }
+
+std::optional<double> MoveBase::PlanFinish(double now) const {
+  return thread_ ? thread_->DueFinish(now) : std::nullopt;
+}
+
 bool MoveBase::PlannerFinished(bool got_plan, double now) {
   planner_woken_ = false;
+  // The thread's next wait is set up first; giving up below stops it.
+  if (thread_ && thread_->planning())
+    thread_->Finish(1.0 / params_.planner_frequency, params_.timer_poll);
   // The next regular attempt one period after this one began (no sleep if it overran).
   next_plan_time_ = now + 1.0 / params_.planner_frequency;
   if (got_plan) {
@@ -29,7 +58,7 @@ bool MoveBase::PlannerFinished(bool got_plan, double now) {
   if (state_ == MoveBaseState::kPlanning && run_planner_ &&
       now > last_valid_plan_ + params_.planner_patience) {
     state_ = MoveBaseState::kClearing;
-    run_planner_ = false;
+    StopPlanner();
     trigger_ = Trigger::kPlanning;
     return true;  // publishZeroVelocity
   }
@@ -43,12 +72,11 @@ bool MoveBase::TakeNewPlan() {
   return true;
 }
 
-MoveBaseCommand MoveBase::ControlCycle() {
+MoveBaseCommand MoveBase::ControlCycle(double now) {
   MoveBaseCommand command;
   switch (state_) {
     case MoveBaseState::kPlanning:
-      run_planner_ = true;
-      planner_woken_ = true;
+      WakePlanner(now);
       break;
     case MoveBaseState::kControlling:
       command.run_local_planner = true;
@@ -60,7 +88,7 @@ MoveBaseCommand MoveBase::ControlCycle() {
         command.recovery = recoveries_[static_cast<size_t>(recovery_index_)];
         ++recoveries_run_;
       } else {
-        run_planner_ = false;
+        StopPlanner();
         state_ = MoveBaseState::kAborted;
         command.publish_zero = true;
         command.aborted = true;
@@ -88,8 +116,7 @@ MoveBaseCommand MoveBase::LocalPlannerResult(bool valid_command, double now) {
     // Back to planning; the time spent replanning counts against controller_patience.
     last_valid_plan_ = now;
     state_ = MoveBaseState::kPlanning;
-    run_planner_ = true;
-    planner_woken_ = true;
+    WakePlanner(now);
   }
   return command;
 }

@@ -11,10 +11,13 @@
 // the planners and the recoveries it names.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "envs/planning/move_base/move_base_params.h"
+#include "envs/planning/move_base/planner_thread.h"
 
 namespace barn {
 
@@ -33,8 +36,12 @@ struct MoveBaseCommand {
 
 class MoveBase {
  public:
-  // A new goal at time `now` (executeCb): PLANNING, every timer at now.
-  MoveBase(const MoveBaseParams& params, double now);
+  // A new goal at time `now` (executeCb): PLANNING, every timer at now. With `timed_seed` the
+  // planner thread runs in time (planner_thread.h: plans take plan_duration, timers fire up
+  // to timer_poll late, drawn from the seed): PlanStart / PlanStarted / PlanFinish drive it.
+  // Without, it plans in no time when PlannerDue says so.
+  MoveBase(const MoveBaseParams& params, double now,
+           std::optional<uint64_t> timed_seed = std::nullopt);
 
   void SetParams(const MoveBaseParams& params) { params_ = params; }
   MoveBaseState state() const { return state_; }
@@ -43,16 +50,23 @@ class MoveBase {
   const std::vector<RecoveryKind>& recoveries() const { return recoveries_; }
 
   // The planner thread: whether it plans at `now` (asked to plan, and its period is up or
-  // it was woken).
+  // it was woken). Untimed only.
   bool PlannerDue(double now) const;
-  // A planning attempt at `now` ended; true when it asks for a zero velocity (it gave up).
+  // The timed planner thread: when a plan starts, if one starts by `now`; that it started;
+  // when the plan in progress ends, if it ends by `now` (then report it with PlannerFinished
+  // at that time).
+  bool timed() const { return thread_.has_value(); }
+  std::optional<double> PlanStart(double now) const;
+  void PlanStarted(double at);
+  std::optional<double> PlanFinish(double now) const;
+  // A planning attempt ended at `now`; true when it asks for a zero velocity (it gave up).
   bool PlannerFinished(bool got_plan, double now);
   // executeCycle's hand-over: whether a new global plan waits for the local planner
   // (cleared by the call).
   bool TakeNewPlan();
 
-  // executeCycle (its timers are read where a result is reported).
-  MoveBaseCommand ControlCycle();
+  // executeCycle at `now` (its timers are read where a result is reported).
+  MoveBaseCommand ControlCycle(double now);
   // The local planner's answer to a control cycle that ran it.
   MoveBaseCommand LocalPlannerResult(bool valid_command, double now);
   // The recovery the last cycle started has finished at `now`.
@@ -74,6 +88,12 @@ class MoveBase {
   double last_valid_control_, last_valid_plan_;
   double next_plan_time_;  // s, the planner thread's next regular attempt
   int recoveries_run_ = 0, local_planner_failures_ = 0;
+  std::optional<PlannerThread> thread_;  // the planner thread in time (timed only)
+
+  // The control loop wakes the planner (runPlanner_ = true, notify_one) at `now`.
+  void WakePlanner(double now);
+  // runPlanner_ = false.
+  void StopPlanner();
 };
 
 }  // namespace barn

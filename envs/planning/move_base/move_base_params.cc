@@ -21,6 +21,10 @@ const std::vector<ParamField<MoveBaseParams>>& MoveBaseParamFields() {
        &P::clearing_rotation_allowed},
       {"clearing_layer_matches", "0/1", 0, 1,
        "clearing recoveries find the obstacle layer (not in BARN)", &P::clearing_layer_matches},
+      {"plan_duration", "s", 0.0, 1.0, "time one global plan takes (move_base_timing)",
+       &P::plan_duration},
+      {"timer_poll", "s", 0.0, 0.1, "most a planner timer fires late (move_base_timing)",
+       &P::timer_poll},
   };
   return fields;
 }

@@ -31,6 +31,14 @@ struct MoveBaseParams {
   double rotate_max_vel_theta = 1.57;            // rad/s
   double rotate_min_in_place_vel_theta = 0.314;  // rad/s
   double rotate_yaw_goal_tolerance = 0.157;      // rad
+  // The planner thread in time (the episode's move_base_timing): how long one global plan
+  // takes, and the most a ROS timer fires late under sim time (roscpp's timer thread checks
+  // the clock every 1 ms: ros_comm clients/roscpp/include/ros/timer_manager.h). The plan's
+  // duration is navfn's, measured here on the stack's global costmap (docs/reference/
+  // move_base.md, "The two threads"): 0.04-0.15 ms on applr's 8 x 20 m map at 0.1 m, the
+  // default; BARN's DWA stack plans on 40 x 40 m at 0.05 m, 1.1-3.5 ms.
+  double plan_duration = 0.0001;  // s
+  double timer_poll = 0.001;      // s
 
   void Validate() const;  // throws std::invalid_argument naming the bad field
 };

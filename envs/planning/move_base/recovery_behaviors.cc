@@ -16,13 +16,19 @@ bool ClearCostmapRecovery(Costmap& costmap, const Pose2& robot, double reset_dis
 }
 
 RotateRecovery::RotateRecovery(const MoveBaseParams& params, const Footprint& footprint,
-                               double start_yaw)
-    : params_(params), footprint_(footprint), start_yaw_(start_yaw) {}
+                               double start_yaw, bool previous_heading_ends)
+    : params_(params),
+      footprint_(footprint),
+      start_yaw_(start_yaw),
+      previous_heading_ends_(previous_heading_ends),
+      last_heading_(start_yaw) {}
 
 bool RotateRecovery::Tick(const Pose2& pose, const Costmap& costmap, double* angular) {
   const double current = pose.yaw;
   const double tolerance = params_.rotate_yaw_goal_tolerance;
-  if (got_180_ && std::abs(WrapAngle(start_yaw_ - current)) <= tolerance) return false;
+  const double tested = previous_heading_ends_ ? last_heading_ : current;
+  if (got_180_ && std::abs(WrapAngle(start_yaw_ - tested)) <= tolerance) return false;
+  last_heading_ = current;
   double left;
   if (!got_180_) {
     const double to_180 = std::abs(WrapAngle(start_yaw_ + M_PI - current));

@@ -25,7 +25,12 @@ bool ClearCostmapRecovery(Costmap& costmap, const Pose2& robot, double reset_dis
 // command) when one of them would touch a lethal cell or leave the map.
 class RotateRecovery {
  public:
-  RotateRecovery(const MoveBaseParams& params, const Footprint& footprint, double start_yaw);
+  // `previous_heading_ends`: the loop's end test reads the heading of the loop before, as
+  // runBehavior's while condition does, so the loop that first finds the robot back within
+  // the tolerance still sends its command and the behaviour ends one loop later; otherwise
+  // (the earlier model) it ends at that loop, without the command.
+  RotateRecovery(const MoveBaseParams& params, const Footprint& footprint, double start_yaw,
+                 bool previous_heading_ends = true);
 
   // One loop of the behaviour at its frequency, the robot at `pose` (in the costmap's
   // frame). Returns false when the behaviour is over (done or given up); otherwise sets
@@ -37,6 +42,8 @@ class RotateRecovery {
   MoveBaseParams params_;
   Footprint footprint_;
   double start_yaw_;
+  bool previous_heading_ends_;
+  double last_heading_;  // rad, read in the loop before (the start heading at first)
   bool got_180_ = false;
   bool gave_up_ = false;
 };

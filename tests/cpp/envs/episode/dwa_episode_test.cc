@@ -97,8 +97,12 @@ World PostInsideTheFootprint() {
   return world;
 }
 
+// With the planner planning in no time and no timer lateness, a plan ends between any two
+// control cycles and no recovery ever runs.
 TEST(DwaEpisodeTest, NoTrajectoryMeansFailuresAndTheRaceKeepsRecoveriesAway) {
-  NavigationEpisode episode(PostInsideTheFootprint(), DwaWithoutFootprintClearing(), 1);
+  NavigationConfig config = DwaWithoutFootprintClearing();
+  config.fidelity.move_base_timing = 0;
+  NavigationEpisode episode(PostInsideTheFootprint(), config, 1);
   episode.Advance(30.0);
   const PipelineCounters& c = episode.counters();
   EXPECT_FALSE(episode.done());
@@ -107,6 +111,25 @@ TEST(DwaEpisodeTest, NoTrajectoryMeansFailuresAndTheRaceKeepsRecoveriesAway) {
   EXPECT_EQ(c.recoveries, 0);
   EXPECT_FALSE(episode.dwa()->planner().escaping());
   EXPECT_LT(std::hypot(episode.robot_pose().x, episode.robot_pose().y), 1e-3);
+}
+
+// In time, the planner's timer fires up to a millisecond late every period and its next
+// period counts from that late start, so its plans drift against BARN's 20 Hz control cycle
+// until one ends after the cycle that reads CLEARING: the first recovery runs a few seconds
+// after controller_patience (15 s) ran out, each further one a few seconds after the last.
+TEST(DwaEpisodeTest, InTimeThePlannersDriftLetsTheRecoveriesRun) {
+  NavigationEpisode episode(PostInsideTheFootprint(), DwaWithoutFootprintClearing(), 1);
+  std::vector<double> recovery_times;
+  while (!episode.done() && episode.time() < 60.0) {
+    const long before = episode.counters().recoveries;
+    episode.Step();
+    if (episode.counters().recoveries > before) recovery_times.push_back(episode.time());
+  }
+  ASSERT_GE(recovery_times.size(), 2u);
+  // (50 ms - plan_duration) / the mean lateness (0.5 ms): about 97 cycles, 4.9 s.
+  EXPECT_GT(recovery_times[0], 15.0 + 2.0);
+  EXPECT_LT(recovery_times[0], 15.0 + 8.0);
+  EXPECT_EQ(episode.counters().recoveries_by_kind[0], 1);  // the conservative reset first
 }
 
 TEST(DwaEpisodeTest, NoTrajectoryWithASlowerPlannerEndsInRecoveriesAndAbort) {

@@ -305,7 +305,7 @@ TEST(NavigationEpisodeTest, Rc50WithholdsTheFeedbackWithoutATrajectory) {
   }
   EXPECT_GT(without_band, 1000);
   EXPECT_TRUE(episode.at_rest());
-  EXPECT_GT(episode.infeasible_spans().longest(), 50.0);
+  EXPECT_GT(episode.infeasible_spans().longest(), 20.0);  // stuck for tens of seconds
   // The run ended in a stuck loop, which the diagnostics name.
   const LoopStats& loops = episode.infeasible_spans().loops();
   EXPECT_GE(loops.loops, 1);

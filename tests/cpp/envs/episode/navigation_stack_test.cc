@@ -12,6 +12,13 @@ namespace {
 
 using test::OpenWorld;
 
+// move_base's planner thread from `now` until its plan has ended (with move_base_timing a
+// plan takes plan_duration, well under 10 ms); true when it asked for a zero velocity.
+bool PlanUntilDone(NavigationStack& stack, double now) {
+  const bool zero = stack.RunPlannerThread(now);
+  return stack.RunPlannerThread(now + 0.01) || zero;
+}
+
 // Without the odometry frame the stack believes the ground truth, read when it is asked; with
 // it, its EKF, which starts at the world's start and does not read the ground truth.
 TEST(NavigationStackTest, LocalisationIsTheEkfOrTheGroundTruth) {
@@ -46,7 +53,7 @@ TEST(NavigationStackTest, MoveBaseRunsTheLocalPlannerOnceItHasAGlobalPlan) {
   NavigationStack stack(world, config, 1, &counters, nullptr);
   EXPECT_EQ(stack.move_base_state(), MoveBaseState::kPlanning);
   EXPECT_FALSE(stack.ControlCycle(0.0).plan);  // planning: no local plan yet
-  EXPECT_FALSE(stack.RunPlannerThread(0.0));   // a plan: no zero velocity asked for
+  EXPECT_FALSE(PlanUntilDone(stack, 0.0));     // a plan: no zero velocity asked for
   EXPECT_EQ(counters.global_plans, 1);
   ASSERT_FALSE(stack.global_plan().empty());
   EXPECT_EQ(stack.move_base_state(), MoveBaseState::kControlling);
@@ -80,7 +87,7 @@ TEST(NavigationStackTest, TheFootprintClearingFreesTheRobotsOwnCells) {
     NavigationConfig config = ProfileConfig(Profile::kGazebo);
     config.fidelity.footprint_clearing = clearing;
     NavigationStack stack(world, config, 1, &counters, nullptr);
-    ASSERT_FALSE(stack.RunPlannerThread(0.0));
+    ASSERT_FALSE(PlanUntilDone(stack, 0.0));
     stack.UpdateCostmap(hits_under_the_robot);
     const MoveBaseCycle cycle = stack.ControlCycle(0.1);
     ASSERT_TRUE(cycle.plan);
@@ -96,7 +103,7 @@ TEST(NavigationStackTest, AFailedCycleComesBackAsMoveBasesStop) {
   PipelineCounters counters;
   const NavigationConfig config = GazeboWithoutFootprintClearing();
   NavigationStack stack(world, config, 1, &counters, nullptr);
-  ASSERT_FALSE(stack.RunPlannerThread(0.0));
+  ASSERT_FALSE(PlanUntilDone(stack, 0.0));
   stack.UpdateCostmap(std::vector<float>(static_cast<size_t>(config.laser.beams), 0.25f));
   const MoveBaseCycle cycle = stack.ControlCycle(0.1);
   ASSERT_TRUE(cycle.plan);

@@ -49,6 +49,27 @@ TEST(RecoveryBehaviorsTest, RotateRecoveryTurnsOnceAroundAndStops) {
   EXPECT_EQ(fastest, params.rotate_max_vel_theta);
 }
 
+// runBehavior's loop tests the heading read in the loop before: the loop that finds the
+// robot back within the tolerance still turns it once more, and the behaviour ends a loop
+// later; the earlier model ended at that loop without the command.
+TEST(RecoveryBehaviorsTest, RotateRecoveryEndsALoopAfterItIsBack) {
+  Costmap costmap = SmallMap();
+  const MoveBaseParams params;
+  int ticks[2];
+  for (bool previous : {true, false}) {
+    RotateRecovery rotate(params, BarnCostmapFootprint(), 0.3, previous);
+    Pose2 pose{0, 0, 0.3};
+    double angular = 0;
+    int n = 0;
+    while (rotate.Tick(pose, costmap, &angular) && n < 1000) {
+      pose.yaw = WrapAngle(pose.yaw + angular / params.rotate_frequency);
+      ++n;
+    }
+    ticks[previous] = n;
+  }
+  EXPECT_EQ(ticks[1], ticks[0] + 1);
+}
+
 TEST(RecoveryBehaviorsTest, RotateRecoveryGivesUpWhenTheFootprintWouldCollide) {
   Costmap costmap = SmallMap();
   // A lethal cell 0.35 m to the left: clear of the padded footprint (+-0.31 x +-0.265) facing
