@@ -37,6 +37,9 @@ const std::vector<ParamField<FidelityParams>>& FidelityParamFields() {
       {"move_base_timing", "0/1", 0, 1,
        "move_base's planner thread and control loop in time (plan duration, timer lateness)",
        &P::move_base_timing},
+      {"costmap_phase", "0/1", 0, 1,
+       "costmap updates at their own phase (drawn per episode), not in the control cycle's step",
+       &P::costmap_phase},
   };
   return fields;
 }

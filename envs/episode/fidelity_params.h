@@ -49,6 +49,12 @@ struct FidelityParams {
   // once after a rotate recovery; rotate_recovery's loop tests the heading it read the loop
   // before (docs/reference/move_base.md, "The two threads").
   int move_base_timing = 1;  // 0/1
+  // The costmap's update thread at its own phase: Costmap2DROS's mapUpdateLoop runs at
+  // update_frequency from the node's start, unrelated to move_base's control loop, which
+  // starts with the goal; so the update falls anywhere within a control period before the
+  // cycle that plans on it (a phase drawn per episode from its seed), and the scan it marks
+  // is the latest at that update. Off: every update in the control cycle's step.
+  int costmap_phase = 1;  // 0/1
   // (Homotopy-class planning is TEB's own enable_homotopy_class_planning.)
 
   void Validate() const;

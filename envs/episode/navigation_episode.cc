@@ -58,9 +58,10 @@ JackalParams DrivenRobot(const NavigationConfig& config) {
   return robot;
 }
 
-// A fixed stream of an episode's seed for the IMU's noise (drawn only with the odometry
-// frame; the roadmap's stream is the stack's).
+// Fixed streams of an episode's seed: the IMU's noise (drawn only with the odometry frame;
+// the roadmap's stream is the stack's) and the costmap update's phase (costmap_phase only).
 constexpr uint64_t kImuStream = 0x494d55;
+constexpr uint64_t kCostmapPhaseStream = 0x434d5048;
 
 // `pose`, given in the frame where the robot stood at `from`, carried onto the robot
 // standing at `onto` instead: the same motion relative to the robot.
@@ -91,6 +92,10 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
   planner_every_ = Divisor(step, config_.planner_rate);
   tuner_every_ = Divisor(step, config_.tuner_rate);
   costmap_every_ = Divisor(step, config_.costmap_update_rate);
+  if (config_.fidelity.move_base && config_.fidelity.costmap_phase) {
+    costmap_phase_ = static_cast<long>(
+        Random(MixSeed(seed, kCostmapPhaseStream)).Below(static_cast<uint64_t>(costmap_every_)));
+  }
   global_every_ = Divisor(step, config_.move_base.planner_frequency);
   rotate_every_ = Divisor(step, config_.move_base.rotate_frequency);
   if (config_.fidelity.odometry_frame) {
@@ -159,7 +164,9 @@ void NavigationEpisode::BeginStep() {
     // move_base: the costmap at its rate, the planner thread when due, the control cycle
     // (blocked while a recovery runs), the rotate recovery at its rate.
     ApplyChangedParameters();
-    if (k % costmap_every_ == 0 && has_scan_) stack_->UpdateCostmap(scan());
+    // (The costmap has run before the goal came: it holds the first scan at the start.)
+    if ((k == 0 || (k - costmap_phase_) % costmap_every_ == 0) && has_scan_)
+      stack_->UpdateCostmap(scan());
     if (stack_->RunPlannerThread(time())) PublishZero();
     const bool timed = config_.fidelity.move_base_timing != 0;
     bool cycle = IsControlStep(k);

@@ -90,6 +90,8 @@ class NavigationEpisode {
   void FinishStep();
   // Whether the next step starts with a planning cycle.
   bool IsPlannerTick() const;
+  // The physics step (mod the costmap's update period in steps) of the costmap's updates.
+  long costmap_phase() const { return costmap_phase_; }
   // The challenge clock: seconds since the first 0.1 m of motion (0 before).
   double clock_time() const { return clock_start_ ? time() - *clock_start_ : 0.0; }
   double mean_tracking_error() const {  // m, over the samples so far
@@ -204,6 +206,9 @@ class NavigationEpisode {
   // The physics step (mod planner_every_) on which the planning cycles fall: 0, until move_base
   // in time restarts its control loop after a rotate recovery.
   long control_phase_ = 0;
+  // The physics step (mod costmap_every_) of the costmap's updates under move_base: 0, or
+  // drawn per episode with costmap_phase.
+  long costmap_phase_ = 0;
   // The latest scan, cast lazily: the pose it is taken from and its noise draws are fixed
   // when it is taken (so the noise stream advances as if every scan were cast), its rays
   // cast by scan() when something reads it.

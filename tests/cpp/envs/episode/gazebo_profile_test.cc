@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "envs/episode/navigation_episode.h"
 #include "tests/cpp/envs/episode/test_worlds.h"
@@ -108,6 +109,25 @@ TEST(GazeboProfileTest, TheRatesSwitchSetsTheGlobalPlannersRate) {
   const long before = slow.counters().global_plans;
   slow.Advance(2.0);
   EXPECT_NEAR(slow.counters().global_plans - before, 4, 1);
+}
+
+// The costmap's update thread runs at its own phase, drawn per episode (the same for a seed):
+// over seeds it falls on many steps of the control period; switched off, on the cycle's.
+TEST(GazeboProfileTest, TheCostmapUpdatesAtItsOwnPhase) {
+  const World world = OpenWorld({0, 6});
+  std::set<long> phases;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    NavigationEpisode episode(world, ProfileConfig(Profile::kGazebo), seed);
+    EXPECT_GE(episode.costmap_phase(), 0);
+    EXPECT_LT(episode.costmap_phase(), 20);  // 10 Hz updates of 200 Hz physics
+    EXPECT_EQ(NavigationEpisode(world, ProfileConfig(Profile::kGazebo), seed).costmap_phase(),
+              episode.costmap_phase());
+    phases.insert(episode.costmap_phase());
+  }
+  EXPECT_GE(phases.size(), 10u);
+  NavigationConfig off = ProfileConfig(Profile::kGazebo);
+  off.fidelity.costmap_phase = 0;
+  EXPECT_EQ(NavigationEpisode(world, off, 3).costmap_phase(), 0);
 }
 
 }  // namespace
