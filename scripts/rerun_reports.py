@@ -4,18 +4,23 @@ per file, whether the new run gives the same results (scripts/same_report.py --r
 Used to show that a change left behaviour untouched.
 
   scripts/rerun_reports.py [FOLDER] [--barn-eval PATH] [--out DIR] [--jobs N] [--only NAME]
+                           [--replace]
 
 FOLDER: where the reports are (default benchmarks/results/dev-2core-xeon; every *.json below
 it with worlds, summary and config). Each report's command is rebuilt from its config: world
 set, profile, planner, TEB configuration, controller, runs, seed, laser noise, latency,
 drive, every parameter as --param, and --diagnostics when its runs carry diagnostics. A field
 that the committed report lacks and the new one has (tracking_error_true, added after some
-reports were made) is named, not counted as a difference. Exit status 0 when every
-report is the same, 1 when one differs or cannot be rerun."""
+reports were made) is named, not counted as a difference. A report that differs is said with
+its summary before and after. With --replace every rerun report is written over the committed
+one, and its barn-eval console over the committed console beside it (the .txt of the same
+name) when there is one: how the committed reports follow a change of behaviour. Exit status
+0 when every report is the same (or, with --replace, when every rerun succeeded), 1 otherwise."""
 import argparse
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -47,6 +52,17 @@ def command_of(report: dict, barn_eval: str, out: str, jobs: int) -> list[str]:
     return command
 
 
+SUMMARY_FIELDS = ("success", "collision", "timeout", "time", "score")
+
+
+def summary_change(old: dict, new: dict) -> str:
+    """The summary's headline figures before -> after."""
+    def text(value):
+        return "n/a" if value is None else f"{value:.3f}"
+    return ", ".join(f"{field} {text(old['summary'].get(field))} -> {text(new['summary'].get(field))}"
+                     for field in SUMMARY_FIELDS)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folder", nargs="?", default="benchmarks/results/dev-2core-xeon")
@@ -55,6 +71,8 @@ def main() -> int:
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--only", action="append", default=[], metavar="NAME",
                         help="rerun only reports whose path contains NAME (repeatable)")
+    parser.add_argument("--replace", action="store_true",
+                        help="write each rerun report (and its console) over the committed one")
     args = parser.parse_args()
     folder = pathlib.Path(args.folder)
     if not folder.is_dir():
@@ -96,19 +114,26 @@ def main() -> int:
         # counted; wherever both have a field it is compared.
         found, ignored = [], set()
         for line in differences(new_results, old_results):
-            path, _, which = line.rpartition(": only in ")
-            if path and which == "the first":
-                ignored.add(path.rsplit(".", 1)[-1])
+            where, _, which = line.rpartition(": only in ")
+            if where and which == "the first":
+                ignored.add(where.rsplit(".", 1)[-1])
             else:
                 found.append(line)
         note = f" (ignoring {', '.join(sorted(ignored))}: not in the committed report)" if ignored else ""
         if found:
-            failed += 1
-            print(f"{name}: DIFFERENT{note}, {len(found)} differences, first: {found[0]}")
+            if not args.replace:
+                failed += 1
+            print(f"{name}: DIFFERENT{note}, {len(found)} differences: {summary_change(report, new)}")
         else:
             episodes = new["summary"].get("episodes")
             print(f"{name}: same results{note} ({episodes} episodes)")
-    print(f"{len(reports) - failed} of {len(reports)} reports the same; new reports in {out}")
+        if args.replace:
+            shutil.copyfile(new_path, path)
+            console = path.with_suffix(".txt")
+            if console.exists():
+                console.write_text(run.stdout.replace(str(new_path), path.name))
+    print(f"{len(reports) - failed} of {len(reports)} reports "
+          f"{'rerun' if args.replace else 'the same'}; new reports in {out}")
     return 1 if failed else 0
 
 

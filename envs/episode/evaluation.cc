@@ -49,7 +49,7 @@ double ReportNumber(double value) {
 }
 
 constexpr std::array<const char*, 3> kRecoveryKindNames = {"conservative_reset", "rotate",
-                                                            "aggressive_reset"};
+                                                           "aggressive_reset"};
 
 Json DiagnosticsToJson(const RunDiagnostics& d) {
   Json ends = Json::object();

@@ -29,7 +29,7 @@ struct StackMarks {
 
 struct LoopStats {
   long loops = 0;
-  double seconds = 0;  // s, time spent in loops (from each span's start)
+  double seconds = 0;                      // s, time spent in loops (from each span's start)
   std::array<long, kLoopEndKinds> ends{};  // by LoopEnd
 };
 

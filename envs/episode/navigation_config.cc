@@ -75,7 +75,8 @@ NavigationConfig ProfileConfig(Profile profile, LocalPlannerKind planner) {
   if (profile == Profile::kIdeal) {
     config.profile = Profile::kIdeal;
     // Every Gazebo mechanism off.
-    for (const ParamField<FidelityParams>& field : FidelityParamFields()) field.Set(config.fidelity, 0);
+    for (const ParamField<FidelityParams>& field : FidelityParamFields())
+      field.Set(config.fidelity, 0);
     config.robot = IdealJackalParams();
     config.costmap = IdealCostmapParams();
     config.teb = IdealTebParams();

@@ -73,8 +73,9 @@ void PrintLoopSummary(const EvaluationReport& report) {
   std::printf("stuck loops     %8ld  ended by:", loops);
   for (int i = 0; i < kLoopEndKinds; ++i)
     std::printf(" %s %ld", LoopEndName(static_cast<LoopEnd>(i)), ends[static_cast<size_t>(i)]);
-  std::printf("\nrecoveries      %8ld  (conservative reset %ld, rotate %ld, aggressive reset %ld)\n",
-              recoveries, by_kind[0], by_kind[1], by_kind[2]);
+  std::printf(
+      "\nrecoveries      %8ld  (conservative reset %ld, rotate %ld, aggressive reset %ld)\n",
+      recoveries, by_kind[0], by_kind[1], by_kind[2]);
 }
 
 int Run(EvaluationOptions options, const std::string& out, const std::string& data_dir,

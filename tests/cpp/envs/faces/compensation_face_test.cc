@@ -25,11 +25,10 @@ TEST(CompensationFaceTest, SpecHasThePapersKeys) {
   EXPECT_EQ(spec.action.shape, (std::vector<int64_t>{2}));
   std::vector<std::string> info;
   for (const ArraySpec& a : spec.info) info.push_back(a.key);
-  EXPECT_EQ(info,
-            (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
-                                      "info:navigation_done", "info:stuck_for",
-                                      "info:tracking_error",
-                                      "info:tracking_error_true", "info:time", "info:world"}));
+  EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
+                                            "info:navigation_done", "info:stuck_for",
+                                            "info:tracking_error", "info:tracking_error_true",
+                                            "info:time", "info:world"}));
   EXPECT_THROW(CompensationSpec({{"w_tracking", 3.0}}), std::invalid_argument);
   EXPECT_THROW(CompensationSpec({{"w_effort", 0.5}}), std::invalid_argument);
   EXPECT_THROW(CompensationSpec({{"planner_latency", 1e300}}), std::invalid_argument);

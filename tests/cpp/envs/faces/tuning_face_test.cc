@@ -27,10 +27,10 @@ TEST(TuningFaceTest, DefaultSpecIsThePapersFace) {
   EXPECT_DOUBLE_EQ(spec.action.high, 1);
   std::vector<std::string> info;
   for (const ArraySpec& a : spec.info) info.push_back(Key(a));
-  EXPECT_EQ(info, (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
-                                            "info:stuck", "info:stuck_for", "info:time",
-                                            "info:score",
-                                            "info:tracking_error", "info:world", "info:params"}));
+  EXPECT_EQ(info,
+            (std::vector<std::string>{"info:success", "info:collision", "info:timeout",
+                                      "info:stuck", "info:stuck_for", "info:time", "info:score",
+                                      "info:tracking_error", "info:world", "info:params"}));
   // The judge ends every episode (at most 100 s after the clock starts within the first
   // 100 s): the step bound never cuts one short.
   EXPECT_EQ(spec.max_episode_steps, 200);

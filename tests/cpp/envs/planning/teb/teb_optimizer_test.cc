@@ -87,30 +87,30 @@ TEST(TebOptimizerTest, ObstacleAssociationEqualsAFullPass) {
        {FootprintModel::kRectangle, FootprintModel::kCircle, FootprintModel::kPoint}) {
     for (double force_factor : {1.5, 6.0}) {
       for (double min_obstacle_dist : {0.15, 0.5}) {
-       for (bool released : {true, false}) {
-        TebParams params;
-        params.released = released;
-        params.footprint = model;
-        params.obstacle_association_force_inclusion_factor = force_factor;
-        params.min_obstacle_dist = min_obstacle_dist;
-        for (int trial = 0; trial < 10; ++trial) {
-          const TimedElasticBand band = RandomBand(random);
-          TebProblem problem;
-          problem.odom_origin = {0.7, -1.3};
-          for (int gx = -10; gx <= 60; gx += 3) {
-            for (int gy = -20; gy <= 20; gy += 4)
-              problem.obstacles.push_back({0.05 * gx, 0.05 * gy});
+        for (bool released : {true, false}) {
+          TebParams params;
+          params.released = released;
+          params.footprint = model;
+          params.obstacle_association_force_inclusion_factor = force_factor;
+          params.min_obstacle_dist = min_obstacle_dist;
+          for (int trial = 0; trial < 10; ++trial) {
+            const TimedElasticBand band = RandomBand(random);
+            TebProblem problem;
+            problem.odom_origin = {0.7, -1.3};
+            for (int gx = -10; gx <= 60; gx += 3) {
+              for (int gy = -20; gy <= 20; gy += 4)
+                problem.obstacles.push_back({0.05 * gx, 0.05 * gy});
+            }
+            for (int k = 0; k < 120; ++k)
+              problem.obstacles.push_back({6 * random.Uniform() - 2, 4 * random.Uniform() - 2});
+            problem.obstacles.push_back(problem.obstacles[7]);
+            const auto expected = AssociationByFullPass(band, problem, params);
+            ASSERT_FALSE(expected.empty());
+            EXPECT_EQ(TebObstacleAssociation(band, problem, params), expected)
+                << "trial " << trial << " force factor " << force_factor << " released "
+                << released;
           }
-          for (int k = 0; k < 120; ++k)
-            problem.obstacles.push_back({6 * random.Uniform() - 2, 4 * random.Uniform() - 2});
-          problem.obstacles.push_back(problem.obstacles[7]);
-          const auto expected = AssociationByFullPass(band, problem, params);
-          ASSERT_FALSE(expected.empty());
-          EXPECT_EQ(TebObstacleAssociation(band, problem, params), expected)
-              << "trial " << trial << " force factor " << force_factor << " released "
-              << released;
         }
-       }
       }
     }
   }

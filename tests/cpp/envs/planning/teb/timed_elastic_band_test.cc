@@ -67,8 +67,8 @@ TEST(TimedElasticBandTest, TheReleasedResizeMergesWhileAboveMinSamples) {
 // where the distance stops falling; poses 1..k go with time steps 1..k (the first kept).
 TEST(TimedElasticBandTest, TheReleasedWarmStartPrunesAsUpdateAndPruneTeb) {
   TimedElasticBand band;
-  band.poses = {{0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}, {0.15, 0.3, 0}, {0.3, 0, 0}, {0.4, 0, 0},
-                {0.5, 0, 0}};
+  band.poses = {{0, 0, 0},   {0.1, 0, 0}, {0.2, 0, 0}, {0.15, 0.3, 0},
+                {0.3, 0, 0}, {0.4, 0, 0}, {0.5, 0, 0}};
   band.dts = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
   const Pose2 start{0.21, 0, 0.1}, goal{0.6, 0, 0};
   band.UpdateAndPrune(start, goal, Released());
