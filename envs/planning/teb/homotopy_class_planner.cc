@@ -36,8 +36,14 @@ TimedElasticBand BandAlongPath(const Pose2& start, const std::vector<Point2>& pa
   double last = step_time(std::hypot(goal.x - band.poses.back().x, goal.y - band.poses.back().y));
   while (band.size() < params.min_samples - 1) {
     const Pose2& previous = band.poses.back();
-    const Pose2 mid{(previous.x + goal.x) / 2, (previous.y + goal.y) / 2,
-                    std::atan2(goal.y - previous.y, goal.x - previous.x)};
+    // PoseSE2::average (released): the mean of the two headings; the earlier port headed
+    // for the goal.
+    const double c = std::cos(previous.yaw) + std::cos(goal.yaw);
+    const double s = std::sin(previous.yaw) + std::sin(goal.yaw);
+    const double heading = !params.released ? std::atan2(goal.y - previous.y, goal.x - previous.x)
+                           : c == 0 && s == 0 ? 0.0
+                                              : std::atan2(s, c);
+    const Pose2 mid{(previous.x + goal.x) / 2, (previous.y + goal.y) / 2, heading};
     last /= 2;
     band.poses.push_back(mid);
     band.dts.push_back(last);
