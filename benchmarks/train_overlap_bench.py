@@ -40,12 +40,10 @@ def main() -> None:
     base = cfg.load(path)
     steps = {"pt": args.pt_steps, "rc": args.rc_steps, "pt2": args.pt2_steps}
     for stage, n in steps.items():
-        base[stage]["steps"] = n
-        base[stage]["validate_every"] = 0
-        base[stage]["learning_starts"] = min(base[stage]["learning_starts"], n // 4)
-    base["pt"]["init"] = "random"  # the fixed stage is not run: it times nothing of the overlap
-    base["vae"]["scans"] = min(base["vae"]["scans"], 2000)
-    base["vae"]["epochs"] = min(base["vae"]["epochs"], 5)
+        base = cfg.replaced(base, stage, steps=n, validate_every=0,
+                            learning_starts=min(base.td3(stage).learning_starts, n // 4))
+    base = cfg.replaced(base, "pt", init="random")  # the fixed stage is not run: it times nothing of the overlap
+    base = cfg.replaced(base, "vae", scans=min(base.vae.scans, 2000), epochs=min(base.vae.epochs, 5))
     rates: dict[tuple[str, bool], list[tuple[float, float]]] = {}
     with tempfile.TemporaryDirectory(prefix="barn-overlap-bench-") as scratch:
         root = pathlib.Path(scratch)
@@ -53,8 +51,7 @@ def main() -> None:
         cli.main([str(root / "vae.toml"), "--out", str(root / "vae"), "--stages", "vae"])
         for round_ in range(args.rounds):
             for overlap in (True, False):
-                config = {section: dict(values) for section, values in base.items()}
-                config["run"]["overlap"] = overlap
+                config = cfg.replaced(base, "run", overlap=overlap)
                 out = root / f"run-{round_}-{overlap}"
                 out.mkdir()
                 (out / "vae").symlink_to(root / "vae" / "vae", target_is_directory=True)

@@ -26,6 +26,7 @@ import numpy as np
 
 import barn_gym  # noqa: F401  (registers the ids)
 from barn_gym._types import Array
+from barn_gym.actions import default_action
 from barn_gym.errors import BarnGymError
 from barn_gym.faces import BUILT_IN_FACES
 
@@ -37,18 +38,7 @@ Policy = Callable[[dict[str, Array]], Array]
 
 def baseline_action(venv: Any) -> Policy:
     """The action that leaves the stack as it is: default parameters / no feedback."""
-    n, width = venv.num_envs, venv.single_action_space.shape[0]
-    if venv.unwrapped.face == "compensation":
-        return lambda obs: np.zeros((n, width), np.float32)
-    # info["params"] at reset holds the parameters in force: the defaults. Map them back
-    # into [-1, 1] through the face's ranges.
-    config = venv.unwrapped.config
-    fields = {f["name"]: f["default"] for f in venv.unwrapped.server_spec["config"]}
-    low = np.asarray(config.get("param_low", fields["param_low"]), np.float64)
-    high = np.asarray(config.get("param_high", fields["param_high"]), np.float64)
-    _, info = venv.reset(seed=0)
-    action = np.clip(2 * (info["params"][0] - low) / (high - low) - 1, -1, 1).astype(np.float32)
-    return lambda obs: np.tile(action, (n, 1))
+    return default_action(venv)
 
 
 def evaluate(env_id: str, policy_for: Callable[[Any], Policy], world_indices: Sequence[int], seed: int,

@@ -8,8 +8,8 @@ import json
 import pathlib
 import subprocess
 from collections.abc import Sequence
-from typing import Any
 
+from barn_gym.pipeline.config import RunSettings
 from barn_gym.pipeline.tools import find_tool
 
 SUMMARY_KEYS = ("success", "collision", "timeout", "time", "score", "tracking_error", "tracking_error_true",
@@ -20,18 +20,18 @@ class EvaluationFailed(RuntimeError):
     """barn-eval exited with an error."""
 
 
-def run_barn_eval(out: pathlib.Path, run: dict[str, Any], world_set: str, runs: int, jobs: int, seed: int,
+def run_barn_eval(out: pathlib.Path, run: RunSettings, world_set: str, runs: int, jobs: int, seed: int,
                   tuning: pathlib.Path | None = None, compensation: pathlib.Path | None = None,
                   params: Sequence[tuple[str, float]] = (), what: str = "barn-eval") -> dict[str, float]:
     """Runs barn-eval on `world_set` with the run's profile, planner and laser noise; writes
     the report to `out` and returns its summary (a mean time with no successful run is NaN)."""
     command = [str(find_tool("barn-eval")), "--worlds", world_set, "--runs", str(runs), "--jobs", str(jobs),
-               "--profile", run["profile"], "--planner", run["planner"], "--seed", str(seed), "--out", str(out),
+               "--profile", run.profile, "--planner", run.planner, "--seed", str(seed), "--out", str(out),
                "--quiet"]
-    if not run["laser_noise"]:
+    if not run.laser_noise:
         command.append("--no-noise")
-    if run["data_dir"]:
-        command += ["--data", run["data_dir"]]
+    if run.data_dir:
+        command += ["--data", run.data_dir]
     if tuning is not None:
         command += ["--tuning-policy", str(tuning)]
     if compensation is not None:

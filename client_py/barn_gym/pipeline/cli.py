@@ -18,17 +18,9 @@ from typing import Any
 
 from barn_gym.errors import ServerNotFound
 from barn_gym.pipeline import config as cfg
+from barn_gym.pipeline import stages as stage_table
 
 SAVED_CONFIG = "config.toml"
-
-
-def parse_stages(text: str) -> list[str]:
-    stages = [s.strip() for s in text.split(",") if s.strip()]
-    unknown = [s for s in stages if s not in cfg.STAGES]
-    if unknown or not stages:
-        raise cfg.ConfigError(f"--stages: unknown stage {unknown[0]!r} (stages: {','.join(cfg.STAGES)})"
-                              if unknown else "--stages: no stage named")
-    return [s for s in cfg.STAGES if s in stages]  # always in the method's order
 
 
 def parse_seeds(text: str) -> list[int]:
@@ -41,30 +33,26 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
-# The first stage that reads each config section: a change there invalidates that stage
-# and every later one (each stage builds on the ones before it).
-FIRST_STAGE_READING = {"run": "vae", "vae": "vae", "fixed": "fixed", "validate": "fixed", "pt": "pt", "rc": "rc",
-                       "pt2": "pt2", "eval": "eval"}
-
-
-def redo_hint(saved_text: str, config: dict[str, Any]) -> str:
+def redo_hint(saved_text: str, config: cfg.Config) -> str:
     """`--force --stages ...` for the stages a config change affects (all of them when the
     saved config cannot be read)."""
     try:
         saved = cfg.tomllib.loads(saved_text)
     except cfg.tomllib.TOMLDecodeError:
         return "--force to redo its stages"
-    changed = [section for section in config if saved.get(section) != config[section]]
-    changed += [section for section in saved if section not in config]
-    firsts = [cfg.STAGES.index(FIRST_STAGE_READING[s]) for s in changed if s in FIRST_STAGE_READING]
+    current = {name: cfg.as_dict(config.section(name)) for name in cfg.SECTIONS}
+    changed = [section for section in current if saved.get(section) != current[section]]
+    changed += [section for section in saved if section not in current]
+    firsts = [stage_table.NAMES.index(stage_table.FIRST_STAGE_READING[s]) for s in changed
+              if s in stage_table.FIRST_STAGE_READING]
     if not firsts:
         return "--force to redo its stages"
-    stages = cfg.STAGES[min(firsts):]
+    stages = stage_table.NAMES[min(firsts):]
     sections = ", ".join(f"[{s}]" for s in changed)
     return f"--force --stages {','.join(stages)} to redo what {sections} changes"
 
 
-def prepare_folder(root: pathlib.Path, config: dict[str, Any], resume: bool, force: bool) -> None:
+def prepare_folder(root: pathlib.Path, config: cfg.Config, resume: bool, force: bool) -> None:
     """A new run folder, or an earlier run's with the same config when resuming; refuses to
     mix the artefacts of two configs."""
     saved = root / SAVED_CONFIG
@@ -82,9 +70,9 @@ def prepare_folder(root: pathlib.Path, config: dict[str, Any], resume: bool, for
     saved.write_text(text)
 
 
-def run_pipeline(root: pathlib.Path, config: dict[str, Any], stages: list[str], seed: int,
+def run_pipeline(root: pathlib.Path, config: cfg.Config, stages: list[str], seed: int,
                  force: bool, resume: bool = False) -> dict[str, Any]:
-    from barn_gym.pipeline.stages import RUNNERS, stage_done
+    from barn_gym.pipeline.stages.common import stage_done
 
     records = {}
     for stage in stages:
@@ -100,40 +88,15 @@ def run_pipeline(root: pathlib.Path, config: dict[str, Any], stages: list[str], 
             shutil.rmtree(folder)  # a half-finished (without a checkpoint) or forced stage starts clean
         print(f"barn-train: {stage} (seed {seed}) -> {folder}" + (" (going on from its checkpoint)"
                                                                  if going_on else ""), file=sys.stderr, flush=True)
-        records[stage] = RUNNERS[stage](root, config, seed, going_on)
+        records[stage] = stage_table.BY_NAME[stage].run(root, config, seed, going_on)
         print(f"barn-train: {stage} done in {records[stage]['seconds']:.0f} s", file=sys.stderr, flush=True)
-    summary = stage_summary(records, seed)
+    summary = stage_table.summary(records, seed)
     (root / "stages.txt").write_text(summary + "\n")
     print(summary, flush=True)
     return records
 
 
-def stage_summary(records: dict[str, dict[str, Any]], seed: int) -> str:
-    """One line per stage: wall time, steps and rates, the checks."""
-    lines = [f"seed {seed}: {'stage':<5} {'wall s':>8} {'env steps':>10} {'env st/s':>9} {'grad steps':>10} "
-             f"{'grad st/s':>9}  check / figure"]
-    for stage, r in records.items():
-        if stage == "fixed":
-            v = r["validation"]
-            lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {r['evaluations']:>10} {'':>9} {'':>10} "
-                         f"{'':>9}  settings evaluated; the best on {r['validation_world_set']}: success "
-                         f"{v['success']:.3f}, time {v['time']:.1f} s, score {v['score']:.3f}")
-        elif stage == "vae":
-            note = (f"held-out RMSE {r['held_out_rmse_m']:.4f} m over {r['held_out_scans']} scans; "
-                    f"encoder |PyTorch - C++| {r['encoder_check_max_abs_difference']:.1e}")
-            lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {r['scans']:>10} {'':>9} {'':>10} {'':>9}  "
-                         + note)
-        elif stage == "eval":
-            lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {'':>10} {'':>9} {'':>10} {'':>9}  Table I")
-        else:
-            lines.append(f"seed {seed}: {stage:<5} {r['seconds']:>8.0f} {r['env_steps']:>10} "
-                         f"{r['env_steps_per_second']:>9.0f} {r['gradient_steps']:>10} "
-                         f"{r['gradient_steps_per_second']:>9.0f}  policy |PyTorch - C++| "
-                         f"{r['policy_check_max_abs_difference']:.1e} on {r['policy_check_inputs']} inputs")
-    return "\n".join(lines)
-
-
-def aggregate(out: pathlib.Path, config: dict[str, Any], seeds: list[int]) -> None:
+def aggregate(out: pathlib.Path, config: cfg.Config, seeds: list[int]) -> None:
     from barn_gym.pipeline.table1 import combine, markdown, write_table
 
     per_seed = []
@@ -142,7 +105,7 @@ def aggregate(out: pathlib.Path, config: dict[str, Any], seeds: list[int]) -> No
         if not rows.is_file():
             return  # eval did not run for every seed: no combined table
         per_seed.append(json.loads(rows.read_text()))
-    table = combine(per_seed, config["run"], config["eval"], seeds)
+    table = combine(per_seed, config.run, config.eval, seeds)
     write_table(table, out)
     print(f"\nTable I over seeds {', '.join(map(str, seeds))} (mean ± std):\n{markdown(table)}", flush=True)
 
@@ -163,8 +126,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("config", help="the TOML config (e.g. the package's configs/demo.toml or paper.toml, "
                         "or 'demo' / 'paper' for those)")
     parser.add_argument("--out", default="out/train", help="the run folder (default: out/train)")
-    parser.add_argument("--stages", default=",".join(cfg.STAGES), help="comma-separated subset of "
-                        f"{','.join(cfg.STAGES)} (run in that order)")
+    parser.add_argument("--stages", default=",".join(stage_table.NAMES), help="comma-separated subset of "
+                        f"{','.join(stage_table.NAMES)} (run in that order)")
     seeds = parser.add_mutually_exclusive_group()
     seeds.add_argument("--seed", type=int, default=0, help="the run's seed")
     seeds.add_argument("--seeds", help="comma-separated seeds: the pipeline once per seed, Table I as mean ± std")
@@ -184,12 +147,12 @@ def main(argv: Sequence[str] | None = None) -> None:
                 raise cfg.ConfigError(f"{args.config}: no such config file; did you mean the shipped "
                                       f"'{close[0]}'?")
         config = cfg.load(path)
-        stages = parse_stages(args.stages)
+        stages = stage_table.parse_stages(args.stages)
         seed_list = parse_seeds(args.seeds) if args.seeds else [args.seed]
         if args.seed < 0:
             raise cfg.ConfigError(f"--seed: expected a non-negative seed, got {args.seed}")
         out = pathlib.Path(args.out)
-        cfg.check_world_sets(config, str(path), stages)
+        cfg.check_world_sets(config, str(path), stage_table.world_set_keys(config, stages))
         prepare_folder(out, config, args.resume, args.force)
     except cfg.ConfigError as error:
         raise SystemExit(f"barn-train: {error}") from error
@@ -197,12 +160,12 @@ def main(argv: Sequence[str] | None = None) -> None:
         raise SystemExit(f"barn-train: {error}") from error
     import torch
 
-    torch.set_num_threads(config["run"]["torch_threads"])
-    if config["run"]["data_dir"]:
-        os.environ.setdefault("BARN_DATA_DIR", config["run"]["data_dir"])
+    torch.set_num_threads(config.run.torch_threads)
+    if config.run.data_dir:
+        os.environ.setdefault("BARN_DATA_DIR", config.run.data_dir)
     from barn_gym.errors import BarnGymError
     from barn_gym.pipeline.policy_check import PolicyMismatch
-    from barn_gym.pipeline.stages import StageInputMissing
+    from barn_gym.pipeline.stages.common import StageInputMissing
 
     start = time.perf_counter()
     try:

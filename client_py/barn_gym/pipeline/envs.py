@@ -7,22 +7,23 @@ from typing import Any
 
 import numpy as np
 
+from barn_gym.pipeline.config import RunSettings
 from barn_gym.sb3 import BarnSB3VecEnv, make_sb3_vec_env
 
 TUNING_ID = "barn_gym/Tuning-v0"
 COMPENSATION_ID = "barn_gym/Compensation-v0"
 
 
-def env_kwargs(run: dict[str, Any], world_set: str | None = None) -> dict[str, Any]:
-    kwargs: dict[str, Any] = {"world_set": world_set or run["world_set"], "profile": run["profile"],
-                              "planner": run["planner"], "laser_noise": run["laser_noise"],
-                              "server_workers": run["workers"]}
-    if run["data_dir"]:
-        kwargs["data_dir"] = run["data_dir"]
+def env_kwargs(run: RunSettings, world_set: str | None = None) -> dict[str, Any]:
+    kwargs: dict[str, Any] = {"world_set": world_set or run.world_set, "profile": run.profile,
+                              "planner": run.planner, "laser_noise": run.laser_noise,
+                              "server_workers": run.workers}
+    if run.data_dir:
+        kwargs["data_dir"] = run.data_dir
     return kwargs
 
 
-def make_env(env_id: str, envs: int, run: dict[str, Any], policies: dict[str, bytes] | None = None,
+def make_env(env_id: str, envs: int, run: RunSettings, policies: dict[str, bytes] | None = None,
              world_set: str | None = None, **config: Any) -> BarnSB3VecEnv:
     """`envs` envs of `env_id`, the frozen `policies` (role -> file bytes) loaded before the
     first reset."""
@@ -30,6 +31,15 @@ def make_env(env_id: str, envs: int, run: dict[str, Any], policies: dict[str, by
     for role, data in (policies or {}).items():
         venv.venv.load_policy(role, data)
     return venv
+
+
+def scan_spec_of(env: Any) -> tuple[int, float]:
+    """The face's scan: its beam count (obs:scan's shape) and its laser clip (m, the face's
+    config, given or the server's default), read from a client env's server spec."""
+    spec = env.server_spec
+    shape = next(a["shape"] for a in spec["observation"] if a["key"] == "obs:scan")
+    defaults = {f["name"]: f["default"] for f in spec["config"]}
+    return int(shape[0]), float(env.config.get("laser_clip", defaults["laser_clip"]))
 
 
 def face_config(venv: BarnSB3VecEnv, keys: tuple[str, ...]) -> dict[str, Any]:

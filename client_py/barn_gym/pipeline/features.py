@@ -39,9 +39,10 @@ class InputSpec:
     encoded: bool = False  # the scan: goes through the VAE encoder's mean path
 
 
-def scan_input(laser_clip: float) -> InputSpec:
-    # Ranges in [0, laser_clip] m onto [0, 1]: the VAE's input and output scale.
-    return InputSpec(SCAN, 720, 0.0, 1.0 / laser_clip, 0.0, 1.0, encoded=True)
+def scan_input(laser_clip: float, beams: int) -> InputSpec:
+    """The scan of `beams` ranges (the face's obs:scan), [0, laser_clip] m onto [0, 1]: the
+    VAE's input and output scale."""
+    return InputSpec(SCAN, beams, 0.0, 1.0 / laser_clip, 0.0, 1.0, encoded=True)
 
 
 # Scales of the non-scan inputs: each brings its typical magnitude near 1 (units in the
@@ -62,18 +63,18 @@ COMPENSATION_INPUTS = (
 )
 
 
-def tuning_inputs(laser_clip: float, observe: list[str], tuned_count: int) -> list[InputSpec]:
+def tuning_inputs(laser_clip: float, beams: int, observe: list[str], tuned_count: int) -> list[InputSpec]:
     """The paper's tuning state (the scan's latent) plus the configured extras, in the
     tuning face's observation order."""
     extras = [TUNING_EXTRAS[k] for k in observe]
     extras = [dataclasses.replace(e, size=tuned_count) if e.size < 0 else e for e in extras]
-    return [scan_input(laser_clip), *extras]
+    return [scan_input(laser_clip, beams), *extras]
 
 
-def compensation_inputs(laser_clip: float) -> list[InputSpec]:
+def compensation_inputs(laser_clip: float, beams: int) -> list[InputSpec]:
     """The controller's state (paper Fig. 3): scan latent, planned waypoints, time step,
     pose and velocities."""
-    return [scan_input(laser_clip), *COMPENSATION_INPUTS]
+    return [scan_input(laser_clip, beams), *COMPENSATION_INPUTS]
 
 
 def preprocess(spec: InputSpec, x: Array) -> Array:

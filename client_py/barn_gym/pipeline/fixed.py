@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from barn_gym.actions import parameter_values
+
 
 @dataclass
 class Candidate:
@@ -78,17 +80,6 @@ def cma_es(evaluate: Callable[[np.ndarray, int], tuple[float, dict[str, float]]]
     return evaluated
 
 
-def parameters_for(x: Sequence[float] | np.ndarray, low: Sequence[float], high: Sequence[float]) -> list[float]:
-    """The tuning face's map: action -1 -> low, +1 -> high, linearly."""
-    return [float(lo + (a + 1.0) / 2.0 * (hi - lo)) for a, lo, hi in zip(x, low, high, strict=True)]
-
-
-def action_for(values: Sequence[float], low: Sequence[float], high: Sequence[float]) -> list[float]:
-    """The inverse map (the action that sets `values`), clipped to [-1, 1]."""
-    return [float(np.clip(2.0 * (v - lo) / (hi - lo) - 1.0, -1.0, 1.0))
-            for v, lo, hi in zip(values, low, high, strict=True)]
-
-
 def write_search(candidates: list[Candidate], names: Sequence[str], low: Sequence[float],
                  high: Sequence[float], path: pathlib.Path) -> None:
     keys = sorted({k for c in candidates for k in c.details})
@@ -97,5 +88,5 @@ def write_search(candidates: list[Candidate], names: Sequence[str], low: Sequenc
         writer.writerow(["generation", *[f"action_{n}" for n in names], *names, "fitness", *keys])
         for c in candidates:
             writer.writerow([c.generation, *[f"{a:.6f}" for a in c.x],
-                             *[f"{v:.6g}" for v in parameters_for(c.x, low, high)], f"{c.fitness:.6g}",
+                             *[f"{v:.6g}" for v in parameter_values(c.x, low, high)], f"{c.fitness:.6g}",
                              *[f"{c.details.get(k, float('nan')):.6g}" for k in keys]])

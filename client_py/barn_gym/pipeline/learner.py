@@ -3,7 +3,9 @@
 - **n-step returns** (ros_jackal's APPLR configs use n = 4): the replay buffer forms
   r_t + γ r_t+1 + … + γ^(m-1) r_t+m-1 at sampling time, m ≤ n, stopping at the end of an
   episode (terminated or truncated) and at the newest transition, with the bootstrap
-  discounted by γ^m (SB3's TD3 reads the per-sample discount).
+  discounted by γ^m (SB3's TD3 reads the per-sample discount). These are the sums of SB3's
+  own NStepReplayBuffer (a test holds them equal); this buffer samples with its own generator
+  instead of NumPy's global one, which the learner's thread would share with the process.
 - **An exploration-noise schedule**: Gaussian noise whose std decays linearly over the stage
   (APPLR's 0.2 → 0.05), drawn from the stage's own generator.
 - **Collection overlapped with learning**: each round of gradient steps runs in a thread

@@ -63,7 +63,9 @@ def check_outputs(got: Array, reference: Array, what: str) -> float:
     difference = np.abs(got.astype(np.float64) - expected)
     worst = float(difference.max()) if difference.size else 0.0
     if not np.isfinite(worst) or worst > TOLERANCE:
-        row, column = np.unravel_index(int(np.nanargmax(difference)), difference.shape)
+        # The worst place: a non-finite output first (NaN compares as nothing).
+        flat = np.where(np.isfinite(difference), difference, np.inf)
+        row, column = np.unravel_index(int(np.argmax(flat)), difference.shape)
         raise PolicyMismatch(f"{what}: PyTorch and the C++ inference differ by {worst:.3g} (> {TOLERANCE:g}) "
                              f"at input {row}, output {column} (PyTorch {expected[row, column]:.7g}, "
                              f"C++ {got[row, column]:.7g})")

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from barn_gym.pipeline.barn_eval import run_barn_eval
+from barn_gym.pipeline.config import EvalSettings, RunSettings
 
 # Table I of the seed paper (success rate %, completion time s), BARN test set in Gazebo.
 PAPER = {"TEB+FC": (70.0, 26.7), "PT+FC": (84.0, 13.2), "PT+RC": (90.0, 12.9), "2PT+RC": (98.0, 10.2)}
@@ -28,14 +29,14 @@ METRICS = ("success", "collision", "timeout", "time", "score", "tracking_error",
 
 
 def evaluate_row(method: str, tuning: pathlib.Path | None, compensation: pathlib.Path | None,
-                 out: pathlib.Path, run: dict[str, Any], settings: dict[str, Any], seed: int,
+                 out: pathlib.Path, run: RunSettings, settings: EvalSettings, seed: int,
                  params: dict[str, float] | None = None) -> dict[str, Any]:
-    return run_barn_eval(out, run, settings["world_set"], settings["runs"], settings["jobs"], seed,
+    return run_barn_eval(out, run, settings.world_set, settings.runs, settings.jobs, seed,
                          tuning=tuning, compensation=compensation, params=list((params or {}).items()),
                          what=f"barn-eval for {method}")
 
 
-def combine(per_seed: list[dict[str, dict[str, float]]], run: dict[str, Any], settings: dict[str, Any],
+def combine(per_seed: list[dict[str, dict[str, float]]], run: RunSettings, settings: EvalSettings,
             seeds: list[int]) -> dict[str, Any]:
     """Rows of mean and std (population, over seeds) of every metric."""
     rows = []
@@ -50,8 +51,8 @@ def combine(per_seed: list[dict[str, dict[str, float]]], run: dict[str, Any], se
         paper = PAPER.get(method)
         rows.append({"method": method, "measured": measured,
                      "paper": {"success": paper[0], "time": paper[1]} if paper else None})
-    return {"world_set": settings["world_set"], "runs": settings["runs"], "profile": run["profile"],
-            "planner": run["planner"], "seeds": seeds, "seeds_count": len(seeds), "rows": rows}
+    return {"world_set": settings.world_set, "runs": settings.runs, "profile": run.profile,
+            "planner": run.planner, "seeds": seeds, "seeds_count": len(seeds), "rows": rows}
 
 
 def markdown(table: dict[str, Any]) -> str:

@@ -28,6 +28,7 @@ import torch
 from stable_baselines3.common.callbacks import BaseCallback
 
 from barn_gym._types import Array
+from barn_gym.pipeline.config import RunSettings, Td3Settings
 from barn_gym.pipeline.features import FeatureVecEnv
 from barn_gym.pipeline.learner import OverlappedTD3, ScheduledNoise, StagedReplayBuffer
 from barn_gym.pipeline.plots import write_curve
@@ -105,21 +106,21 @@ def log_episode(board: TensorBoard, name: str, row: dict[str, Any]) -> None:
         board.scalar(f"{name}/success", row["success"], row["env_steps"])
 
 
-def build_model(venv: FeatureVecEnv, settings: dict[str, Any], run: dict[str, Any], seed: int) -> OverlappedTD3:
+def build_model(venv: FeatureVecEnv, settings: Td3Settings, run: RunSettings, seed: int) -> OverlappedTD3:
     width = int(np.prod(venv.action_space.shape or (1,)))
-    train_freq, gradient_steps = train_schedule(venv.num_envs, settings["gradient_steps_ratio"])
-    final = settings["action_noise_final"]
-    noise = ScheduledNoise(settings["action_noise"], settings["action_noise"] if final < 0 else final, width,
+    train_freq, gradient_steps = train_schedule(venv.num_envs, settings.gradient_steps_ratio)
+    final = settings.action_noise_final
+    noise = ScheduledNoise(settings.action_noise, settings.action_noise if final < 0 else final, width,
                            venv.num_envs, seed)
     return OverlappedTD3(
-        "MlpPolicy", venv, learning_rate=settings["learning_rate"], buffer_size=settings["buffer_size"],
-        learning_starts=settings["learning_starts"], batch_size=settings["batch_size"], tau=settings["tau"],
-        gamma=settings["gamma"], train_freq=(train_freq, "step"), gradient_steps=gradient_steps,
+        "MlpPolicy", venv, learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
+        learning_starts=settings.learning_starts, batch_size=settings.batch_size, tau=settings.tau,
+        gamma=settings.gamma, train_freq=(train_freq, "step"), gradient_steps=gradient_steps,
         action_noise=noise, replay_buffer_class=StagedReplayBuffer,
-        replay_buffer_kwargs={"n_steps": settings["n_steps"], "gamma": settings["gamma"], "seed": seed},
-        policy_delay=settings["policy_delay"], target_policy_noise=settings["target_noise"],
-        target_noise_clip=settings["target_noise_clip"], policy_kwargs={"net_arch": list(settings["net"])},
-        overlap=run["overlap"], warmup=settings["warmup"], actor_starts=settings["actor_starts"], seed=seed,
+        replay_buffer_kwargs={"n_steps": settings.n_steps, "gamma": settings.gamma, "seed": seed},
+        policy_delay=settings.policy_delay, target_policy_noise=settings.target_noise,
+        target_noise_clip=settings.target_noise_clip, policy_kwargs={"net_arch": list(settings.net)},
+        overlap=run.overlap, warmup=settings.warmup, actor_starts=settings.actor_starts, seed=seed,
         verbose=0, device="cpu")
 
 
@@ -219,16 +220,16 @@ def start_actor_at(model: OverlappedTD3, action: list[float]) -> None:
     model.sync_behaviour()
 
 
-def train_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], run: dict[str, Any], seed: int,
+def train_td3(name: str, venv: FeatureVecEnv, settings: Td3Settings, run: RunSettings, seed: int,
               out: pathlib.Path, init_from: pathlib.Path | None = None, validator: Validator | None = None,
               export: Callable[[torch.nn.Sequential], bytes] | None = None, resume: bool = False,
               init_action: list[float] | None = None,
               ) -> tuple[OverlappedTD3, dict[str, Any], dict[str, Array], bytes | None]:
-    """Trains TD3 for settings["steps"] env steps; writes model.zip (the last weights),
+    """Trains TD3 for settings.steps env steps; writes model.zip (the last weights),
     curve.csv, validation.csv and, with validation and select = best, best_model.zip.
     Returns the model, the throughput report, the recorded raw check inputs and the best
     validated policy's bytes (None without validation or with select = last)."""
-    total = settings["steps"]
+    total = settings.steps
     model = build_model(venv, settings, run, seed)
     if init_from is not None:
         model.set_parameters(str(init_from), exact_match=True, device="cpu")
@@ -244,7 +245,7 @@ def train_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], run: dic
         load_checkpoint(out, model, callback, state, validator, seed)
         log_line(f"{name}: resumed from its checkpoint at {model.num_timesteps} env steps "
                  f"(session {state.sessions + 1})")
-    every, minutes = settings["validate_every"], run["checkpoint_minutes"]
+    every, minutes = settings.validate_every, run.checkpoint_minutes
     best_policy: bytes | None = None
     if (out / "best_policy.msgpack").is_file() and resumed:
         best_policy = (out / "best_policy.msgpack").read_bytes()
@@ -262,7 +263,7 @@ def train_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], run: dic
         board.scalar(f"{name}/validation_success", row["success"], model.num_timesteps)
         board.scalar(f"{name}/validation_score", row["score"], model.num_timesteps)
         callback.postfix["val"] = f"{row['success']:.2f}/{row['score']:.3f}"
-        if settings["select"] == "best" and better(row, state.best):
+        if settings.select == "best" and better(row, state.best):
             state.best = row
             best_policy = policy
             (out / "best_policy.msgpack").write_bytes(policy)
@@ -296,12 +297,12 @@ def train_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], run: dic
         "env_steps": int(model.num_timesteps), "gradient_steps": int(model._n_updates),
         "seconds": seconds, "env_steps_per_second": model.num_timesteps / seconds,
         "gradient_steps_per_second": model._n_updates / seconds, "envs": venv.num_envs,
-        "train_freq_vector_steps": train_schedule(venv.num_envs, settings["gradient_steps_ratio"])[0],
+        "train_freq_vector_steps": train_schedule(venv.num_envs, settings.gradient_steps_ratio)[0],
         "gradient_steps_per_train": model.gradient_steps,
         "episodes": len(callback.rows), "torch_threads": torch.get_num_threads(), "overlap": model.overlap,
         "sessions": state.sessions + 1, "checkpoints": state.checkpoints,
         "validation_seconds_this_session": validation_seconds,
         "validations": len(validator.history) if validator else 0,
-        "selected": (state.best if settings["select"] == "best" and state.best is not None else None),
+        "selected": (state.best if settings.select == "best" and state.best is not None else None),
     }
     return model, report, callback.reservoir.arrays(), best_policy

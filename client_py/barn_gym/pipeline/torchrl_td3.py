@@ -20,6 +20,7 @@ from torchrl.modules import ValueOperator
 from torchrl.objectives import SoftUpdate, TD3Loss, ValueEstimators
 
 from barn_gym._types import Array
+from barn_gym.pipeline.config import Td3Settings
 from barn_gym.pipeline.features import FeatureVecEnv
 from barn_gym.pipeline.plots import write_curve
 from barn_gym.pipeline.policy_check import InputReservoir
@@ -47,29 +48,29 @@ class _Critic(nn.Module):
         return self.q(torch.cat([observation, action], -1))
 
 
-def train_torchrl_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], seed: int,
+def train_torchrl_td3(name: str, venv: FeatureVecEnv, settings: Td3Settings, seed: int,
                       out: pathlib.Path) -> tuple[nn.Sequential, dict[str, Any], dict[str, Array]]:
-    """Trains for settings["steps"] env steps; returns the actor MLP (observation features ->
+    """Trains for settings.steps env steps; returns the actor MLP (observation features ->
     action in [-1, 1]), the throughput report and the recorded raw check inputs."""
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     n_envs = venv.num_envs
     n_obs = int(venv.observation_space.shape[0])  # type: ignore[index]
     n_act = int(np.prod(venv.action_space.shape or (1,)))
-    actor_net = mlp([n_obs, *settings["net"], n_act], nn.Tanh)
+    actor_net = mlp([n_obs, *settings.net, n_act], nn.Tanh)
     actor = TensorDictModule(actor_net, in_keys=["observation"], out_keys=["action"])
-    critic = ValueOperator(_Critic(n_obs, n_act, list(settings["net"])), in_keys=["observation", "action"])
+    critic = ValueOperator(_Critic(n_obs, n_act, list(settings.net)), in_keys=["observation", "action"])
     spec = Bounded(-torch.ones(n_act), torch.ones(n_act), (n_act,))
-    loss = TD3Loss(actor, critic, action_spec=spec, num_qvalue_nets=2, policy_noise=settings["target_noise"],
-                   noise_clip=settings["target_noise_clip"], loss_function="l2", separate_losses=True)
-    loss.make_value_estimator(ValueEstimators.TD0, gamma=settings["gamma"])
-    target = SoftUpdate(loss, tau=settings["tau"])
-    actor_optim = torch.optim.Adam(loss.actor_network_params.flatten_keys().values(), lr=settings["learning_rate"])
-    critic_optim = torch.optim.Adam(loss.qvalue_network_params.flatten_keys().values(), lr=settings["learning_rate"])
-    buffer = ReplayBuffer(storage=LazyTensorStorage(settings["buffer_size"]), batch_size=settings["batch_size"])
+    loss = TD3Loss(actor, critic, action_spec=spec, num_qvalue_nets=2, policy_noise=settings.target_noise,
+                   noise_clip=settings.target_noise_clip, loss_function="l2", separate_losses=True)
+    loss.make_value_estimator(ValueEstimators.TD0, gamma=settings.gamma)
+    target = SoftUpdate(loss, tau=settings.tau)
+    actor_optim = torch.optim.Adam(loss.actor_network_params.flatten_keys().values(), lr=settings.learning_rate)
+    critic_optim = torch.optim.Adam(loss.qvalue_network_params.flatten_keys().values(), lr=settings.learning_rate)
+    buffer = ReplayBuffer(storage=LazyTensorStorage(settings.buffer_size), batch_size=settings.batch_size)
     board = TensorBoard(out / "tb")
-    progress = bar(settings["steps"], name, "step")
-    ratio = settings["gradient_steps_ratio"]
+    progress = bar(settings.steps, name, "step")
+    ratio = settings.gradient_steps_ratio
     venv.seed(seed)
     obs = venv.reset()
     assert isinstance(obs, np.ndarray)
@@ -79,15 +80,15 @@ def train_torchrl_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], 
     steps = updates = 0
     owed = 0.0
     start = time.perf_counter()
-    while steps < settings["steps"]:
+    while steps < settings.steps:
         if venv.last_raw is not None:
             reservoir.add(venv.last_raw)
-        if steps < settings["learning_starts"]:
+        if steps < settings.learning_starts:
             action = rng.uniform(-1, 1, (n_envs, n_act)).astype(np.float32)
         else:
             with torch.no_grad():
                 action = actor_net(torch.from_numpy(obs)).numpy()
-            noise = rng.normal(0, settings["action_noise"], action.shape)
+            noise = rng.normal(0, settings.action_noise, action.shape)
             action = np.clip(action + noise, -1, 1).astype(np.float32)
         next_obs, reward, done, infos = venv.step(action)
         assert isinstance(next_obs, np.ndarray)
@@ -110,7 +111,7 @@ def train_torchrl_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], 
         obs = next_obs
         steps += n_envs
         progress.update(n_envs)
-        if steps >= settings["learning_starts"] and len(buffer) >= settings["batch_size"]:
+        if steps >= settings.learning_starts and len(buffer) >= settings.batch_size:
             owed += ratio * n_envs
             while owed >= 1:
                 owed -= 1
@@ -120,7 +121,7 @@ def train_torchrl_td3(name: str, venv: FeatureVecEnv, settings: dict[str, Any], 
                 losses["loss_qvalue"].backward()
                 critic_optim.step()
                 updates += 1
-                if updates % settings["policy_delay"] == 0:
+                if updates % settings.policy_delay == 0:
                     actor_optim.zero_grad()
                     loss(batch)["loss_actor"].backward()
                     actor_optim.step()

@@ -14,7 +14,7 @@ from torch import nn
 
 
 class ScanVAE(nn.Module):
-    def __init__(self, latent: int, hidden: list[int], beams: int = 720) -> None:
+    def __init__(self, latent: int, hidden: list[int], beams: int) -> None:
         super().__init__()
         widths = [beams, *hidden]
         body: list[nn.Module] = []
@@ -65,7 +65,7 @@ def reconstruction_rmse(model: ScanVAE, scans: np.ndarray, laser_clip: float) ->
 def train_vae(scans: np.ndarray, held_out: np.ndarray, latent: int, hidden: list[int], epochs: int,
               batch_size: int, learning_rate: float, beta: float, seed: int, laser_clip: float,
               on_epoch: Callable[[int, float, float], None] | None = None) -> tuple[ScanVAE, list[dict[str, float]]]:
-    """Trains on `scans` (N x 720 in [0, 1]); per epoch the mean training loss and the
+    """Trains on `scans` (N x beams in [0, 1]); per epoch the mean training loss and the
     held-out reconstruction RMSE (m). Returns the model and that history."""
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)

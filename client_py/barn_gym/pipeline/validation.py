@@ -15,6 +15,7 @@ import tempfile
 from typing import Any
 
 from barn_gym.pipeline.barn_eval import run_barn_eval
+from barn_gym.pipeline.config import RunSettings, ValidateSettings
 
 FIELDS = ("env_steps", "success", "collision", "timeout", "time", "score", "tracking_error",
           "tracking_error_true", "wall_seconds")
@@ -24,7 +25,7 @@ class Validator:
     """Runs the stack with a candidate policy of `role` ("tuning" or "compensation") beside
     the frozen policies of the other role, if any."""
 
-    def __init__(self, stage: str, role: str, run: dict[str, Any], settings: dict[str, Any], seed: int,
+    def __init__(self, stage: str, role: str, run: RunSettings, settings: ValidateSettings, seed: int,
                  frozen: dict[str, pathlib.Path], folder: pathlib.Path) -> None:
         if role not in ("tuning", "compensation"):
             raise ValueError(f"role must be tuning or compensation, got {role!r}")
@@ -38,8 +39,8 @@ class Validator:
             path = pathlib.Path(scratch) / "policy.msgpack"
             path.write_bytes(policy)
             policies = {**self.frozen, self.role: path}
-            summary = run_barn_eval(pathlib.Path(scratch) / "report.json", self.run, self.settings["world_set"],
-                                    self.settings["runs"], self.settings["jobs"], self.seed,
+            summary = run_barn_eval(pathlib.Path(scratch) / "report.json", self.run, self.settings.world_set,
+                                    self.settings.runs, self.settings.jobs, self.seed,
                                     tuning=policies.get("tuning"), compensation=policies.get("compensation"),
                                     what=f"{self.stage} validation")
         row = {"env_steps": float(env_steps), **{k: summary[k] for k in FIELDS if k != "env_steps"}}

@@ -146,10 +146,9 @@ def test_resume_skips_finished_stages_and_force_redoes_them(tiny, tmp_path, caps
 def test_the_refusal_of_another_config_names_the_stages_it_changes(tiny):
     config = cfg.load(tiny)
     saved = cfg.to_toml(config)
-    changed = {section: dict(values) for section, values in config.items()}
-    changed["eval"]["runs"] = 3
+    changed = cfg.replaced(config, "eval", runs=3)
     assert cli.redo_hint(saved, changed) == "--force --stages eval to redo what [eval] changes"
-    changed["validate"]["runs"] = 2
+    changed = cfg.replaced(changed, "validate", runs=2)
     assert cli.redo_hint(saved, changed) == ("--force --stages fixed,pt,rc,pt2,eval to redo what [validate], "
                                              "[eval] changes")
     assert cli.redo_hint("not = [toml", changed) == "--force to redo its stages"

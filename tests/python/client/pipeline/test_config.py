@@ -1,5 +1,7 @@
 """barn_gym.pipeline.config: defaults filled in, every bad key or value named."""
 
+import dataclasses
+
 import pytest
 
 from barn_gym.pipeline import config as cfg
@@ -7,16 +9,33 @@ from barn_gym.pipeline import config as cfg
 
 def test_an_empty_config_takes_every_default():
     config = cfg.from_dict({})
-    assert set(config) == set(cfg.SCHEMA)
-    assert config["pt"]["steps"] == cfg.TD3_KEYS["steps"].default
-    assert config["eval"]["world_set"] == "barn:test"
+    assert set(cfg.SCHEMA) == set(cfg.SECTIONS)
+    assert config.pt.steps == cfg.TD3_KEYS["steps"].default
+    assert config.eval.world_set == "barn:test"
+    assert config == cfg.Config()
+
+
+def test_every_setting_carries_its_help_and_a_checkable_default():
+    for section, keys in cfg.SCHEMA.items():
+        for name, key in keys.items():
+            assert key.help, f"{section}.{name} has no help"
+            cfg.from_dict({section: {name: key.default}})  # the default passes its own check
+
+
+def test_settings_are_frozen_and_replaced_by_section():
+    config = cfg.from_dict({})
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        config.pt.steps = 3  # type: ignore[misc]
+    changed = cfg.replaced(config, "pt", steps=3)
+    assert changed.pt.steps == 3 and config.pt.steps == cfg.TD3_KEYS["steps"].default
+    assert changed.rc == config.rc
 
 
 @pytest.mark.parametrize("name", ["demo", "paper"])
 def test_the_shipped_configs_load(name):
     config = cfg.load(cfg.builtin(name))
-    assert config["run"]["planner"] == "teb"
-    assert config["pt2"]["net"] == config["pt"]["net"]
+    assert config.run.planner == "teb"
+    assert config.pt2.net == config.pt.net
 
 
 @pytest.mark.parametrize("raw, named", [

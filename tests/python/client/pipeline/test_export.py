@@ -51,7 +51,7 @@ def test_random_networks_of_every_shape_round_trip_within_1e_5(depth, first):
     activations = ACTIVATIONS[first:] + ACTIVATIONS[:first]
     encoder = random_mlp(rng, [720, 24, 8][: depth + 1] if depth < 3 else [720, 32, 16, 8], activations)
     latent = encoder[-2].out_features
-    inputs = [InputSpec("obs:scan", 720, 0.0, 0.5, 0.0, 1.0, encoded=True), *compensation_inputs(2.0)[1:]]
+    inputs = [InputSpec("obs:scan", 720, 0.0, 0.5, 0.0, 1.0, encoded=True), *compensation_inputs(2.0, 720)[1:]]
     width = latent + sum(s.size for s in inputs[1:])
     hidden = [int(rng.integers(4, 40)) for _ in range(depth)]
     actor = random_mlp(rng, [width, *hidden, 2], activations[::-1])
@@ -63,7 +63,7 @@ def test_random_networks_of_every_shape_round_trip_within_1e_5(depth, first):
 def test_a_tuning_policy_with_extra_inputs_round_trips():
     rng = np.random.default_rng(3)
     encoder = random_mlp(rng, [720, 16, 4], [nn.ELU, nn.Identity])
-    inputs = tuning_inputs(2.0, ["goal", "velocity", "params"], 4)
+    inputs = tuning_inputs(2.0, 720, ["goal", "velocity", "params"], 4)
     assert [s.key for s in inputs] == ["obs:scan", "obs:goal", "obs:velocity", "obs:params"]
     actor = random_mlp(rng, [4 + 2 + 2 + 4, 32, 4], [nn.ReLU, nn.Tanh])
     data = export.policy_bytes("tuning", {"tuned_params": ["max_vel_x", "max_vel_theta", "weight_obstacle",

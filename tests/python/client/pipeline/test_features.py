@@ -20,7 +20,7 @@ def test_preprocessing_is_the_engines_offset_scale_and_clip_in_float32():
 def test_the_exact_encoder_is_the_same_function_in_float64():
     torch.manual_seed(0)
     encoder = torch.nn.Sequential(torch.nn.Linear(720, 16), torch.nn.ELU(), torch.nn.Linear(16, 4))
-    features = FeatureEncoder(compensation_inputs(2.0), encoder)
+    features = FeatureEncoder(compensation_inputs(2.0, 720), encoder)
     assert features.size == 4 + 15 + 1 + 3 + 2 + 2
     rng = np.random.default_rng(1)
     obs = {"scan": rng.uniform(0, 2, (8, 720)), "waypoints": rng.normal(0, 0.1, (8, 5, 3)),
@@ -46,7 +46,7 @@ def test_compensation_windows_end_as_terminal_for_the_learner_when_asked():
     encoder = torch.nn.Sequential(torch.nn.Linear(720, 4))
     for fixed in (False, True):
         raw = make_sb3_vec_env("barn_gym/Compensation-v0", n_envs=2, world_set=SMALL_WORLDS)
-        venv = FeatureVecEnv(raw, FeatureEncoder(compensation_inputs(2.0), encoder), fixed_length_episodes=fixed)
+        venv = FeatureVecEnv(raw, FeatureEncoder(compensation_inputs(2.0, 720), encoder), fixed_length_episodes=fixed)
         try:
             ends = run_until_an_episode_ends(venv, 5)
         finally:

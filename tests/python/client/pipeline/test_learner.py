@@ -138,3 +138,27 @@ def test_the_actor_waits_for_actor_starts_gradient_steps():
     assert all(p.requires_grad for p in model.actor.parameters())
     model.learn(8, reset_num_timesteps=False)
     assert not all(torch.equal(p, q) for p, q in zip(model.actor.parameters(), start, strict=True))
+
+
+def test_the_n_step_sums_are_sb3s():
+    """SB3 (>= 2.7) has an n-step buffer of its own (NStepReplayBuffer) with the same sums; the
+    pipeline keeps its own for the generator it samples with (SB3's draws from NumPy's global
+    one, which the learner's thread would share with the rest of the process) and for the
+    staging while a round trains. The two agree on every transition of a buffer with
+    terminations, truncations and its newest transition."""
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    rewards = [1, 2, 4, 8, 16, 32, 64, 128, 256, 3]
+    dones = [0, 0, 0, 1, 0, 0, 1, 0, 0, 0]
+    timeouts = [False] * 6 + [True, False, False, False]
+    ours = buffer_with(rewards, dones, timeouts, n_steps=4, gamma=0.9)
+    theirs = NStepReplayBuffer(16, gym.spaces.Box(-1e9, 1e9, (1,)), gym.spaces.Box(-1, 1, (1,)), n_envs=1,
+                               n_steps=4, gamma=0.9)
+    for t, (r, d, cut) in enumerate(zip(rewards, dones, timeouts, strict=True)):
+        theirs.add(np.array([[t]], np.float32), np.array([[t + 1]], np.float32), np.zeros((1, 1)),
+                   np.array([r]), np.array([d]), [{"TimeLimit.truncated": cut}])
+    rows = np.arange(len(rewards))
+    a = ours._n_step_samples(rows, np.zeros(len(rows), int), None)
+    b = theirs._get_samples(rows)
+    for field in ("rewards", "next_observations", "dones", "discounts"):
+        assert getattr(a, field).numpy() == pytest.approx(getattr(b, field).numpy(), rel=1e-6), field

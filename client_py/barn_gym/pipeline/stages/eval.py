@@ -1,0 +1,41 @@
+"""The eval stage: Table I through barn-eval with the frozen policies of the TD3 stages (and
+the fixed stage's setting when that stage ran) on the eval worlds."""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import time
+from typing import Any
+
+from barn_gym.pipeline.config import Config
+from barn_gym.pipeline.progress import bar
+from barn_gym.pipeline.stages.common import finish, need, stage_done
+
+
+def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool = False) -> dict[str, Any]:
+    from barn_gym.pipeline.table1 import ROWS, combine, evaluate_row, markdown, write_table
+
+    folder = root / "eval"
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = {name: need(root, name, "policy.msgpack") for name in ("pt", "rc", "pt2")}
+    # The fixed row when the fixed stage ran (it is not one of the paper's).
+    fixed = (json.loads(need(root, "fixed", "setting.json").read_text())["params"]
+             if stage_done(root / "fixed") else None)
+    rows_to_run = [r for r in ROWS if r[1] != "fixed" or fixed is not None]
+    start = time.perf_counter()
+    rows: dict[str, dict[str, float]] = {}
+    progress = bar(len(rows_to_run), f"eval: Table I on {config.eval.world_set}", "row")
+    for method, tuning, compensation in rows_to_run:
+        progress.set_postfix(row=method)
+        rows[method] = evaluate_row(method, paths.get(tuning) if tuning else None,
+                                    paths[compensation] if compensation else None,
+                                    folder / f"{method.replace('+', '_')}.json", config.run, config.eval, seed,
+                                    params=fixed if tuning == "fixed" else None)
+        progress.update(1)
+    progress.close()
+    (folder / "rows.json").write_text(json.dumps(rows, indent=2) + "\n")
+    table = combine([rows], config.run, config.eval, [seed])
+    write_table(table, folder)
+    print(markdown(table), flush=True)
+    return finish(folder, {"stage": "eval", "seconds": time.perf_counter() - start, "rows": rows})

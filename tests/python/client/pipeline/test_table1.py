@@ -1,0 +1,38 @@
+"""barn_gym.pipeline.table1: rows combined over seeds, and the markdown."""
+
+import pytest
+
+from barn_gym.pipeline.config import EvalSettings, RunSettings
+from barn_gym.pipeline.table1 import combine, markdown
+
+
+def seed_rows(success, fixed=True):
+    rows = {"TEB+FC": {"success": success, "time": 20.0, "score": 0.2}, "PT+FC": {"success": success + 0.1}}
+    if fixed:
+        rows["Fixed+FC"] = {"success": 0.9, "time": 8.0}
+    return rows
+
+
+def test_every_cell_is_the_mean_and_std_over_seeds():
+    table = combine([seed_rows(0.7), seed_rows(0.8)], RunSettings(), EvalSettings(world_set="barn:val", runs=3),
+                    [0, 1])
+    assert table["world_set"] == "barn:val" and table["runs"] == 3 and table["seeds"] == [0, 1]
+    assert [r["method"] for r in table["rows"]] == ["TEB+FC", "Fixed+FC", "PT+FC"]  # the table's order
+    teb = table["rows"][0]
+    assert teb["measured"]["success"]["mean"] == pytest.approx(0.75)
+    assert teb["measured"]["success"]["std"] == pytest.approx(0.05)  # population std
+    assert teb["measured"]["success"]["per_seed"] == [0.7, 0.8]
+    assert teb["paper"] == {"success": 70.0, "time": 26.7}
+    assert table["rows"][1]["paper"] is None  # not one of the paper's rows
+
+
+def test_a_row_some_seed_lacks_is_left_out():
+    table = combine([seed_rows(0.7), seed_rows(0.8, fixed=False)], RunSettings(), EvalSettings(), [0, 1])
+    assert "Fixed+FC" not in [r["method"] for r in table["rows"]]
+
+
+def test_the_markdown_gives_a_spread_only_over_several_seeds():
+    one = markdown(combine([seed_rows(0.7)], RunSettings(), EvalSettings(), [4]))
+    assert "| TEB+FC | 70.0 |" in one and "±" not in one and "(not in the paper)" in one
+    two = markdown(combine([seed_rows(0.7), seed_rows(0.8)], RunSettings(), EvalSettings(), [0, 1]))
+    assert "| TEB+FC | 75.0 ± 5.0 |" in two
