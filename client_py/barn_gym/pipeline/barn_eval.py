@@ -8,6 +8,7 @@ import json
 import pathlib
 import subprocess
 from collections.abc import Sequence
+from typing import Any
 
 from barn_gym.pipeline.config import RunSettings
 from barn_gym.pipeline.tools import find_tool
@@ -43,3 +44,17 @@ def run_barn_eval(out: pathlib.Path, run: RunSettings, world_set: str, runs: int
         raise EvaluationFailed(f"{what} failed: {result.stderr.strip() or result.stdout.strip()}")
     summary = json.loads(out.read_text())["summary"]
     return {k: float("nan") if summary.get(k) is None else float(summary[k]) for k in SUMMARY_KEYS}
+
+
+def run_table(report: pathlib.Path) -> tuple[list[str], dict[str, Any]]:
+    """A report's runs world by world: the worlds' ids and, for success, collision, timeout,
+    score and time, an array of worlds x runs (time NaN where the run failed)."""
+    import numpy as np
+
+    data = json.loads(report.read_text())
+    worlds = [w["world"] for w in data["worlds"]]
+    table: dict[str, Any] = {}
+    for key in ("success", "collision", "timeout", "score", "time"):
+        table[key] = np.array([[float(r[key]) if (key != "time" or r["success"]) else float("nan")
+                                for r in w["runs"]] for w in data["worlds"]], np.float64)
+    return worlds, table

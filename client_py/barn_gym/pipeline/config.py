@@ -96,6 +96,23 @@ class FixedSettings:
 
 
 @dataclasses.dataclass(frozen=True)
+class HeadroomSettings:
+    """[headroom]: what a scene-aware setting could gain over the best constant one."""
+
+    candidates: int = setting(8, "the fixed stage's best distinct settings (by their search score) run as "
+                              "candidates, with the untuned one", low=1, high=256)
+    grid: list[str] = setting([], "instead, a grid of settings: one 'parameter=v1,v2,...' per tuned parameter "
+                              "to vary (the others at the untuned values); [] takes the fixed stage's")
+    runs: int = setting(4, "runs per world on [validate]'s worlds (half choose, half score)", low=2, high=100)
+    shrinkage: float = setting(0.25, "weight of a world's own runs in its shrunk choice (the rest on the "
+                               "candidate's mean over every world): a stated choice, 1 = none", low=0.0,
+                               high=1.0)
+    eval_oracle: bool = setting(True, "run every candidate on [eval]'s worlds too, for Table I's per-world best "
+                                "constant (an oracle)")
+    jobs: int = setting(2, "barn-eval worker processes", low=1, high=256)
+
+
+@dataclasses.dataclass(frozen=True)
 class Td3Settings:
     """The TD3 settings of the three learning stages. Defaults are TD3's own (Fujimoto et al.
     2018 and its reference implementation: lr 3e-4, batch 256, tau 0.005, policy delay 2,
@@ -190,6 +207,7 @@ class Config:
     run: RunSettings = dataclasses.field(default_factory=RunSettings)
     vae: VaeSettings = dataclasses.field(default_factory=VaeSettings)
     fixed: FixedSettings = dataclasses.field(default_factory=FixedSettings)
+    headroom: HeadroomSettings = dataclasses.field(default_factory=HeadroomSettings)
     pt: TuningStageSettings = dataclasses.field(default_factory=TuningStageSettings)
     rc: CompensationStageSettings = dataclasses.field(default_factory=CompensationStageSettings)
     pt2: TuningStageSettings = dataclasses.field(default_factory=TuningStageSettings)
@@ -208,7 +226,7 @@ class Config:
 
 
 SECTIONS: dict[str, type] = {"run": RunSettings, "vae": VaeSettings, "fixed": FixedSettings,
-                             "pt": TuningStageSettings, "rc": CompensationStageSettings,
+                             "headroom": HeadroomSettings, "pt": TuningStageSettings, "rc": CompensationStageSettings,
                              "pt2": TuningStageSettings, "validate": ValidateSettings, "eval": EvalSettings}
 TD3_STAGES = ("pt", "rc", "pt2")
 OBSERVE_KEYS = ("goal", "velocity", "params")
@@ -307,6 +325,14 @@ def from_dict(raw: dict[str, Any], source: str = "config") -> Config:
         raise ConfigError(f"{source}: pt2.net must equal pt.net (pt2 starts from the pt weights)")
     if not config.vae.world_sets:
         raise ConfigError(f"{source}: vae.world_sets must name at least one world set")
+    for entry in config.headroom.grid:
+        name, _, values = entry.partition("=")
+        try:
+            parsed = [float(v) for v in values.split(",")] if values else []
+        except ValueError:
+            parsed = []
+        if not name.strip() or not parsed:
+            raise ConfigError(f"{source}: headroom.grid: expected 'parameter=v1,v2,...', got {entry!r}")
     return config
 
 

@@ -4,7 +4,9 @@ fixed stage (the floor a learned tuner must beat; not in the paper); written as 
 JSON and a PNG chart. Several seeds: every cell as mean ± std over them.
 
 The rows: TEB+FC the untuned stack (TEB, 10 Hz feedforward controller); Fixed+FC the fixed
-stage's constant setting under it; PT+FC the learned 1 Hz parameter tuner over it; PT+RC
+stage's constant setting under it; Oracle+FC, when the headroom stage ran, the per-world best
+of its candidate constants, chosen on the eval runs themselves (an oracle, optimistic by
+construction: the bar above what a constant can give); PT+FC the learned 1 Hz parameter tuner over it; PT+RC
 the tuner with the learned 50 Hz feedback controller (RC) under the planner; 2PT+RC the
 tuner trained again with the RC in the loop."""
 
@@ -23,8 +25,8 @@ from barn_gym.pipeline.config import EvalSettings, RunSettings
 PAPER = {"TEB+FC": (70.0, 26.7), "PT+FC": (84.0, 13.2), "PT+RC": (90.0, 12.9), "2PT+RC": (98.0, 10.2)}
 # Which frozen policies each row runs (stage whose policy.msgpack it is); "fixed" runs the
 # fixed stage's setting (its params) instead of a tuner.
-ROWS = (("TEB+FC", None, None), ("Fixed+FC", "fixed", None), ("PT+FC", "pt", None), ("PT+RC", "pt", "rc"),
-        ("2PT+RC", "pt2", "rc"))
+ROWS = (("TEB+FC", None, None), ("Fixed+FC", "fixed", None), ("Oracle+FC", "oracle", None),
+        ("PT+FC", "pt", None), ("PT+RC", "pt", "rc"), ("2PT+RC", "pt2", "rc"))
 METRICS = ("success", "collision", "timeout", "time", "score", "tracking_error", "tracking_error_true")
 
 
@@ -34,6 +36,23 @@ def evaluate_row(method: str, tuning: pathlib.Path | None, compensation: pathlib
     return run_barn_eval(out, run, settings.world_set, settings.runs, settings.jobs, seed,
                          tuning=tuning, compensation=compensation, params=list((params or {}).items()),
                          what=f"barn-eval for {method}")
+
+
+def oracle_row(tables: list[dict[str, Any]]) -> dict[str, float]:
+    """The per-world best of several settings' runs (each a run_table of the same worlds and
+    runs): in each world the setting with the best mean score, its means there, averaged over
+    the worlds as barn-eval averages (time over the worlds with a success)."""
+    scores = np.array([t["score"].mean(axis=1) for t in tables])  # setting x world
+    best = np.argmax(scores, axis=0)
+    worlds = np.arange(scores.shape[1])
+    row: dict[str, float] = {}
+    for metric in ("success", "collision", "timeout", "score"):
+        row[metric] = float(np.array([t[metric].mean(axis=1) for t in tables])[best, worlds].mean())
+    times = np.array([t["time"] for t in tables])[best, worlds]  # world x run, NaN where failed
+    per_world = [float(np.nanmean(w)) for w in times if not np.isnan(w).all()]
+    row["time"] = float(np.mean(per_world)) if per_world else float("nan")
+    row["tracking_error"] = row["tracking_error_true"] = float("nan")
+    return row
 
 
 def combine(per_seed: list[dict[str, dict[str, float]]], run: RunSettings, settings: EvalSettings,
@@ -71,7 +90,7 @@ def markdown(table: dict[str, Any]) -> str:
     for row in table["rows"]:
         m = row["measured"]
         paper = (f"{row['paper']['success']:.0f} | {row['paper']['time']:.1f}" if row["paper"]
-                 else "(not in the paper) | ")
+                 else "(an oracle, not in the paper) | " if row["method"] == "Oracle+FC" else "(not in the paper) | ")
         lines.append(f"| {row['method']} | {cell(m['success'], 100)} | {cell(m['collision'], 100)} | "
                      f"{cell(m['timeout'], 100)} | {cell(m['time'])} | {cell(m['score'], 1, 3)} | "
                      f"{cell(m['tracking_error'], 1, 4)} | {cell(m['tracking_error_true'], 1, 4)} | {paper} |")

@@ -8,6 +8,9 @@ summary all come from this table; each stage's code is a module of this package.
         encoder.msgpack: the scan input with the encoder (mean path), POLICY.md form
   fixed the best constant setting of the tuned parameters on training worlds (CMA-ES through
         barn-eval): the floor a learned tuner must beat -> setting.json
+  headroom  what a per-world choice of constant gains over the best one on the validation
+        worlds, chosen and scored on different runs: the bar a learned tuner is judged
+        against -> headroom.json, candidates.json
   pt    TD3 on barn_gym/Tuning-v0 (controller fc10), state = the scan latent -> policy.msgpack
   rc    TD3 on barn_gym/Compensation-v0 under the frozen pt policy -> policy.msgpack
   pt2   TD3 on the tuning face with controller rc50 (the frozen rc policy), from pt's weights
@@ -50,7 +53,7 @@ class Stage:
 
     def validates(self, config: Config) -> bool:
         """Whether the stage runs on [validate]'s worlds with this config."""
-        if self.name == "fixed":
+        if self.name in ("fixed", "headroom"):
             return True
         return self.name in ("pt", "rc", "pt2") and config.td3(self.name).validate_every > 0
 
@@ -64,6 +67,13 @@ def _fixed_summary(r: Record) -> str:
     v = r["validation"]
     return (f"settings evaluated; the best on {r['validation_world_set']}: success {v['success']:.3f}, time "
             f"{v['time']:.1f} s, score {v['score']:.3f}")
+
+
+def _headroom_summary(r: Record) -> str:
+    constant, per_world, shrunk = r["held_out"]
+    return (f"held out on {r['world_set']}: best constant {constant['score']:.3f}, per-world "
+            f"{per_world['score']:.3f} ({per_world['paired_difference']:+.3f} ± {per_world['paired_se']:.3f}), "
+            f"shrunk {shrunk['score']:.3f} ({shrunk['paired_difference']:+.3f} ± {shrunk['paired_se']:.3f})")
 
 
 def _td3_summary(r: Record) -> str:
@@ -80,10 +90,13 @@ STAGES: tuple[Stage, ...] = (
     Stage("vae", ("run", "vae"), (), (("vae", "world_sets"),), "vae", _vae_summary),
     Stage("fixed", ("run", "fixed", "validate"), (), (("fixed", "world_set"), ("validate", "world_set")),
           "fixed", _fixed_summary),
+    Stage("headroom", ("run", "headroom", "validate"), ("fixed",), (("validate", "world_set"),), "headroom",
+          _headroom_summary),
     Stage("pt", ("run", "pt", "validate"), ("vae", "fixed"), _TD3_WORLD_SETS, "td3", _td3_summary),
     Stage("rc", ("run", "rc", "validate"), ("vae", "pt"), _TD3_WORLD_SETS, "td3", _td3_summary),
     Stage("pt2", ("run", "pt2", "validate"), ("vae", "rc", "pt"), _TD3_WORLD_SETS, "td3", _td3_summary),
-    Stage("eval", ("run", "eval"), ("pt", "rc", "pt2", "fixed"), (("eval", "world_set"),), "eval",
+    Stage("eval", ("run", "eval", "headroom"), ("pt", "rc", "pt2", "fixed", "headroom"), (("eval", "world_set"),),
+          "eval",
           _eval_summary),
 )
 NAMES = tuple(stage.name for stage in STAGES)
@@ -120,10 +133,10 @@ def world_set_keys(config: Config, stages: list[str]) -> list[tuple[str, str]]:
 
 def summary(records: dict[str, Record], seed: int) -> str:
     """One line per stage: wall time, steps and rates, the stage's check."""
-    lines = [f"seed {seed}: {'stage':<5} {'wall s':>8} {'env steps':>10} {'env st/s':>9} {'grad steps':>10} "
+    lines = [f"seed {seed}: {'stage':<8} {'wall s':>8} {'env steps':>10} {'env st/s':>9} {'grad steps':>10} "
              f"{'grad st/s':>9}  check / figure"]
     for name, r in records.items():
-        if name == "fixed":
+        if name in ("fixed", "headroom"):
             counts = f"{r['evaluations']:>10} {'':>9} {'':>10} {'':>9}"
         elif name == "vae":
             counts = f"{r['scans']:>10} {'':>9} {'':>10} {'':>9}"
@@ -132,5 +145,5 @@ def summary(records: dict[str, Record], seed: int) -> str:
                       f"{r['gradient_steps_per_second']:>9.0f}")
         else:
             counts = f"{'':>10} {'':>9} {'':>10} {'':>9}"
-        lines.append(f"seed {seed}: {name:<5} {r['seconds']:>8.0f} {counts}  {BY_NAME[name].summary(r)}")
+        lines.append(f"seed {seed}: {name:<8} {r['seconds']:>8.0f} {counts}  {BY_NAME[name].summary(r)}")
     return "\n".join(lines)

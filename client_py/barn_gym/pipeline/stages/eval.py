@@ -13,6 +13,22 @@ from barn_gym.pipeline.progress import bar
 from barn_gym.pipeline.stages.common import finish, need, stage_done
 
 
+def oracle_of(candidates: list[dict[str, float]], folder: pathlib.Path, config: Config,
+              seed: int) -> dict[str, float]:
+    """Every headroom candidate on the eval worlds, and per world the best of them (an
+    oracle: chosen on the runs it is scored on)."""
+    from barn_gym.pipeline.barn_eval import run_barn_eval, run_table
+    from barn_gym.pipeline.table1 import oracle_row
+
+    tables = []
+    for k, candidate in enumerate(candidates):
+        report = folder / f"oracle_candidate_{k}.json"
+        run_barn_eval(report, config.run, config.eval.world_set, config.eval.runs, config.eval.jobs, seed,
+                      params=list(candidate.items()), what="barn-eval for the oracle's candidate")
+        tables.append(run_table(report)[1])
+    return oracle_row(tables)
+
+
 def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool = False) -> dict[str, Any]:
     from barn_gym.pipeline.table1 import ROWS, combine, evaluate_row, markdown, write_table
 
@@ -22,12 +38,20 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     # The fixed row when the fixed stage ran (it is not one of the paper's).
     fixed = (json.loads(need(root, "fixed", "setting.json").read_text())["params"]
              if stage_done(root / "fixed") else None)
-    rows_to_run = [r for r in ROWS if r[1] != "fixed" or fixed is not None]
+    # The per-world best constant when the headroom stage ran and the config asks for it.
+    oracle = (json.loads(need(root, "headroom", "candidates.json").read_text())
+              if stage_done(root / "headroom") and config.headroom.eval_oracle else None)
+    rows_to_run = [r for r in ROWS if (r[1] != "fixed" or fixed is not None) and (r[1] != "oracle" or oracle)]
     start = time.perf_counter()
     rows: dict[str, dict[str, float]] = {}
     progress = bar(len(rows_to_run), f"eval: Table I on {config.eval.world_set}", "row")
     for method, tuning, compensation in rows_to_run:
         progress.set_postfix(row=method)
+        if tuning == "oracle":
+            assert oracle is not None
+            rows[method] = oracle_of(oracle, folder, config, seed)
+            progress.update(1)
+            continue
         rows[method] = evaluate_row(method, paths.get(tuning) if tuning else None,
                                     paths[compensation] if compensation else None,
                                     folder / f"{method.replace('+', '_')}.json", config.run, config.eval, seed,

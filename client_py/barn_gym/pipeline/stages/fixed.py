@@ -59,6 +59,10 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     start_action = action_for(defaults, low, high)
     candidates = cma_es(evaluate, start_action, settings.sigma, settings.population, settings.generations, seed)
     write_search(candidates, names, low, high, folder / "search.csv")
+    # The candidates' exact settings (the CSV rounds them), for the headroom stage.
+    (folder / "search.json").write_text(json.dumps(
+        [{"params": dict(zip(names, parameter_values(c.x, low, high), strict=True)), "fitness": c.fitness}
+         for c in candidates], indent=2) + "\n")
     # The finalists on the validation worlds (fewer chances to pick a lucky candidate).
     ranked = sorted(candidates, key=lambda c: -c.fitness)[:settings.finalists]
     finalists = []

@@ -103,7 +103,13 @@ def test_two_seeds_run_every_stage_and_report_table_i_as_mean_and_std(tiny, tmp_
             "max_vel_x", "max_vel_theta", "weight_obstacle", "inflation_radius"}
         assert (root / "fixed" / "search.csv").read_text().count("\n") == 1 + 2
         rows = json.loads((root / "eval" / "rows.json").read_text())
-        assert list(rows) == ["TEB+FC", "Fixed+FC", "PT+FC", "PT+RC", "2PT+RC"]
+        assert list(rows) == ["TEB+FC", "Fixed+FC", "Oracle+FC", "PT+FC", "PT+RC", "2PT+RC"]
+        # The headroom stage ran the fixed stage's settings and the untuned one on the
+        # validation worlds, and the oracle row is at least the best of them in each world.
+        headroom = json.loads((root / "headroom" / "headroom.json").read_text())
+        assert len(headroom["candidates"]) == 3 and headroom["runs"] == 4 and headroom["splits"] == 6
+        assert [r["choice"] for r in headroom["held_out"]][:2] == ["best constant", "per-world choice"]
+        assert rows["Oracle+FC"]["score"] >= max(rows["TEB+FC"]["score"], rows["Fixed+FC"]["score"]) - 1e-9
         # The fixed row ran the fixed stage's setting.
         fixed_report = json.loads((root / "eval" / "Fixed_FC.json").read_text())
         assert fixed_report["config"]["params"]["max_vel_x"] == pytest.approx(fixed["params"]["max_vel_x"])
@@ -115,7 +121,7 @@ def test_two_seeds_run_every_stage_and_report_table_i_as_mean_and_std(tiny, tmp_
         assert json.loads((root / "eval" / "TEB_FC.json").read_text())["config"]["policies"] == {}
     table = json.loads((out / "table1.json").read_text())
     assert table["seeds"] == [0, 1]
-    assert [r["method"] for r in table["rows"]] == ["TEB+FC", "Fixed+FC", "PT+FC", "PT+RC", "2PT+RC"]
+    assert [r["method"] for r in table["rows"]] == ["TEB+FC", "Fixed+FC", "Oracle+FC", "PT+FC", "PT+RC", "2PT+RC"]
     assert all(len(r["measured"]["success"]["per_seed"]) == 2 for r in table["rows"])
     assert "±" in (out / "table1.md").read_text()
     assert (out / "table1.png").read_bytes()[:4] == b"\x89PNG"
@@ -149,7 +155,7 @@ def test_the_refusal_of_another_config_names_the_stages_it_changes(tiny):
     changed = cfg.replaced(config, "eval", runs=3)
     assert cli.redo_hint(saved, changed) == "--force --stages eval to redo what [eval] changes"
     changed = cfg.replaced(changed, "validate", runs=2)
-    assert cli.redo_hint(saved, changed) == ("--force --stages fixed,pt,rc,pt2,eval to redo what [validate], "
+    assert cli.redo_hint(saved, changed) == ("--force --stages fixed,headroom,pt,rc,pt2,eval to redo what [validate], "
                                              "[eval] changes")
     assert cli.redo_hint("not = [toml", changed) == "--force to redo its stages"
 

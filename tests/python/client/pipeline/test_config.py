@@ -71,6 +71,9 @@ def test_the_shipped_configs_load(name):
     ({"rc": {"algo": "torchrl"}}, "rc.algo: torchrl trains the pt stage only"),
     ({"vae": {"world_sets": []}}, "vae.world_sets must name at least one world set"),
     ({"eval": "barn:test"}, "[eval] must be a table"),
+    ({"headroom": {"grid": ["max_vel_x"]}}, "headroom.grid: expected 'parameter=v1,v2,...'"),
+    ({"headroom": {"grid": ["max_vel_x=fast"]}}, "headroom.grid: expected 'parameter=v1,v2,...'"),
+    ({"headroom": {"runs": 1}}, "headroom.runs: 1 is outside"),
 ])
 def test_a_bad_key_or_value_is_named(raw, named):
     with pytest.raises(cfg.ConfigError) as error:

@@ -1,9 +1,10 @@
 """barn_gym.pipeline.table1: rows combined over seeds, and the markdown."""
 
+import numpy as np
 import pytest
 
 from barn_gym.pipeline.config import EvalSettings, RunSettings
-from barn_gym.pipeline.table1 import combine, markdown
+from barn_gym.pipeline.table1 import combine, markdown, oracle_row
 
 
 def seed_rows(success, fixed=True):
@@ -36,3 +37,19 @@ def test_the_markdown_gives_a_spread_only_over_several_seeds():
     assert "| TEB+FC | 70.0 |" in one and "±" not in one and "(not in the paper)" in one
     two = markdown(combine([seed_rows(0.7), seed_rows(0.8)], RunSettings(), EvalSettings(), [0, 1]))
     assert "| TEB+FC | 75.0 ± 5.0 |" in two
+
+
+def test_the_oracle_takes_each_worlds_best_setting_on_its_own_runs():
+    nan = float("nan")
+    # Two settings, three worlds, two runs: the first wins world 0, the second worlds 1 and 2.
+    first = {"success": np.array([[1, 1], [0, 0], [1, 0]], float), "collision": np.zeros((3, 2)),
+             "timeout": np.array([[0, 0], [1, 1], [0, 1]], float),
+             "score": np.array([[0.4, 0.4], [0, 0], [0.3, 0]]), "time": np.array([[10, 12], [nan, nan], [9, nan]])}
+    second = {"success": np.array([[1, 0], [1, 1], [1, 1]], float), "collision": np.zeros((3, 2)),
+              "timeout": np.array([[0, 1], [0, 0], [0, 0]], float),
+              "score": np.array([[0.2, 0], [0.25, 0.25], [0.2, 0.2]]), "time": np.array([[20, nan], [8, 8], [9, 9]])}
+    row = oracle_row([first, second])
+    assert row["success"] == pytest.approx(1.0)
+    assert row["score"] == pytest.approx((0.4 + 0.25 + 0.2) / 3)
+    assert row["time"] == pytest.approx((11 + 8 + 9) / 3)
+    assert np.isnan(row["tracking_error"])
