@@ -187,7 +187,8 @@ class ValidateSettings:
     """[validate]: the held-out worlds the stages are validated on."""
 
     world_set: str = setting("barn:val", "held-out training worlds of the validation runs (never the test set)")
-    runs: int = setting(2, "runs per world", low=1, high=100)
+    runs: int = setting(10, "runs per world (the same seeds every validation: the runs pair up)", low=1,
+                        high=100)
     jobs: int = setting(2, "barn-eval worker processes", low=1, high=256)
 
 

@@ -34,7 +34,7 @@ from barn_gym.pipeline.learner import OverlappedTD3, ScheduledNoise, StagedRepla
 from barn_gym.pipeline.plots import write_curve
 from barn_gym.pipeline.policy_check import InputReservoir
 from barn_gym.pipeline.progress import TensorBoard, bar, log_line
-from barn_gym.pipeline.validation import Validator, better
+from barn_gym.pipeline.validation import Validator
 
 CHECKPOINT = "checkpoint"
 # Seeds of a resumed session's env resets and warm-up draws: fresh, and the same for a given
@@ -153,6 +153,7 @@ def save_checkpoint(out: pathlib.Path, model: OverlappedTD3, callback: StageCall
         "rows": callback.rows, "reservoir": (callback.reservoir.rng.bit_generator.state,
                                              callback.reservoir.columns, callback.reservoir.seen),
         "validation": validator.history if validator else [],
+        "start_scores": validator.start_scores if validator else None,
         "sessions": state.sessions, "seconds": state.seconds + session_seconds, "best": state.best,
         "next_validation": state.next_validation, "checkpoints": state.checkpoints,
     }
@@ -196,6 +197,7 @@ def load_checkpoint(out: pathlib.Path, model: OverlappedTD3, callback: StageCall
     callback.reservoir.rng.bit_generator.state = rng_state
     if validator is not None:
         validator.history = extras["validation"]
+        validator.start_scores = extras.get("start_scores")
 
 
 # The output layer of an actor started at a setting: its weights scaled by this (the
@@ -263,7 +265,12 @@ def train_td3(name: str, venv: FeatureVecEnv, settings: Td3Settings, run: RunSet
         board.scalar(f"{name}/validation_success", row["success"], model.num_timesteps)
         board.scalar(f"{name}/validation_score", row["score"], model.num_timesteps)
         callback.postfix["val"] = f"{row['success']:.2f}/{row['score']:.3f}"
-        if settings.select == "best" and better(row, state.best):
+        # The start (the first validation) is kept until a checkpoint beats it by the paired
+        # rule; of those that do, the highest score.
+        first = state.best is None
+        replaces = bool(row["beats_start"]) and (state.best is None or not state.best["beats_start"]
+                                                 or row["score"] > state.best["score"])
+        if settings.select == "best" and (first or replaces):
             state.best = row
             best_policy = policy
             (out / "best_policy.msgpack").write_bytes(policy)

@@ -64,7 +64,7 @@ def _vae_summary(r: Record) -> str:
 
 
 def _fixed_summary(r: Record) -> str:
-    v = r["validation"]
+    v: dict[str, Any] = r.get("validation_fresh") or r["validation"]  # on fresh runs, where measured
     return (f"settings evaluated; the best on {r['validation_world_set']}: success {v['success']:.3f}, time "
             f"{v['time']:.1f} s, score {v['score']:.3f}")
 

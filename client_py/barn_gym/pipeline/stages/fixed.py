@@ -17,6 +17,10 @@ from barn_gym.pipeline.envs import TUNING_ID, TUNING_POLICY_KEYS, face_config, m
 from barn_gym.pipeline.progress import bar, log_line
 from barn_gym.pipeline.stages.common import finish
 
+# The seed of the fixed setting's second validation, on fresh runs: the finalists' own runs
+# chose it, so their best figure is optimistic.
+FRESH_SEED_OFFSET = 1_000_003
+
 
 def tuned_ranges(run: RunSettings) -> tuple[list[str], list[float], list[float], list[float]]:
     """The tuning face's tuned parameters, their ranges and the untuned stack's values (from
@@ -82,15 +86,21 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     for scratch in ("candidate.json", "finalist.json"):
         (folder / scratch).unlink(missing_ok=True)
     assert chosen is not None
+    fresh = run_barn_eval(folder / "fresh.json", run_settings, validate.world_set, validate.runs, validate.jobs,
+                          seed + FRESH_SEED_OFFSET, params=list(chosen["params"].items()),
+                          what="the fixed setting on fresh runs")
+    (folder / "fresh.json").unlink(missing_ok=True)
     setting = {"params": chosen["params"], "action": chosen["action"], "search_world_set": settings.world_set,
                "validation_world_set": validate.world_set, "validation": {k: chosen[k] for k in
                                                                          ("success", "time", "score")},
+               "validation_fresh": {k: fresh[k] for k in ("success", "collision", "timeout", "time", "score")},
                "defaults": dict(zip(names, defaults, strict=True)), "finalists": finalists,
                "evaluations": len(candidates)}
     (folder / "setting.json").write_text(json.dumps(setting, indent=2) + "\n")
     described = ", ".join(f"{k} {v:.3g}" for k, v in chosen["params"].items())
     log_line(f"fixed: {len(candidates)} settings on {settings.world_set} x {settings.runs}; the best "
              f"(on {validate.world_set}: success {chosen['success']:.3f}, time {chosen['time']:.1f} s, "
-             f"score {chosen['score']:.3f}): {described}")
+             f"score {chosen['score']:.3f}; on fresh runs {fresh['success']:.3f}, {fresh['time']:.1f} s, "
+             f"{fresh['score']:.3f}): {described}")
     return finish(folder, {"stage": "fixed", "seconds": time.perf_counter() - start, **setting,
                            "evaluations": len(candidates) + len(finalists)})

@@ -1,6 +1,7 @@
 """barn-train end to end on a tiny budget: every stage, its artefacts and checks, resuming,
 forcing, missing earlier stages, bad configs, seeds, and the torchrl pt stage."""
 
+import csv
 import json
 
 import pytest
@@ -93,8 +94,13 @@ def test_two_seeds_run_every_stage_and_report_table_i_as_mean_and_std(tiny, tmp_
         for stage in ("pt", "rc"):
             record = stage_record(root, stage)
             assert record["validations"] >= 2
-            assert record["selected"]["score"] == max(
-                float(line.split(",")[5]) for line in (root / stage / "validation.csv").read_text().splitlines()[1:])
+            # The start (the first validation), or the best of the checkpoints that beat it by
+            # the paired rule.
+            with open(root / stage / "validation.csv", newline="") as f:
+                validations = list(csv.DictReader(f))
+            beating = [float(v["score"]) for v in validations if float(v["beats_start"])]
+            expected = max(beating) if beating else float(validations[0]["score"])
+            assert record["selected"]["score"] == pytest.approx(expected)
             assert (root / stage / "validation.png").read_bytes()[:4] == b"\x89PNG"
             assert (root / stage / "best_policy.msgpack").read_bytes() == (root / stage / "policy.msgpack").read_bytes()
         assert stage_record(root, "pt2")["validations"] == 0
