@@ -154,7 +154,7 @@ barn_add_library(barn_faces envs/faces
 barn_add_library(barn_server server
   SOURCES wire.cc env_host.cc worker_main.cc worker_pool.cc in_process_workers.cc
           server_limits.cc data_roots.cc world_set_check.cc reply_ledger.cc request_stats.cc
-          worker_replies.cc request_handlers.cc request_dispatch.cc
+          worker_replies.cc group_queue.cc job_table.cc request_handlers.cc request_dispatch.cc
           connection_gate.cc supervisor.cc curve_auth.cc bind_endpoint.cc
   DEPENDS barn_faces cppzmq spdlog::spdlog)
 target_compile_definitions(barn_server PRIVATE BARN_VERSION="${PROJECT_VERSION}")

@@ -228,10 +228,8 @@ std::string EnvHost::Render(const MsgpackValue& request) {
     if (local < 0 || local >= static_cast<int64_t>(group.envs.size()))
       throw RequestError("bad_request", "bad env index");
     Env& env = group.envs[static_cast<size_t>(local)];
-    const NavigationEpisode* episode = env.face->episode();
-    if (!episode) throw RequestError("bad_request", "render: the env was never reset");
-    if (!env.renderer) env.renderer = std::make_unique<EpisodeRenderer>();
-    const Image frame = env.renderer->Render(*episode);
+    if (!env.face->episode()) throw RequestError("bad_request", "render: the env was never reset");
+    const Image frame = env.face->Render();
     height = frame.height();
     width = frame.width();
     pixels += frame.RgbBytes();

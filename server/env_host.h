@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "envs/episode/episode_render.h"
 #include "envs/faces/env_face.h"
 #include "server/wire.h"
 
@@ -32,7 +31,6 @@ class EnvHost {
     Info info;
     bool has_obs = false;
     bool ended = false;  // the last step terminated or truncated it: it needs a reset
-    std::unique_ptr<EpisodeRenderer> renderer;  // made at the first render
   };
   struct Group {
     FaceSpec spec;

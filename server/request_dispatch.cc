@@ -1,8 +1,7 @@
-// How a request travels through RequestHandlers: decoding and dispatch by op, the queue of
-// requests waiting behind their group's running one (bounded per group and in bytes per
-// connection and in all), the jobs waiting on the workers and their completion or failure,
-// and what is answered when a worker is lost or the server stops. The ops' handlers are in
-// request_handlers.cc.
+// How a request travels through RequestHandlers: decoding and dispatch by op, waiting
+// behind its group's running request (group_queue.h), the jobs waiting on the workers
+// (job_table.h) and their completion or failure, and what is answered when a worker is lost
+// or the server stops. The ops' handlers are in request_handlers.cc.
 #include <spdlog/spdlog.h>
 
 #include "server/request_handlers.h"
@@ -17,17 +16,6 @@ std::string RequestHandlers::ConnectionOf(const std::string& peer) const {
   return connections_.connection_of ? connections_.connection_of(peer) : peer;
 }
 
-std::pair<std::string, std::string> RequestHandlers::PopQueued(Group& group) {
-  auto entry = std::move(group.queued.front());
-  group.queued.pop_front();
-  const std::string connection = ConnectionOf(entry.first);
-  auto it = queued_request_bytes_.find(connection);
-  it->second -= entry.second.size();
-  if (it->second == 0) queued_request_bytes_.erase(it);
-  total_queued_request_bytes_ -= entry.second.size();
-  return entry;
-}
-
 void RequestHandlers::WorkerLost(int slot, const std::string& why) {
   for (auto& [id, group] : groups_) {
     if (group.envs_of.count(slot) && !group.lost) {
@@ -36,11 +24,7 @@ void RequestHandlers::WorkerLost(int slot, const std::string& why) {
           "the worker hosting part of this env group died (" + why + "); make the group again";
     }
   }
-  std::vector<uint64_t> waiting;
-  for (const auto& [tag, job] : jobs_) {
-    if (job.waiting.count(slot)) waiting.push_back(tag);
-  }
-  for (uint64_t tag : waiting) {
+  for (uint64_t tag : jobs_.WaitingOn(slot)) {
     Fail(tag, "worker_lost",
          "a worker died while serving this request (" + why + "); make the group again");
   }
@@ -48,9 +32,9 @@ void RequestHandlers::WorkerLost(int slot, const std::string& why) {
 
 void RequestHandlers::RunOrphans() {
   while (!orphans_.empty()) {
-    auto [peer, payload] = std::move(orphans_.front());
+    const GroupQueue::Entry orphan = std::move(orphans_.front());
     orphans_.pop_front();
-    Dispatch(peer, payload);
+    Dispatch(orphan.peer, orphan.payload);
   }
 }
 
@@ -107,27 +91,7 @@ void RequestHandlers::Dispatch(const std::string& peer, const std::string& paylo
     if (entry->group_bound) {
       // Behind the group's running request, in order (the queue is bounded).
       auto it = groups_.find(request.Get("group").Integer());
-      if (it != groups_.end() && it->second.busy) {
-        if (static_cast<int>(it->second.queued.size()) >= limits_.max_requests_queued_per_group) {
-          throw RequestError("limit_exceeded",
-                             "env group " + std::to_string(it->first) + " already has " +
-                                 std::to_string(it->second.queued.size()) +
-                                 " requests waiting (--max-requests-queued-per-group)");
-        }
-        const std::string connection = ConnectionOf(peer);
-        if (queued_request_bytes_[connection] + payload.size() >
-                limits_.max_queued_bytes_per_peer ||
-            total_queued_request_bytes_ + payload.size() > limits_.max_queued_bytes) {
-          throw RequestError("limit_exceeded",
-                             "the requests waiting behind running ones would pass "
-                             "--max-queued-bytes-per-peer or --max-queued-bytes: wait for "
-                             "the replies");
-        }
-        queued_request_bytes_[connection] += payload.size();
-        total_queued_request_bytes_ += payload.size();
-        it->second.queued.emplace_back(peer, payload);
-        return;
-      }
+      if (it != groups_.end() && it->second.busy) return queue_.Push(it->first, peer, payload);
     }
     if (op != "close" && connections_.queued_bytes) {
       const size_t queued = connections_.queued_bytes(ConnectionOf(peer));
@@ -165,8 +129,7 @@ void RequestHandlers::Dispatch(const std::string& peer, const std::string& paylo
     stats_.Record(op, start);
     return RunOrphans();
   }
-  const uint64_t tag = next_tag_++;
-  Job& job = jobs_[tag];
+  Job job;
   job.peer = peer;
   if (id) job.id = std::make_shared<msgpack::object_handle>(msgpack::clone(*id));
   job.op = op;
@@ -174,30 +137,26 @@ void RequestHandlers::Dispatch(const std::string& peer, const std::string& paylo
   job.finish = std::move(call.finish);
   job.start = start;
   for (const auto& [slot, bytes] : call.worker_requests) job.waiting.insert(slot);
+  const uint64_t tag = jobs_.Add(std::move(job));
   groups_.at(call.group).busy = true;
   for (const auto& [slot, bytes] : call.worker_requests) workers_.Send(slot, tag, bytes);
 }
 
 void RequestHandlers::OnWorkerReply(int slot, uint64_t tag, const std::string& reply) {
-  auto it = jobs_.find(tag);
-  if (it == jobs_.end() || !it->second.waiting.count(slot)) return;  // a closed or failed job
-  it->second.waiting.erase(slot);
-  it->second.replies[slot] = reply;
-  if (!it->second.waiting.empty()) return;
-  const int64_t group = it->second.group;
+  // A closed or failed job's late replies are dropped, and so is every reply but the last.
+  if (!jobs_.Answer(tag, slot, reply)) return;
+  Job job = jobs_.Take(tag);
+  const int64_t group = job.group;
   try {
-    Complete(tag);
+    Complete(std::move(job));
   } catch (const std::exception& error) {
     // Only a failing reply sink can throw here; the group must not stay busy for ever.
     spdlog::error("completing a request: {}", error.what());
-    jobs_.erase(tag);
     Release(group);
   }
 }
 
-void RequestHandlers::Complete(uint64_t tag) {
-  Job job = std::move(jobs_.at(tag));
-  jobs_.erase(tag);
+void RequestHandlers::Complete(Job job) {
   const WorkerReplies replies(job.replies);  // each reply unpacked once, for all uses
   std::map<int, std::pair<std::string, std::string>> failed;
   for (const auto& [slot, reply] : job.replies) {
@@ -244,8 +203,7 @@ void RequestHandlers::Complete(uint64_t tag) {
 }
 
 void RequestHandlers::Fail(uint64_t tag, const std::string& code, const std::string& message) {
-  Job job = std::move(jobs_.at(tag));
-  jobs_.erase(tag);
+  Job job = jobs_.Take(tag);
   stats_.CountError(code);
   sink_(job.peer, wire::ErrorReply(job.id ? &job.id->get() : nullptr, code, message));
   stats_.Record(job.op, job.start);
@@ -267,25 +225,24 @@ void RequestHandlers::Release(int64_t group_id) {
   // Run the requests that waited, until one needs the workers again.
   while (true) {
     it = groups_.find(group_id);
-    if (it == groups_.end() || it->second.busy || it->second.queued.empty()) return;
-    auto [peer, payload] = PopQueued(it->second);
-    Dispatch(peer, payload);
+    if (it == groups_.end() || it->second.busy) return;
+    const std::optional<GroupQueue::Entry> next = queue_.Pop(group_id);
+    if (!next) return;
+    Dispatch(next->peer, next->payload);
   }
 }
 
 void RequestHandlers::FailAll(const std::string& code, const std::string& message) {
-  std::vector<uint64_t> tags;
-  for (const auto& [tag, job] : jobs_) tags.push_back(tag);
-  for (uint64_t tag : tags) {
-    auto it = jobs_.find(tag);
-    if (it == jobs_.end()) continue;
-    Job job = std::move(it->second);
-    jobs_.erase(it);
+  for (uint64_t tag : jobs_.tags()) {
+    if (!jobs_.contains(tag)) continue;
+    const Job job = jobs_.Take(tag);
     stats_.CountError(code);
     sink_(job.peer, wire::ErrorReply(job.id ? &job.id->get() : nullptr, code, message));
   }
-  for (auto& [id, group] : groups_) {
-    for (const auto& [peer, payload] : group.queued) {
+  for (auto& [group_id, group] : groups_) {
+    for (const GroupQueue::Entry& queued : queue_.TakeAll(group_id)) {
+      const std::string& peer = queued.peer;
+      const std::string& payload = queued.payload;
       stats_.CountError(code);
       // The queued request's id, if it can be read.
       try {
@@ -298,7 +255,6 @@ void RequestHandlers::FailAll(const std::string& code, const std::string& messag
         sink_(peer, wire::ErrorReply(nullptr, code, message));
       }
     }
-    while (!group.queued.empty()) PopQueued(group);
     group.busy = false;
   }
 }

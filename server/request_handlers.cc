@@ -106,7 +106,8 @@ RequestHandlers::RequestHandlers(WorkerLink& workers, ServerLimits limits, DataR
       limits_(limits),
       data_roots_(std::move(data_roots)),
       sink_(std::move(sink)),
-      connections_(std::move(connections)) {
+      connections_(std::move(connections)),
+      queue_(limits_, connections_.connection_of) {
   limits_.Validate();
 }
 
@@ -557,8 +558,7 @@ void RequestHandlers::Close(Call& call) {
 
 void RequestHandlers::DropGroup(int64_t group_id) {
   auto it = groups_.find(group_id);
-  std::deque<std::pair<std::string, std::string>> queued;
-  while (!it->second.queued.empty()) queued.push_back(PopQueued(it->second));
+  std::deque<GroupQueue::Entry> queued = queue_.TakeAll(group_id);
   // Every slot, a lost group's too: its surviving workers still hold their parts (a
   // replacement worker ignores a group it does not know).
   const std::string close = WorkerRequest("close", group_id).Bytes();

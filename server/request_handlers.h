@@ -6,6 +6,9 @@
 // `ping`, `spec`, `stats` and other groups' requests are answered while a worker computes;
 // a group's own requests run one at a time, in order.
 //
+// The requests waiting behind a group's running one are a GroupQueue, those waiting on the
+// workers a JobTable; this class owns both and the group table.
+//
 // A group belongs to the connection that made it: its handle is a random 53-bit number,
 // and the limits on groups and envs per connection count the groups a peer made. Every
 // request is validated before any env changes; a request whose parts fail on some workers
@@ -24,6 +27,8 @@
 #include <vector>
 
 #include "server/data_roots.h"
+#include "server/group_queue.h"
+#include "server/job_table.h"
 #include "server/request_stats.h"
 #include "server/server_limits.h"
 #include "server/wire.h"
@@ -31,8 +36,6 @@
 #include "server/world_set_check.h"
 
 namespace barn {
-
-class WorkerReplies;  // the workers' replies to one request, unpacked (worker_replies.h)
 
 class RequestHandlers {
  public:
@@ -62,7 +65,7 @@ class RequestHandlers {
   void ReclaimIdleGroups();
   // Answers every request in flight or queued with this error (the server is stopping).
   void FailAll(const std::string& code, const std::string& message);
-  int requests_in_flight() const { return static_cast<int>(jobs_.size()); }
+  int requests_in_flight() const { return jobs_.size(); }
   // Handles 1, 2, 3, ... instead of random ones, so that a fuzzer's requests can name the
   // groups its earlier requests made. Never in a server.
   void UseSequentialHandlesForFuzzing() { sequential_handles_ = true; }
@@ -80,13 +83,10 @@ class RequestHandlers {
     std::vector<bool> ended;                     // per env: its last step ended the episode
     bool lost = false;
     std::string lost_reason;
-    bool busy = false;  // a request of the group is with the workers
-    std::deque<std::pair<std::string, std::string>> queued;  // (peer, payload) behind it
+    bool busy = false;  // a request of the group is with the workers (others wait in queue_)
     std::chrono::steady_clock::time_point last_used;
   };
   using WorkerReplyMap = std::map<int, std::string>;
-  // Builds a successful reply from the workers' replies (after "ok"/"id"); may throw.
-  using Finish = std::function<void(const WorkerReplies& replies, MsgpackMap& reply)>;
   // One request being handled: what an op's handler sees and what it leaves behind.
   struct Call {
     const std::string& peer;
@@ -95,24 +95,13 @@ class RequestHandlers {
     // Set by a handler that needs the workers: one request per slot, and what to do with
     // their replies (run only when every part succeeded).
     WorkerReplyMap worker_requests;
-    Finish finish;
+    JobFinish finish;
     int64_t group = 0;  // the group the worker requests are for (0: none)
-    void Defer(int64_t group_id, WorkerReplyMap requests, Finish then) {
+    void Defer(int64_t group_id, WorkerReplyMap requests, JobFinish then) {
       group = group_id;
       worker_requests = std::move(requests);
       finish = std::move(then);
     }
-  };
-  // A request waiting on the workers.
-  struct Job {
-    std::string peer;
-    std::shared_ptr<msgpack::object_handle> id;  // echoed; null when the request had none
-    std::string op;
-    int64_t group = 0;
-    std::set<int> waiting;
-    WorkerReplyMap replies;
-    Finish finish;
-    std::chrono::steady_clock::time_point start;
   };
   using Handler = void (RequestHandlers::*)(Call& call);
   struct Op {
@@ -136,13 +125,12 @@ class RequestHandlers {
 
   Group& FindGroup(const MsgpackValue& request, int64_t* group_id);
   std::string ConnectionOf(const std::string& peer) const;
-  // Takes the oldest request queued behind a group, releasing its bytes from the counts.
-  std::pair<std::string, std::string> PopQueued(Group& group);
   int64_t NewGroupHandle() const;
   // Refuses a make that would pass a limit on groups or envs.
   void CheckCapacity(const std::string& peer, int64_t count) const;
-  // A job's workers have all answered (or it failed): reply, then run the group's queue.
-  void Complete(uint64_t tag);
+  // A job's workers have all answered: reply, then run the group's queue.
+  void Complete(Job job);
+  // The job failed as a whole (its worker was lost, the server stops): the error is its reply.
   void Fail(uint64_t tag, const std::string& code, const std::string& message);
   void Release(int64_t group_id);
   // Forgets the group and tells its workers (no reply expected); requests queued behind it
@@ -161,16 +149,12 @@ class RequestHandlers {
   ReplySink sink_;
   ConnectionState connections_;
   std::map<int64_t, Group> groups_;
-  std::map<uint64_t, Job> jobs_;
-  std::deque<std::pair<std::string, std::string>> orphans_;  // (peer, payload)
-  uint64_t next_tag_ = 1;
+  GroupQueue queue_;                       // the requests waiting behind their groups' running ones
+  JobTable jobs_;                          // the requests waiting on the workers
+  std::deque<GroupQueue::Entry> orphans_;  // waited behind a group that was closed
   bool sequential_handles_ = false;
   mutable int64_t next_sequential_handle_ = 1;
   RequestStats stats_;
-  // Bytes of requests waiting behind their groups' running ones, per connection and in all
-  // (bounded like unread replies).
-  std::map<std::string, size_t> queued_request_bytes_;
-  size_t total_queued_request_bytes_ = 0;
 };
 
 }  // namespace barn

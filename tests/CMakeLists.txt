@@ -57,7 +57,7 @@ barn_add_tests(envs/faces barn_faces
   face_registry_test episode_policies_test)
 barn_add_tests(server barn_server
   wire_test env_host_test curve_auth_test request_handlers_test request_stats_test
-  worker_replies_test data_roots_test reply_ledger_test
+  worker_replies_test group_queue_test job_table_test data_roots_test reply_ledger_test
   connection_gate_test bind_endpoint_test)
 
 # The layering holds: a file that includes a header of a layer above its own, or of a

@@ -380,20 +380,10 @@ void NavigationEpisode::BoundedFeedbackCommand(double feedforward_linear,
                                                double feedback_angular, double* linear,
                                                double* angular) const {
   // The limits the planner plans within now (the tuner may have changed them).
-  double max_forward, max_backward, max_turn, acc_linear, acc_angular;
-  if (config_.planner == LocalPlannerKind::kDwa) {
-    max_forward = config_.dwa.max_vel_x;
-    max_backward = -config_.dwa.escape_vel;  // DWA backs up only at escape_vel
-    max_turn = std::max(config_.dwa.max_vel_theta, -config_.dwa.min_vel_theta);
-    acc_linear = config_.dwa.acc_lim_x;
-    acc_angular = config_.dwa.acc_lim_theta;
-  } else {
-    max_forward = config_.teb.max_vel_x;
-    max_backward = config_.teb.max_vel_x_backwards;
-    max_turn = config_.teb.max_vel_theta;
-    acc_linear = config_.teb.acc_lim_x;
-    acc_angular = config_.teb.acc_lim_theta;
-  }
+  const PlannerVelocityLimits limits = stack_->VelocityLimits();
+  double max_forward = limits.max_forward, max_backward = limits.max_backward;
+  double max_turn = limits.max_turn;
+  double acc_linear = limits.acc_linear, acc_angular = limits.acc_angular;
   if (!config_.rc50.feedback_limits) {
     // The ablation: the robot's limits alone, no acceleration bound.
     max_forward = max_backward = config_.robot.max_linear_velocity;

@@ -174,6 +174,24 @@ LocalPlan NavigationStack::PlanLocally(double now) {
   return plan;
 }
 
+PlannerVelocityLimits NavigationStack::VelocityLimits() const {
+  PlannerVelocityLimits limits;
+  if (config_.planner == LocalPlannerKind::kDwa) {
+    limits.max_forward = config_.dwa.max_vel_x;
+    limits.max_backward = -config_.dwa.escape_vel;  // DWA backs up only at escape_vel (< 0)
+    limits.max_turn = std::max(config_.dwa.max_vel_theta, -config_.dwa.min_vel_theta);
+    limits.acc_linear = config_.dwa.acc_lim_x;
+    limits.acc_angular = config_.dwa.acc_lim_theta;
+  } else {
+    limits.max_forward = config_.teb.max_vel_x;
+    limits.max_backward = config_.teb.max_vel_x_backwards;
+    limits.max_turn = config_.teb.max_vel_theta;
+    limits.acc_linear = config_.teb.acc_lim_x;
+    limits.acc_angular = config_.teb.acc_lim_theta;
+  }
+  return limits;
+}
+
 LocalPlan NavigationStack::PlanWithDwa() {
   DwaPlanInput input;
   input.robot = estimated_pose();

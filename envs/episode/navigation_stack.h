@@ -43,6 +43,16 @@ struct LocalPlan {
   TimedTrajectory trajectory;
 };
 
+// The velocity and acceleration limits the local planner plans within: what a correction
+// added to its command must stay inside (the compensation face's rc50 bound).
+struct PlannerVelocityLimits {
+  double max_forward = 0;   // m/s
+  double max_backward = 0;  // m/s, as a speed (0: the planner never backs up)
+  double max_turn = 0;      // rad/s, either way
+  double acc_linear = 0;    // m/s²
+  double acc_angular = 0;   // rad/s²
+};
+
 // What one of move_base's control cycles did, for the episode to carry out.
 struct MoveBaseCycle {
   // The local planner ran: its plan, and the pose it planned from. When move_base answered
@@ -94,6 +104,8 @@ class NavigationStack {
   bool PathBlocked() const;
   // One local planner cycle from the estimated state at `now` (s).
   LocalPlan PlanLocally(double now);
+  // The limits the local planner plans within now (the tuner may have changed them).
+  PlannerVelocityLimits VelocityLimits() const;
 
   // move_base (only when the configuration has it). Its planner thread at `now`: plans when
   // due (with move_base_timing: the plans that ended by `now` take effect, one due by `now`

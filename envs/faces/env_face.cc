@@ -4,7 +4,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "envs/episode/episode_render.h"
+
 namespace barn {
+
+EnvFace::EnvFace() = default;
+EnvFace::~EnvFace() = default;
+
+Image EnvFace::Render() {
+  const NavigationEpisode* current = episode();
+  if (!current) throw std::invalid_argument("render: the env was never reset");
+  if (!renderer_) renderer_ = std::make_unique<EpisodeRenderer>();
+  return renderer_->Render(*current);
+}
 
 WorldPicker::WorldPicker(const std::string& world_set, const std::optional<std::string>& data_dir)
     : set_(WorldSet::Parse(world_set, data_dir)) {}

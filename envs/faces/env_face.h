@@ -1,5 +1,5 @@
-// What both env faces share: the interface a server worker drives (reset, step), the info
-// record, and the seeded choice of worlds from a world set.
+// What both env faces share: the interface a server worker drives (reset, step, render), the
+// info record, and the seeded choice of worlds from a world set.
 #pragma once
 
 #include <cstdint>
@@ -11,12 +11,14 @@
 #include <variant>
 #include <vector>
 
+#include "common/image.h"
 #include "common/random.h"
 #include "envs/faces/env_spec.h"
 #include "worlds/world_set.h"
 
 namespace barn {
 
+class EpisodeRenderer;
 class NavigationEpisode;
 class Policy;
 
@@ -38,7 +40,10 @@ struct StepOutcome {
 
 class EnvFace {
  public:
-  virtual ~EnvFace() = default;
+  EnvFace();
+  virtual ~EnvFace();
+  EnvFace(const EnvFace&) = delete;
+  EnvFace& operator=(const EnvFace&) = delete;
   virtual const FaceSpec& spec() const = 0;
   // The number of worlds in the face's set (ResetOptions::world_index is below it).
   virtual int world_count() const = 0;
@@ -48,11 +53,17 @@ class EnvFace {
   // `action` has the spec's size; non-finite values are rejected (std::invalid_argument),
   // values outside [-1, 1] are clipped.
   virtual StepOutcome Step(const std::vector<float>& action, Observation* obs, Info* info) = 0;
-  // The navigation episode underneath (for rendering); null before the first reset.
+  // The navigation episode underneath; null before the first reset.
   virtual const NavigationEpisode* episode() const = 0;
+  // A top-down frame of the episode as it is now (episode_render.h; the world's picture is
+  // drawn once per world). Throws std::invalid_argument before the first reset.
+  Image Render();
   // Loads a frozen policy into the role the face offers for it (see each face). Throws
   // std::invalid_argument for a role the face does not have or a policy that does not fit.
   virtual void LoadPolicy(const std::string& role, std::shared_ptr<const Policy> policy) = 0;
+
+ private:
+  std::unique_ptr<EpisodeRenderer> renderer_;  // made at the first render
 };
 
 // Worlds of a set, chosen by the env's generator and cached once loaded.

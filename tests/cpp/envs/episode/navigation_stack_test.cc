@@ -114,6 +114,33 @@ TEST(NavigationStackTest, AFailedCycleComesBackAsMoveBasesStop) {
   EXPECT_EQ(stack.move_base_state(), MoveBaseState::kPlanning);
 }
 
+// The velocity limits are the running planner's, read when asked (a tuned parameter counts
+// at once); DWA backs up only at its escape speed.
+TEST(NavigationStackTest, VelocityLimitsAreTheRunningPlannersNow) {
+  const World world = OpenWorld({0, 10});
+  PipelineCounters counters;
+  NavigationConfig teb = ProfileConfig(Profile::kGazebo);
+  NavigationStack teb_stack(world, teb, 1, &counters, nullptr);
+  teb.teb.max_vel_x = 1.7;
+  const PlannerVelocityLimits t = teb_stack.VelocityLimits();
+  EXPECT_EQ(t.max_forward, 1.7);
+  EXPECT_EQ(t.max_backward, teb.teb.max_vel_x_backwards);
+  EXPECT_EQ(t.max_turn, teb.teb.max_vel_theta);
+  EXPECT_EQ(t.acc_linear, teb.teb.acc_lim_x);
+  EXPECT_EQ(t.acc_angular, teb.teb.acc_lim_theta);
+  NavigationConfig dwa = ProfileConfig(Profile::kGazebo, LocalPlannerKind::kDwa);
+  dwa.dwa.escape_vel = -0.1;
+  dwa.dwa.max_vel_theta = 1.0;
+  dwa.dwa.min_vel_theta = -1.2;  // the wider of the two directions bounds the turn
+  NavigationStack dwa_stack(world, dwa, 1, &counters, nullptr);
+  const PlannerVelocityLimits d = dwa_stack.VelocityLimits();
+  EXPECT_EQ(d.max_forward, dwa.dwa.max_vel_x);
+  EXPECT_EQ(d.max_backward, 0.1);
+  EXPECT_EQ(d.max_turn, 1.2);
+  EXPECT_EQ(d.acc_linear, dwa.dwa.acc_lim_x);
+  EXPECT_EQ(d.acc_angular, dwa.dwa.acc_lim_theta);
+}
+
 // With the obstacles back at every update, move_base runs out of patience, clears (each reset
 // runs at once inside the cycle) and, once the recoveries are used up, aborts and asks for a
 // zero velocity.

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "envs/episode/episode_render.h"
+#include "envs/faces/tuning_face.h"
+
 namespace barn {
 namespace {
 
@@ -65,6 +68,22 @@ TEST(EnvFaceTest, InfoIsCheckedAgainstTheSpecByKeyDtypeAndSize) {
   wrong_type[3].second = 1.0;
   refused(wrong_type, "('world') does not hold a");
   refused(Info(good.begin(), good.begin() + 3), "gives 3 info entries, its spec lists 4");
+}
+
+// A face renders its own episode: refused before the first reset, then the episode renderer's
+// frame of it, again after the episode moves on.
+TEST(EnvFaceTest, RendersItsEpisodeOnceReset) {
+  TuningFace face({{"world_set", std::string("gen:2:3")}});
+  EXPECT_THROW(face.Render(), std::invalid_argument);
+  Observation obs;
+  Info info;
+  face.Reset(4, {}, &obs, &info);
+  EpisodeRenderer reference;
+  EXPECT_EQ(face.Render().RgbBytes(), reference.Render(*face.episode()).RgbBytes());
+  face.Step({0.0f, 0.0f, 0.0f, 0.0f}, &obs, &info);
+  const Image moved = face.Render();
+  EXPECT_EQ(moved.width(), reference.view().width_px());
+  EXPECT_EQ(moved.RgbBytes(), reference.Render(*face.episode()).RgbBytes());
 }
 
 }  // namespace
