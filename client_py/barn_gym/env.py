@@ -67,7 +67,7 @@ def info_row(info: dict[str, Any], j: int) -> dict[str, Any]:
 
 class BarnEnv(gym.Env[dict[str, Any], Array]):
     """One server-side env of a face ("tuning", "compensation": the registered ids pass it).
-    kwargs: the face's config (see `barn-server`'s `spec` op or the README), a frozen policy
+    kwargs: the face's config (see `barn-server`'s `spec` op or docs/faces.md), a frozen policy
     file per role the face declares (`compensation_policy=`, `tuning_policy=`), and the
     client's own: `address` (endpoint or list; none = an auto-started local server),
     `timeout` (s), `server_workers`, `server_executable`."""

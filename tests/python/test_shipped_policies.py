@@ -1,5 +1,5 @@
 """The trained hierarchy shipped in the results (the paper run's policies per seed) still
-loads and drives barn-eval, as the README's example runs it: PT, RC and 2PT of every seed,
+loads and drives barn-eval, as docs/training.md's example runs it: PT, RC and 2PT of every seed,
 each policy on the face it was trained for."""
 
 import json

@@ -40,7 +40,7 @@ TimedElasticBand BandAlongPath(const Pose2& start, const std::vector<Point2>& pa
     // for the goal.
     const double c = std::cos(previous.yaw) + std::cos(goal.yaw);
     const double s = std::sin(previous.yaw) + std::sin(goal.yaw);
-    const double heading = !params.released ? std::atan2(goal.y - previous.y, goal.x - previous.x)
+    const double heading = !params.released   ? std::atan2(goal.y - previous.y, goal.x - previous.x)
                            : c == 0 && s == 0 ? 0.0
                                               : std::atan2(s, c);
     const Pose2 mid{(previous.x + goal.x) / 2, (previous.y + goal.y) / 2, heading};

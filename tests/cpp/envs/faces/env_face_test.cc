@@ -13,7 +13,7 @@
 namespace barn {
 namespace {
 
-// The action contract the README states: outside [-1, 1] clipped per component, a wrong
+// The action contract docs/client.md states: outside [-1, 1] clipped per component, a wrong
 // size or a non-finite component refused with its index.
 TEST(EnvFaceTest, ActionsAreClippedPerComponentAndNonFiniteOnesRefused) {
   EXPECT_EQ(CheckedAction({5.0f, -7.0f, 0.25f, -1.0f}, 4),
