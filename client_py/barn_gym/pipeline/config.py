@@ -141,6 +141,8 @@ class Td3Settings:
                                   "units ([-1, 1])", low=0.0, high=2.0)
     action_noise_final: float = setting(-1.0, "its std at the stage's end, reached linearly (negative: constant "
                                         "action_noise)", low=-1.0, high=2.0)
+    noise_hold: int = setting(1, "env steps one exploration draw is held for, per env, and drawn afresh when the "
+                              "env's episode ends (1: TD3's fresh draw every step)", low=1, high=1000)
     policy_delay: int = setting(2, "critic updates per actor update (TD3)", low=1, high=100)
     actor_starts: int = setting(0, "gradient steps that train the critics alone before the actor learns (0: "
                                 "both from the first)", low=0)
@@ -166,6 +168,18 @@ class TuningStageSettings(Td3Settings):
     init: str = setting("random", "the actor's start: random (TD3's initialisation) or fixed (its output layer "
                         "set to give the fixed stage's setting in every state, and to vary little with the state "
                         "at first)", choices=("random", "fixed"))
+    action: str = setting("absolute", "what the actor outputs: absolute (the face's action, the paper's) or "
+                          "residual (an offset from the fixed stage's setting, of at most residual_scale either "
+                          "way; the exported policy adds the setting back)", choices=("absolute", "residual"))
+    residual_scale: float = setting(0.25, "with action = residual: the largest offset, in action units (the action "
+                                    "box is [-1, 1]): a stated choice", low=0.01, high=2.0)
+    r_arrival: float = setting(20.0, "the tuning face's reward on reaching the goal (the paper's 20)",
+                               low=-10000.0, high=10000.0)
+    r_collision: float = setting(-20.0, "its reward on a collision (the paper's -20)", low=-10000.0, high=10000.0)
+    w_progress: float = setting(1.0, "its weight of the progress toward the goal, per m (the paper's 1)",
+                                low=-1000.0, high=1000.0)
+    step_penalty: float = setting(-1.0, "its reward added every 1 s step, so a timeout costs 100 of them (the "
+                                  "paper's -1)", low=-1000.0, high=1000.0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -318,6 +332,13 @@ def from_dict(raw: dict[str, Any], source: str = "config") -> Config:
         if settings.algo == "torchrl" and (settings.validate_every or settings.n_steps != 1):
             raise ConfigError(f"{source}: {stage}.algo: torchrl runs plain TD3 (no validate_every, n_steps 1); "
                               "use sb3")
+    for stage in ("pt", "pt2"):
+        settings = config.section(stage)
+        if settings.action == "residual" and settings.algo == "torchrl":
+            raise ConfigError(f"{source}: {stage}.action: residual actions train with sb3 only")
+    for key in ("action", "residual_scale"):
+        if getattr(config.pt2, key) != getattr(config.pt, key):
+            raise ConfigError(f"{source}: pt2.{key} must equal pt.{key} (pt2 starts from the pt weights)")
     if config.pt2.init != "random":
         raise ConfigError(f"{source}: pt2.init: pt2 starts from pt's weights (init applies to pt)")
     if config.pt2.observe != config.pt.observe:

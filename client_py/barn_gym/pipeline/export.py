@@ -10,6 +10,7 @@ import msgpack
 import numpy as np
 from torch import nn
 
+from barn_gym.pipeline.action_map import ActionMap
 from barn_gym.pipeline.features import InputSpec
 from barn_gym.wire import pack_array
 
@@ -62,11 +63,16 @@ def input_entry(spec: InputSpec, encoder: nn.Sequential | None) -> dict[str, Any
 
 
 def policy_bytes(face: str, face_config: dict[str, Any], inputs: list[InputSpec], encoder: nn.Sequential | None,
-                 actor: nn.Sequential) -> bytes:
-    """The policy file: inputs in order, then the actor, output in [-1, 1] as it is."""
+                 actor: nn.Sequential, action_map: ActionMap | None = None) -> bytes:
+    """The policy file: inputs in order, then the actor, its output the action as it is or,
+    with an action map (a residual tuner's), mapped by it."""
+    scale: float = 1.0
+    offset: float | dict[str, Any] = 0.0
+    if action_map is not None:
+        scale, offset = action_map.scale, array(action_map.offset)
     document = {
         "format": "barn-gym-policy", "version": 1, "face": face, "face_config": face_config,
         "inputs": [input_entry(spec, encoder) for spec in inputs],
-        "layers": dense_layers(actor), "output_scale": 1.0, "output_offset": 0.0,
+        "layers": dense_layers(actor), "output_scale": scale, "output_offset": offset,
     }
     return msgpack.packb(document, use_bin_type=True)

@@ -19,6 +19,7 @@ import torch
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
 from barn_gym._types import Array
+from barn_gym.pipeline.action_map import ActionMap
 
 SCAN = "obs:scan"
 
@@ -135,13 +136,18 @@ class FeatureVecEnv(VecEnvWrapper):
     of 5 steps with the time step in the state; the compensation face reports the end of a
     0.1 s window as a truncation (the navigation goes on), but the window's final state
     (step 5) is one the policy never acts in, so a critic bootstrapping from it reads a
-    value it was never trained on."""
+    value it was never trained on.
 
-    def __init__(self, venv: VecEnv, features: FeatureEncoder, fixed_length_episodes: bool = False) -> None:
+    `action_map`: the policy's outputs become the face's actions through it (a residual
+    tuner's, action_map.py); None: they are the actions."""
+
+    def __init__(self, venv: VecEnv, features: FeatureEncoder, fixed_length_episodes: bool = False,
+                 action_map: ActionMap | None = None) -> None:
         import gymnasium as gym
 
         self.features = features
         self.fixed_length_episodes = fixed_length_episodes
+        self.action_map = action_map
         space = gym.spaces.Box(-np.inf, np.inf, (features.size,), np.float32)
         super().__init__(venv, observation_space=space)
         self.last_raw: dict[str, Array] | None = None
@@ -151,6 +157,9 @@ class FeatureVecEnv(VecEnvWrapper):
         assert isinstance(obs, dict)
         self.last_raw = obs
         return self.features(obs)
+
+    def step_async(self, actions: Array) -> None:
+        self.venv.step_async(actions if self.action_map is None else self.action_map(actions))
 
     def step_wait(self) -> Any:
         obs, reward, done, infos = self.venv.step_wait()

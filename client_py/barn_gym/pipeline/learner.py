@@ -7,7 +7,9 @@
   own NStepReplayBuffer (a test holds them equal); this buffer samples with its own generator
   instead of NumPy's global one, which the learner's thread would share with the process.
 - **An exploration-noise schedule**: Gaussian noise whose std decays linearly over the stage
-  (APPLR's 0.2 → 0.05), drawn from the stage's own generator.
+  (APPLR's 0.2 → 0.05), drawn from the stage's own generator; a draw may be held for
+  several steps of an env (`noise_hold`), so that a tuner explores a setting for long
+  enough to change the run's outcome rather than jittering around its mean every second.
 - **Collection overlapped with learning**: each round of gradient steps runs in a thread
   while the envs step (the server's workers are other processes; the learner is torch on
   this one). The envs act with a copy of the actor taken when the round started (one
@@ -119,13 +121,20 @@ class ScheduledNoise(VectorizedActionNoise):
     """Gaussian exploration noise for n_envs envs whose std goes linearly from `start` to
     `final` as `progress` (0 at the stage's start, 1 at its end) advances; its own
     generator (SB3's vectorised noise would copy one generator per env, giving every env
-    the same draws)."""
+    the same draws). With `hold` > 1 each env keeps its draw (a unit normal, scaled by the
+    std of the moment) for `hold` steps, and draws afresh when its episode ends (SB3 resets
+    the noise of an env whose episode ended)."""
 
-    def __init__(self, start: float, final: float, width: int, n_envs: int, seed: int) -> None:
+    def __init__(self, start: float, final: float, width: int, n_envs: int, seed: int, hold: int = 1) -> None:
+        if hold < 1:
+            raise ValueError(f"hold must be >= 1, got {hold}")
         self.start, self.final, self.width = float(start), float(final), int(width)
         self.n_envs = int(n_envs)
         self.rng = np.random.default_rng(seed)
         self.progress = 0.0
+        self.hold = int(hold)
+        self.held = np.zeros((self.n_envs, self.width))  # each env's unit draw
+        self.age = np.full(self.n_envs, self.hold)        # steps it has acted; at hold: drawn afresh
 
     @property
     def sigma(self) -> float:
@@ -133,10 +142,30 @@ class ScheduledNoise(VectorizedActionNoise):
         return self.start + (self.final - self.start) * p
 
     def __call__(self) -> np.ndarray:
-        return self.rng.normal(0.0, self.sigma, size=(self.n_envs, self.width))
+        if self.hold == 1:
+            return self.rng.normal(0.0, self.sigma, size=(self.n_envs, self.width))
+        fresh = self.age >= self.hold
+        if fresh.any():
+            self.held[fresh] = self.rng.standard_normal((int(fresh.sum()), self.width))
+            self.age[fresh] = 0
+        self.age += 1
+        return self.sigma * self.held
 
     def reset(self, indices: Any = None) -> None:
-        pass  # no state between draws
+        """The envs' next step draws afresh (their episodes ended)."""
+        if indices is None:
+            self.age[:] = self.hold
+        else:
+            self.age[np.asarray(indices, dtype=int)] = self.hold
+
+    def state(self) -> dict[str, Any]:
+        """What a checkpoint keeps: the generator and the held draws."""
+        return {"rng": self.rng.bit_generator.state, "held": self.held.copy(), "age": self.age.copy()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self.rng.bit_generator.state = state["rng"]
+        if "held" in state:
+            self.held, self.age = np.array(state["held"]), np.array(state["age"])
 
     def __repr__(self) -> str:
         return f"ScheduledNoise({self.start} -> {self.final}, sigma={self.sigma:.3f})"

@@ -111,7 +111,7 @@ def build_model(venv: FeatureVecEnv, settings: Td3Settings, run: RunSettings, se
     train_freq, gradient_steps = train_schedule(venv.num_envs, settings.gradient_steps_ratio)
     final = settings.action_noise_final
     noise = ScheduledNoise(settings.action_noise, settings.action_noise if final < 0 else final, width,
-                           venv.num_envs, seed)
+                           venv.num_envs, seed, settings.noise_hold)
     return OverlappedTD3(
         "MlpPolicy", venv, learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
         learning_starts=settings.learning_starts, batch_size=settings.batch_size, tau=settings.tau,
@@ -148,7 +148,7 @@ def save_checkpoint(out: pathlib.Path, model: OverlappedTD3, callback: StageCall
     state.checkpoints += 1
     extras = {
         "num_timesteps": model.num_timesteps, "n_updates": model._n_updates, "episode_num": model._episode_num,
-        "rounds": model.rounds, "noise_rng": model.action_noise.rng.bit_generator.state,
+        "rounds": model.rounds, "noise": model.action_noise.state(),
         "torch_rng": torch.get_rng_state(), "numpy_rng": np.random.get_state(), "python_rng": random.getstate(),
         "rows": callback.rows, "reservoir": (callback.reservoir.rng.bit_generator.state,
                                              callback.reservoir.columns, callback.reservoir.seen),
@@ -188,7 +188,8 @@ def load_checkpoint(out: pathlib.Path, model: OverlappedTD3, callback: StageCall
     model.rounds = extras["rounds"]
     model.sync_behaviour()
     assert isinstance(model.action_noise, ScheduledNoise)
-    model.action_noise.rng.bit_generator.state = extras["noise_rng"]
+    model.action_noise.set_state(extras["noise"] if "noise" in extras else {"rng": extras["noise_rng"]})
+    model.action_noise.reset()  # the envs start new episodes: held draws are drawn afresh
     torch.set_rng_state(extras["torch_rng"])
     np.random.set_state(extras["numpy_rng"])
     random.setstate(extras["python_rng"])

@@ -94,7 +94,7 @@ STAGES: tuple[Stage, ...] = (
           _headroom_summary),
     Stage("pt", ("run", "pt", "validate"), ("vae", "fixed"), _TD3_WORLD_SETS, "td3", _td3_summary),
     Stage("rc", ("run", "rc", "validate"), ("vae", "pt"), _TD3_WORLD_SETS, "td3", _td3_summary),
-    Stage("pt2", ("run", "pt2", "validate"), ("vae", "rc", "pt"), _TD3_WORLD_SETS, "td3", _td3_summary),
+    Stage("pt2", ("run", "pt2", "validate"), ("vae", "fixed", "rc", "pt"), _TD3_WORLD_SETS, "td3", _td3_summary),
     Stage("eval", ("run", "eval", "headroom"), ("pt", "rc", "pt2", "fixed", "headroom"), (("eval", "world_set"),),
           "eval",
           _eval_summary),

@@ -23,6 +23,7 @@ import numpy as np
 import torch
 
 from barn_gym.pipeline import features as feat
+from barn_gym.pipeline.action_map import ActionMap
 from barn_gym.pipeline.config import Config, Td3Settings, TuningStageSettings
 from barn_gym.pipeline.envs import (
     COMPENSATION_ID,
@@ -56,7 +57,8 @@ class Td3Variant:
         return TUNING_ID if self.face == "tuning" else COMPENSATION_ID
 
 
-TUNING_FACE_KEYS = ("observe", "stuck_seconds", "timeout_terminates")
+TUNING_FACE_KEYS = ("observe", "stuck_seconds", "timeout_terminates", "r_arrival", "r_collision", "w_progress",
+                    "step_penalty")
 COMPENSATION_FACE_KEYS = ("w_effort", "reward_pose")
 VARIANTS = {
     "pt": Td3Variant("tuning", "fc10", {}, None, TUNING_FACE_KEYS),
@@ -65,12 +67,27 @@ VARIANTS = {
 }
 
 
+def fixed_action(root: pathlib.Path) -> list[float]:
+    """The fixed stage's setting as the tuning face's action."""
+    return [float(a) for a in json.loads(need(root, "fixed", "setting.json").read_text())["action"]]
+
+
+def action_map_of(root: pathlib.Path, settings: Td3Settings) -> ActionMap | None:
+    """A residual tuner's map from its outputs to the face's actions (around the fixed
+    setting); None for an absolute one and for the compensation stage."""
+    if getattr(settings, "action", "absolute") != "residual":
+        return None
+    assert isinstance(settings, TuningStageSettings)
+    return ActionMap.residual(fixed_action(root), settings.residual_scale)
+
+
 def initial_action(root: pathlib.Path, settings: Td3Settings, action_size: int) -> list[float] | None:
-    """The action the actor starts at in every state, as the stage's init asks: the fixed
-    stage's setting (pt, init = fixed), no feedback (rc, init = zero); None: TD3's own start."""
+    """The output the actor starts at in every state, as the stage's init asks: the fixed
+    stage's setting (pt, init = fixed; a residual tuner's zero), no feedback (rc, init =
+    zero); None: TD3's own start."""
     init = getattr(settings, "init", "random")
     if init == "fixed":
-        return [float(a) for a in json.loads(need(root, "fixed", "setting.json").read_text())["action"]]
+        return [0.0] * action_size if action_map_of(root, settings) else fixed_action(root)
     if init == "zero":
         return [0.0] * action_size
     return None
@@ -109,12 +126,14 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
             raise ValueError(f"the face's scan ({face_beams} beams clipped at {face_clip} m) is not the one the VAE "
                              f"was trained on ({beams} beams at {laser_clip} m)")
         features = feat.FeatureEncoder(inputs, encoder)
+        action_map = action_map_of(root, settings)
         # The controller's 0.1 s windows are the paper's fixed-length episodes (see
         # FeatureVecEnv); the tuning face's ends are the judge's (and the stuck ending).
-        venv = feat.FeatureVecEnv(raw_env, features, fixed_length_episodes=variant.face == "compensation")
+        venv = feat.FeatureVecEnv(raw_env, features, fixed_length_episodes=variant.face == "compensation",
+                                  action_map=action_map)
 
         def export(actor: torch.nn.Sequential) -> bytes:
-            return policy_bytes(variant.face, fc, inputs, encoder, copy.deepcopy(actor).cpu().eval())
+            return policy_bytes(variant.face, fc, inputs, encoder, copy.deepcopy(actor).cpu().eval(), action_map)
 
         validator = None
         if settings.validate_every > 0:
@@ -141,19 +160,22 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     finally:
         raw_env.close()
     actor = actor.cpu().eval()
-    data = policy_bytes(variant.face, fc, inputs, encoder, actor)
+    data = policy_bytes(variant.face, fc, inputs, encoder, actor, action_map)
     if best is not None and data != best:
         raise RuntimeError(f"{stage}: the best checkpoint's weights do not export to the validated policy")
 
     exact_features, exact_actor = features.exact(), copy.deepcopy(actor).double()
 
+    def mapped(outputs: np.ndarray) -> np.ndarray:
+        return outputs if action_map is None else action_map.raw(outputs)
+
     @torch.no_grad()
     def exact_forward(obs: dict[str, Any]) -> np.ndarray:
-        return exact_actor(torch.from_numpy(exact_features(obs))).numpy()
+        return mapped(exact_actor(torch.from_numpy(exact_features(obs))).numpy())
 
     @torch.no_grad()
     def float32_forward(obs: dict[str, Any]) -> np.ndarray:
-        return actor(torch.from_numpy(features(obs))).numpy()
+        return mapped(actor(torch.from_numpy(features(obs))).numpy())
 
     got = engine_outputs(data, check_inputs)
     difference = check_outputs(got, exact_forward(check_inputs), f"{stage} policy")

@@ -245,3 +245,33 @@ def test_without_the_training_extra_nothing_is_written(tiny, tmp_path, monkeypat
     with pytest.raises(SystemExit, match=r"training extra \(missing: torch, stable_baselines3\).*barn-gym\[train\]"):
         cli.main([str(tiny), "--out", str(out)])
     assert not out.exists()
+
+
+def test_a_residual_tuner_acts_around_the_fixed_setting_and_exports_its_map(tiny, tmp_path):
+    import msgpack
+    import numpy as np
+
+    from barn_gym.pipeline.policy_check import engine_outputs
+    from barn_gym.wire import unpack_array
+
+    path = tmp_path / "residual.toml"
+    options = '\naction = "residual"\nresidual_scale = 0.3\n'
+    path.write_text(TINY.replace("[pt]\n", '[pt]\ninit = "fixed"\nnoise_hold = 3\nstep_penalty = -0.1' + options)
+                    .replace("[pt2]\n", "[pt2]" + options))
+    out = tmp_path / "run"
+    cli.main([str(path), "--out", str(out), "--stages", "vae,fixed,pt,rc,pt2"])
+    setting = json.loads((out / "fixed" / "setting.json").read_text())["action"]
+    for stage in ("pt", "pt2"):
+        assert stage_record(out, stage)["policy_check_max_abs_difference"] <= 1e-5
+        data = (out / stage / "policy.msgpack").read_bytes()
+        document = msgpack.unpackb(data, raw=False)
+        assert document["output_scale"] == pytest.approx(0.3)
+        np.testing.assert_allclose(unpack_array(document["output_offset"]), setting, atol=1e-6)
+        # Whatever the state, the raw output stays within the scale of the setting.
+        inputs = dict(np.load(out / stage / "check_inputs.npz"))
+        raw = engine_outputs(data, inputs)
+        assert np.all(np.abs(raw - np.asarray(setting, np.float32)) <= 0.3 + 1e-5)
+    # The validations ran the exported (mapped) policy.
+    with open(out / "pt" / "validation.csv", newline="") as f:
+        assert len(list(csv.DictReader(f))) >= 2
+    assert "step_penalty = -0.1" in (out / "config.toml").read_text()

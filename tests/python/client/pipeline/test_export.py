@@ -13,6 +13,7 @@ from barn_paths import build_dir
 from torch import nn
 
 from barn_gym.pipeline import export
+from barn_gym.pipeline.action_map import ActionMap
 from barn_gym.pipeline.features import FeatureEncoder, InputSpec, compensation_inputs, tuning_inputs
 from barn_gym.pipeline.policy_check import PolicyMismatch, check_policy, engine_outputs
 
@@ -69,6 +70,22 @@ def test_a_tuning_policy_with_extra_inputs_round_trips():
     data = export.policy_bytes("tuning", {"tuned_params": ["max_vel_x", "max_vel_theta", "weight_obstacle",
                                                            "inflation_radius"]}, inputs, encoder, actor)
     assert check_policy(data, random_obs(rng, inputs), torch_forward(inputs, encoder, actor), "t") <= 1e-5
+
+
+def test_a_residual_tuner_exports_its_map_and_the_engine_applies_it():
+    rng = np.random.default_rng(5)
+    encoder = random_mlp(rng, [720, 16, 4], [nn.ELU, nn.Identity])
+    inputs = tuning_inputs(2.0, 720, [], 4)
+    actor = random_mlp(rng, [4, 16, 4], [nn.ReLU, nn.Tanh])
+    action_map = ActionMap.residual([0.4, -0.1, 0.2, 1.0], 0.25)
+    data = export.policy_bytes("tuning", {}, inputs, encoder, actor, action_map)
+    document = msgpack.unpackb(data, raw=False)
+    assert document["output_scale"] == 0.25
+    forward = torch_forward(inputs, encoder, actor)
+    obs = random_obs(rng, inputs)
+    assert check_policy(data, obs, lambda o: action_map.raw(forward(o)), "residual") <= 1e-5
+    with pytest.raises(PolicyMismatch):  # the map is part of what the file computes
+        check_policy(data, obs, forward, "residual")
 
 
 def test_what_the_engine_cannot_run_is_refused():

@@ -94,6 +94,30 @@ def test_the_noise_decays_linearly_and_differs_between_envs():
     assert draws.shape == (3, 2) and len({tuple(row) for row in draws}) == 3
 
 
+def test_held_noise_keeps_each_envs_draw_until_its_hold_or_its_episode_ends():
+    noise = ScheduledNoise(0.2, 0.2, width=2, n_envs=2, seed=4, hold=3)
+    first = noise()
+    assert np.array_equal(noise(), first) and np.array_equal(noise(), first)
+    fourth = noise()  # both envs' draws were held for 3 steps
+    assert not np.any(fourth == first)
+    noise.reset([1])  # env 1's episode ended: it draws afresh, env 0 holds on
+    fifth = noise()
+    assert np.array_equal(fifth[0], fourth[0]) and not np.any(fifth[1] == fourth[1])
+    noise.progress, noise.final = 1.0, 0.1  # held draws follow the std of the moment
+    np.testing.assert_allclose(noise(), fifth / 2)
+    restored = ScheduledNoise(0.2, 0.1, width=2, n_envs=2, seed=99, hold=3)
+    restored.set_state(noise.state())
+    restored.progress = 1.0
+    assert np.array_equal(restored(), noise())
+
+
+def test_noise_held_for_one_step_is_the_plain_schedule():
+    plain = np.random.default_rng(8).normal(0.0, 0.2, size=(3, 2))
+    assert np.array_equal(ScheduledNoise(0.2, 0.05, width=2, n_envs=3, seed=8, hold=1)(), plain)
+    with pytest.raises(ValueError, match="hold"):
+        ScheduledNoise(0.2, 0.05, width=2, n_envs=3, seed=8, hold=0)
+
+
 def train(overlap, seed=3):
     torch.manual_seed(seed)
     env = DummyVecEnv([lambda: gym.make("Pendulum-v1") for _ in range(2)])
