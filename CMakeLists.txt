@@ -98,7 +98,8 @@ barn_add_library(barn_common common
   DEPENDS ZLIB::ZLIB PNG::PNG msgpackc-cxx CLI11::CLI11)
 # World model, BARN dataset loader, generator, difficulty metrics, world sets.
 barn_add_library(barn_worlds worlds
-  SOURCES occupancy_grid.cc world.cc sdf_world_file.cc reference_path.cc barn_dataset.cc
+  SOURCES occupancy_grid.cc moving_obstacle.cc world.cc sdf_world_file.cc reference_path.cc barn_dataset.cc
+          dyna_generator.cc
           astar_path.cc world_generator.cc difficulty_metrics.cc world_set.cc world_render.cc
   DEPENDS barn_common tinyxml2::tinyxml2 ZLIB::ZLIB)
 # The robot: parameters, drive model, Box2D physics, laser, and what localises it (wheel

@@ -71,10 +71,14 @@ size_t ReplyBytesPerEnv(const FaceSpec& spec) {
 }
 constexpr size_t kReplyOverheadBytes = 4096;  // keys, dtypes, shapes of a reply's arrays
 
-// The bytes of one render frame (RGB, the renderer's fixed view).
+// The bytes of one render frame at most (RGB; BARN's view or the dynamic arena's).
 size_t FrameBytes() {
-  const WorldView view;
-  return static_cast<size_t>(view.width_px()) * static_cast<size_t>(view.height_px()) * 3;
+  size_t bytes = 0;
+  for (const WorldView& view : {WorldView{}, kDynaArenaView}) {
+    bytes = std::max(
+        bytes, static_cast<size_t>(view.width_px()) * static_cast<size_t>(view.height_px()) * 3);
+  }
+  return bytes;
 }
 
 // A field holding an array (copied into the reply).

@@ -31,7 +31,7 @@ barn_add_tests(common barn_common random_test npy_test image_test msgpack_value_
 barn_add_tests(worlds barn_worlds
   occupancy_grid_test sdf_world_file_test reference_path_test barn_dataset_test astar_path_test
   world_generator_test difficulty_metrics_align_test world_align_test world_set_test
-  world_render_test)
+  world_render_test moving_obstacle_test dyna_generator_test)
 barn_add_tests(envs/robot barn_robot
   drive_model_test physics_world_test physics_deterministic_test laser_scanner_test
   wheel_odometry_test imu_test ekf_localizer_test)
@@ -51,7 +51,8 @@ barn_add_tests(envs/planning/move_base barn_move_base planner_thread_test move_b
 barn_add_tests(envs/episode barn_episode
   parameter_registry_test navigation_stack_test infeasible_spans_test navigation_episode_test
   gazebo_profile_test
-  evaluation_deterministic_test episode_render_test runs_picture_test dwa_episode_test navigation_config_test)
+  evaluation_deterministic_test episode_render_test runs_picture_test dwa_episode_test dyna_episode_test
+  navigation_config_test)
 barn_add_tests(envs/faces barn_faces
   env_spec_test env_face_test tuning_face_test compensation_face_test policy_test frozen_policies_test
   face_registry_test episode_policies_test)

@@ -35,11 +35,12 @@ WorldSet OpenSet(const Arguments& args) {
 
 int List(const Arguments& args) {
   const WorldSet set = OpenSet(args);
-  std::printf("%-12s %9s %14s %10s\n", "world", "cylinders", "path_length_m", "t_opt_s");
+  std::printf("%-12s %9s %7s %14s %10s\n", "world", "cylinders", "moving", "path_length_m",
+              "t_opt_s");
   for (int i = 0; i < set.size(); ++i) {
     const World world = set.Load(i);
-    std::printf("%-12s %9zu %14.3f %10.3f\n", world.id.c_str(), world.cylinders.size(),
-                world.path.length, world.path.optimal_time);
+    std::printf("%-12s %9zu %7zu %14.3f %10.3f\n", world.id.c_str(), world.cylinders.size(),
+                world.moving.size(), world.path.length, world.path.optimal_time);
   }
   return 0;
 }
@@ -65,7 +66,16 @@ int Show(const Arguments& args) {
   std::printf("start (%.3f, %.3f) m, yaw %.3f rad; goal (%.3f, %.3f) m, radius %.2f m\n",
               world.start.x, world.start.y, world.start.yaw, world.goal.x, world.goal.y,
               world.goal_radius);
-  std::printf("cylinders %zu, wall faces %zu\n", world.cylinders.size(), world.walls.size());
+  std::printf("cylinders %zu, wall faces %zu, moving obstacles %zu\n", world.cylinders.size(),
+              world.walls.size(), world.moving.size());
+  for (size_t i = 0; i < world.moving.size(); ++i) {
+    const ObstacleTrajectory& path = world.moving[i].trajectory;
+    std::printf("  moving %zu: radius %.2f m, %s loop of %.2f s through", i, world.moving[i].radius,
+                MotionLawName(path.law()), path.period());
+    for (size_t k = 0; k < path.points().size(); ++k)
+      std::printf(" (%.2f, %.2f)@%.2f", path.points()[k].x, path.points()[k].y, path.times()[k]);
+    std::printf("\n");
+  }
   std::printf("reference path: %zu cells, length %.3f m, optimal time %.3f s\n",
               world.path.cells.size(), world.path.length, world.path.optimal_time);
   if (world.grid) {
@@ -151,7 +161,8 @@ int main(int argc, char** argv) {
   Arguments args;
   app.add_option("--worlds", args.worlds,
                  "world set: default (embedded generated worlds), barn:all, barn:test, "
-                 "barn:train, barn:val, barn:fit, barn:N[,M...], gen:SEED:COUNT")
+                 "barn:train, barn:val, barn:fit, barn:N[,M...], gen:SEED:COUNT, "
+                 "dyna:LEVEL:SEED:COUNT[:linear], dyna:all")
       ->capture_default_str();
   app.add_option("--data", args.data_dir, "the BARN dataset (default $BARN_DATA_DIR)");
   app.require_subcommand(0, 1);

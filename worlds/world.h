@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/geometry.h"
+#include "worlds/moving_obstacle.h"
 #include "worlds/occupancy_grid.h"
 #include "worlds/reference_path.h"
 
@@ -17,9 +18,10 @@ inline constexpr Point2 kBarnGoal{-2.25, 13.0};
 inline constexpr double kBarnGoalRadius = 1.0;  // m
 
 struct World {
-  std::string id;                   // e.g. "barn:17" or "gen:7:3"
-  std::vector<Cylinder> cylinders;  // every obstacle cylinder, containment walls included
-  std::vector<WallSegment> walls;   // straight wall faces (BARN's walls are cylinder rows)
+  std::string id;                      // e.g. "barn:17", "gen:7:3" or "dyna:easy:0:4"
+  std::vector<Cylinder> cylinders;     // every static obstacle cylinder, containment walls included
+  std::vector<WallSegment> walls;      // straight wall faces (BARN's walls are cylinder rows)
+  std::vector<MovingObstacle> moving;  // moving cylinders (dynamic worlds; none in BARN)
   Pose2 start = kBarnStartPose;
   Point2 goal = kBarnGoal;
   double goal_radius = kBarnGoalRadius;  // m

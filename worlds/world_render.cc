@@ -15,6 +15,14 @@ Image RenderWorld(const World& world, const WorldView& view) {
     image.DrawLine(view.PixelX(wall.a.x), view.PixelY(wall.a.y), view.PixelX(wall.b.x),
                    view.PixelY(wall.b.y), 3, kObstacleColor);
   }
+  // Each moving obstacle's loop, sampled every 0.05 s (the jump back to its start is not drawn).
+  for (const MovingObstacle& obstacle : world.moving) {
+    const ObstacleTrajectory& path = obstacle.trajectory;
+    std::vector<Point2> points;
+    for (double t = 0; t < path.period(); t += 0.05) points.push_back(path.At(t));
+    points.push_back(path.points().back());
+    DrawPolyline(image, view, points, 2, kMovingPathColor);
+  }
   // The path is drawn through the cylinder-cell centres, where it lies among the
   // obstacles (the scoring frame of run.py is offset by one cell and only sets the length).
   std::vector<Point2> path{{world.start.x, world.start.y}};

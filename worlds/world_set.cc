@@ -40,6 +40,38 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
     set.gen_count_ = static_cast<int>(count);
     return set;
   }
+  if (name.rfind("dyna:", 0) == 0) {
+    std::vector<std::string> parts;
+    size_t start = 5;
+    while (true) {
+      const size_t colon = name.find(':', start);
+      parts.push_back(
+          name.substr(start, colon == std::string::npos ? std::string::npos : colon - start));
+      if (colon == std::string::npos) break;
+      start = colon + 1;
+    }
+    if (!parts.empty() && (parts.back() == "linear" || parts.back() == "spline")) {
+      set.law_ = ParseMotionLaw(parts.back());
+      parts.pop_back();
+    }
+    if (parts.size() == 1 && parts[0] == "all") {
+      for (DynaLevel level : {DynaLevel::kEasy, DynaLevel::kMedium, DynaLevel::kHard})
+        set.dyna_.push_back({level, 0, 20});
+      return set;
+    }
+    if (parts.size() != 3) Invalid(name, "expected dyna:LEVEL:SEED:COUNT[:linear] or dyna:all");
+    DynaLevel level;
+    try {
+      level = ParseDynaLevel(parts[0]);
+    } catch (const std::invalid_argument& error) {
+      Invalid(name, error.what());
+    }
+    const uint64_t seed = ParseUnsigned(parts[1], name, "SEED");
+    const uint64_t count = ParseUnsigned(parts[2], name, "COUNT");
+    if (count < 1 || count > 1000000) Invalid(name, "COUNT must be in [1, 1000000]");
+    set.dyna_.push_back({level, seed, static_cast<int>(count)});
+    return set;
+  }
   if (name.rfind("barn:", 0) == 0) {
     set.is_barn_ = true;
     const std::string which = name.substr(5);
@@ -86,7 +118,25 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
   Invalid(name,
           "unknown set; expected barn:all, barn:test, barn:train, barn:val, barn:fit, "
           "barn:N[,M...], "
-          "gen:SEED:COUNT or default");
+          "gen:SEED:COUNT, dyna:LEVEL:SEED:COUNT[:linear], dyna:all or default");
+}
+
+int WorldSet::size() const {
+  if (is_barn_) return static_cast<int>(barn_indices_.size());
+  if (!dyna_.empty()) {
+    int total = 0;
+    for (const DynaPart& part : dyna_) total += part.count;
+    return total;
+  }
+  return gen_count_;
+}
+
+std::pair<const WorldSet::DynaPart*, int> WorldSet::DynaAt(int position) const {
+  for (const DynaPart& part : dyna_) {
+    if (position < part.count) return {&part, position};
+    position -= part.count;
+  }
+  throw std::out_of_range("world position outside the set");  // WorldId checked the range
 }
 
 std::string WorldSet::WorldId(int position) const {
@@ -95,12 +145,21 @@ std::string WorldSet::WorldId(int position) const {
                             "' of " + std::to_string(size()) + " worlds");
   }
   if (is_barn_) return "barn:" + std::to_string(barn_indices_[position]);
+  if (!dyna_.empty()) {
+    const auto [part, index] = DynaAt(position);
+    return std::string("dyna:") + DynaLevelName(part->level) + ":" + std::to_string(part->seed) +
+           ":" + std::to_string(index) + (law_ == MotionLaw::kLinear ? ":linear" : "");
+  }
   return "gen:" + std::to_string(gen_seed_) + ":" + std::to_string(position);
 }
 
 World WorldSet::Load(int position) const {
   WorldId(position);  // bounds check with a clear message
   if (is_barn_) return BarnDataset(data_dir_).Load(barn_indices_[position]);
+  if (!dyna_.empty()) {
+    const auto [part, index] = DynaAt(position);
+    return GenerateDynaWorld(part->level, part->seed, index, law_);
+  }
   return GeneratedWorldModel(gen_seed_, position);
 }
 

@@ -4,6 +4,9 @@
 //   barn:val    1, 7, ..., 295: 50 of barn:train held out for validation
 //   barn:fit    barn:train without barn:val (200)
 //   gen:SEED:COUNT  COUNT generated worlds   default     the embedded default (gen:0:50)
+//   dyna:LEVEL:SEED:COUNT[:linear]  COUNT generated dynamic worlds (DynaBARN family, level
+//               easy, medium or hard; obstacles on Gazebo's spline paths, or straight ones)
+//   dyna:all    20 worlds of each level (dyna:easy:0:20, dyna:medium:0:20, dyna:hard:0:20)
 #pragma once
 
 #include <cstdint>
@@ -11,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "worlds/dyna_generator.h"
 #include "worlds/world.h"
 
 namespace barn {
@@ -26,7 +30,7 @@ class WorldSet {
   static WorldSet Parse(const std::string& name, const std::optional<std::string>& data_dir);
 
   const std::string& name() const { return name_; }
-  int size() const { return static_cast<int>(is_barn_ ? barn_indices_.size() : gen_count_); }
+  int size() const;
   // The world's id without loading it, e.g. "barn:6" or "gen:0:3".
   std::string WorldId(int position) const;
   // Loads or generates the world at `position` (0-based within the set).
@@ -39,6 +43,16 @@ class WorldSet {
   std::vector<int> barn_indices_;
   uint64_t gen_seed_ = 0;
   int gen_count_ = 0;
+  // Dynamic worlds: one (level, seed, count) run of indexes per part, in order.
+  struct DynaPart {
+    DynaLevel level;
+    uint64_t seed;
+    int count;
+  };
+  std::vector<DynaPart> dyna_;
+  MotionLaw law_ = MotionLaw::kSpline;
+  // The part and the index within it of a dynamic set's world.
+  std::pair<const DynaPart*, int> DynaAt(int position) const;
 };
 
 // World `index` of generated set `seed` as a full world (id "gen:SEED:INDEX").

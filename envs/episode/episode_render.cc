@@ -23,11 +23,17 @@ Point2 RobotToWorld(const Pose2& pose, double x, double y) {
 Image EpisodeRenderer::Render(const NavigationEpisode& episode) {
   const World& world = episode.world();
   if (cached_world_id_.empty() || cached_world_id_ != world.id) {
+    if (!fixed_view_) view_ = ViewOf(world);
     background_ = RenderWorld(world, view_);
     cached_world_id_ = world.id;
   }
   Image image = background_;
   const double ppm = view_.pixels_per_meter;
+  for (size_t i = 0; i < world.moving.size(); ++i) {
+    const Point2 p = episode.moving_obstacle_positions()[i];
+    image.FillCircle(view_.PixelX(p.x), view_.PixelY(p.y), world.moving[i].radius * ppm,
+                     kMovingObstacleColor);
+  }
   DrawPolyline(image, view_, episode.trajectory(), 2, kTrajectoryColor);
   DrawPolyline(image, view_, episode.global_plan(), 2, kGlobalPlanColor);
   if (const TimedTrajectory* band = episode.band()) {

@@ -34,7 +34,8 @@ void WriteRunsPicture(const World& world, const std::vector<RunPicture>& runs,
     if (ch == ':') ch = '_';
   }
   std::filesystem::create_directories(dir);
-  RenderRuns(world, runs).WritePng((std::filesystem::path(dir) / (name + ".png")).string());
+  RenderRuns(world, runs, ViewOf(world))
+      .WritePng((std::filesystem::path(dir) / (name + ".png")).string());
 }
 
 using Json = nlohmann::ordered_json;  // keys in the order written

@@ -62,6 +62,17 @@ JackalParams DrivenRobot(const NavigationConfig& config) {
 // the roadmap's stream is the stack's) and the costmap update's phase (costmap_phase only).
 constexpr uint64_t kImuStream = 0x494d55;
 constexpr uint64_t kCostmapPhaseStream = 0x434d5048;
+// And the moving obstacles' loop time at the episode's start (dynamic worlds only): in Gazebo
+// the obstacles' animations start when the world loads, some time before the run does.
+constexpr uint64_t kObstacleOriginStream = 0x4f425354;
+
+// Uniform over the longest loop: every phase of the obstacles' motion is as likely.
+double ObstacleTimeOrigin(const World& world, uint64_t seed) {
+  double longest = 0;
+  for (const MovingObstacle& obstacle : world.moving)
+    longest = std::max(longest, obstacle.trajectory.period());
+  return longest > 0 ? Random(MixSeed(seed, kObstacleOriginStream)).Uniform() * longest : 0.0;
+}
 
 // `pose`, given in the frame where the robot stood at `from`, carried onto the robot
 // standing at `onto` instead: the same motion relative to the robot.
@@ -83,7 +94,8 @@ NavigationEpisode::NavigationEpisode(const World& world, const NavigationConfig&
                                      uint64_t seed)
     : world_(world), config_(config), random_(seed) {
   config_.Validate();
-  physics_ = std::make_unique<PhysicsWorld>(world_, DrivenRobot(config_), world_.start);
+  physics_ = std::make_unique<PhysicsWorld>(world_, DrivenRobot(config_), world_.start,
+                                            ObstacleTimeOrigin(world_, seed));
   laser_ = std::make_unique<LaserScanner>(world_, config_.laser);
   stack_ = std::make_unique<NavigationStack>(world_, config_, seed, &counters_, physics_.get());
   const double step = config_.robot.physics_step;
@@ -152,6 +164,7 @@ void NavigationEpisode::BeginStep() {
   if (k % laser_every_ == 0) {
     ++counters_.laser_scans;
     scan_pose_ = physics_->robot_pose();
+    if (!world_.moving.empty()) scan_obstacles_ = physics_->moving_obstacle_positions();
     if (config_.laser_noise)
       laser_->DrawNoise(random_, scan_noise_);
     else
@@ -246,6 +259,7 @@ void NavigationEpisode::ApplyChangedParameters() {
 
 const std::vector<float>& NavigationEpisode::scan() const {
   if (!scan_cast_) {
+    if (!world_.moving.empty()) laser_->SetMovingObstacles(scan_obstacles_);
     laser_->Scan(scan_pose_, scan_);
     laser_->AddNoise(scan_noise_, scan_);
     scan_cast_ = true;

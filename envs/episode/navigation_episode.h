@@ -126,6 +126,10 @@ class NavigationEpisode {
   const World& world() const { return world_; }
   const NavigationConfig& config() const { return config_; }
   Pose2 robot_pose() const { return physics_->robot_pose(); }  // the true pose
+  // Where the world's moving obstacles are now (empty in a static world).
+  const std::vector<Point2>& moving_obstacle_positions() const {
+    return physics_->moving_obstacle_positions();
+  }
   BodyTwist robot_twist() const { return physics_->robot_twist(); }
   // What the stack believes: the EKF's pose and twist in the odom frame (the truth when
   // odometry_frame is off). Controllers, faces' observations and the tracking error use it.
@@ -216,6 +220,7 @@ class NavigationEpisode {
   mutable bool scan_cast_ = true;
   bool has_scan_ = false;
   Pose2 scan_pose_;
+  std::vector<Point2> scan_obstacles_;  // the moving obstacles where they were at the scan
   std::vector<double> scan_noise_;
   long last_global_plan_step_ = -1;
   struct PendingPlan {

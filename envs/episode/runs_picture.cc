@@ -85,7 +85,8 @@ Image RenderRuns(const World& world, const std::vector<RunPicture>& runs, const 
   Key(image, x, y, kGoalColor, true, "goal");
   y += kLineHeight;
   x = Key(image, kMargin, y, kObstacleColor, true, "obstacle");
-  Key(image, x, y, kCollisionColor, true, "first contact");
+  x = Key(image, x, y, kCollisionColor, true, "first contact");
+  if (!world.moving.empty()) Key(image, x, y, kMovingPathColor, false, "moving obstacle path");
   return image;
 }
 

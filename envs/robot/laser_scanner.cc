@@ -41,11 +41,30 @@ LaserScanner::LaserScanner(const World& world, const LaserParams& params)
     cy_.push_back(cylinder.center.y);
     radius_.push_back(cylinder.radius);
   }
+  moving_first_ = cx_.size();
+  for (const MovingObstacle& obstacle : world.moving) {
+    const Point2 start = obstacle.trajectory.At(0.0);
+    cx_.push_back(start.x);
+    cy_.push_back(start.y);
+    radius_.push_back(obstacle.radius);
+  }
   const double increment = params_.angle_increment();
   for (int i = 0; i < params_.beams; ++i) {
     const double angle = params_.angle_min + i * increment;
     beam_cos_.push_back(std::cos(angle));
     beam_sin_.push_back(std::sin(angle));
+  }
+}
+
+void LaserScanner::SetMovingObstacles(const std::vector<Point2>& positions) {
+  if (positions.size() != cx_.size() - moving_first_) {
+    throw std::invalid_argument(
+        "the laser's world has " + std::to_string(cx_.size() - moving_first_) +
+        " moving obstacles, got " + std::to_string(positions.size()) + " positions");
+  }
+  for (size_t i = 0; i < positions.size(); ++i) {
+    cx_[moving_first_ + i] = positions[i].x;
+    cy_[moving_first_ + i] = positions[i].y;
   }
 }
 

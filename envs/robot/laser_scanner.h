@@ -1,6 +1,6 @@
 // The Hokuyo UST-10 on the Jackal as BARN runs it: 720 beams over 270 degrees, 0.1-30 m,
 // mounted 0.055 m ahead of the centre. Ranges are exact ray-circle and ray-segment
-// intersections with the world's obstacles.
+// intersections with the world's obstacles, the moving ones where they were at the scan.
 #pragma once
 
 #include <cmath>
@@ -19,6 +19,9 @@ class LaserScanner {
   LaserScanner(const World& world, const LaserParams& params);
 
   const LaserParams& params() const { return params_; }
+  // Where the world's moving obstacles are for the scans that follow (their count, in the
+  // world's order; throws std::invalid_argument otherwise).
+  void SetMovingObstacles(const std::vector<Point2>& positions);
 
   // Exact ranges (m) for the robot at `robot_pose`, beam i at angle_min + i * increment.
   // `ranges` is resized to params().beams.
@@ -44,7 +47,9 @@ class LaserScanner {
 
   LaserParams params_;
   // Cylinders as structure-of-arrays so the per-cylinder culling pass vectorises.
+  // The moving obstacles come after the static ones (from moving_first_ on).
   std::vector<double> cx_, cy_, radius_;
+  size_t moving_first_ = 0;
   std::vector<WallSegment> walls_;
   std::vector<double> beam_cos_, beam_sin_;  // beam directions in the sensor frame
   // Scratch space; mutable so that Scan stays const (use one scanner per thread).

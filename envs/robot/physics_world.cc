@@ -46,8 +46,12 @@ class PhysicsWorld::ContactRecorder : public b2ContactListener {
   PhysicsWorld* owner_;
 };
 
-PhysicsWorld::PhysicsWorld(const World& world, const JackalParams& params, Pose2 start)
-    : params_(params), center_of_mass_(params.CenterOfMass()), drive_(params) {
+PhysicsWorld::PhysicsWorld(const World& world, const JackalParams& params, Pose2 start,
+                           double obstacle_time_origin)
+    : params_(params),
+      center_of_mass_(params.CenterOfMass()),
+      drive_(params),
+      obstacle_time_origin_(obstacle_time_origin) {
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   recorder_ = std::make_unique<ContactRecorder>(this);
   world_->SetContactListener(recorder_.get());
@@ -66,6 +70,19 @@ PhysicsWorld::PhysicsWorld(const World& world, const JackalParams& params, Pose2
                      b2Vec2(static_cast<float>(wall.b.x), static_cast<float>(wall.b.y)));
     ground->CreateFixture(&edge, 0.0f);
   }
+
+  for (const MovingObstacle& obstacle : world.moving) {
+    b2BodyDef body_def;
+    body_def.type = b2_kinematicBody;
+    body_def.allowSleep = false;
+    b2Body* body = world_->CreateBody(&body_def);
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(obstacle.radius);
+    body->CreateFixture(&circle, 0.0f);
+    trajectories_.push_back(obstacle.trajectory);
+    moving_.push_back(body);
+  }
+  PlaceMovingObstacles();
 
   b2BodyDef robot_def;
   robot_def.type = b2_dynamicBody;
@@ -109,6 +126,24 @@ void PhysicsWorld::Step() {
   ++steps_;
   // The time is a step count times the step, so it never drifts by accumulated rounding.
   time_ = static_cast<double>(steps_) * dt;
+  if (!moving_.empty()) PlaceMovingObstacles();
+}
+
+void PhysicsWorld::PlaceMovingObstacles() {
+  const double dt = params_.physics_step, t = obstacle_time();
+  moving_positions_.resize(moving_.size());
+  for (size_t i = 0; i < moving_.size(); ++i) {
+    const ObstacleTrajectory& trajectory = trajectories_[i];
+    const Point2 now = trajectory.At(t), next = trajectory.At(t + dt);
+    // Across the end of its loop an obstacle jumps back to its start: no velocity then.
+    const bool wraps =
+        std::floor((t + dt) / trajectory.period()) != std::floor(t / trajectory.period());
+    moving_[i]->SetTransform(b2Vec2(static_cast<float>(now.x), static_cast<float>(now.y)), 0.0f);
+    moving_[i]->SetLinearVelocity(wraps ? b2Vec2(0.0f, 0.0f)
+                                        : b2Vec2(static_cast<float>((next.x - now.x) / dt),
+                                                 static_cast<float>((next.y - now.y) / dt)));
+    moving_positions_[i] = now;
+  }
 }
 
 void PhysicsWorld::Advance(double seconds) {

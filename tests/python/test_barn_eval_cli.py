@@ -27,6 +27,22 @@ def run(exe, *args, check=True, env=None):
     return result
 
 
+def test_dynamic_worlds_are_evaluated_scored_and_drawn(barn_eval, tmp_path):
+    out, render = tmp_path / "dyna.json", tmp_path / "pictures"
+    run(barn_eval, "--worlds", "dyna:easy:2:2", "--runs", "2", "--out", out, "--render", render, "--quiet")
+    report = json.loads(out.read_text())
+    assert [w["world"] for w in report["worlds"]] == ["dyna:easy:2:0", "dyna:easy:2:1"]
+    for world in report["worlds"]:
+        for r in world["runs"]:
+            # BARN's score with the 20 m start-goal distance: T_opt 10 s, T clipped to [20, 80] s.
+            expected = 10.0 / min(max(r["time"], 20.0), 80.0) if r["success"] else 0.0
+            assert r["score"] == pytest.approx(expected)
+    assert sorted(p.name for p in render.iterdir()) == ["dyna_easy_2_0.png", "dyna_easy_2_1.png"]
+    again = tmp_path / "again.json"
+    run(barn_eval, "--worlds", "dyna:easy:2:2", "--runs", "2", "--out", again, "--quiet")
+    assert json.loads(again.read_text())["worlds"] == report["worlds"]  # bit for bit from the seed
+
+
 def test_report_has_the_documented_schema_and_averages(barn_eval, tmp_path):
     out = tmp_path / "report.json"
     result = run(barn_eval, "--worlds", "gen:3:3", "--runs", 2, "--jobs", 2, "--out", out,

@@ -79,5 +79,32 @@ TEST(WorldSetTest, BadNamesAreRejectedWithTheReason) {
   EXPECT_THROW(WorldSet::Parse("gen:1:2", std::nullopt).Load(2), std::out_of_range);
 }
 
+TEST(WorldSetTest, DynamicSetsNameTheirLevelSeedAndLaw) {
+  const WorldSet easy = WorldSet::Parse("dyna:easy:3:4", std::nullopt);
+  ASSERT_EQ(easy.size(), 4);
+  EXPECT_EQ(easy.WorldId(2), "dyna:easy:3:2");
+  const World world = easy.Load(2);
+  EXPECT_EQ(world.id, "dyna:easy:3:2");
+  EXPECT_FALSE(world.moving.empty());
+  EXPECT_EQ(world.moving[0].trajectory.law(), MotionLaw::kSpline);
+  const WorldSet linear = WorldSet::Parse("dyna:hard:3:4:linear", std::nullopt);
+  EXPECT_EQ(linear.WorldId(1), "dyna:hard:3:1:linear");
+  EXPECT_EQ(linear.Load(1).moving[0].trajectory.law(), MotionLaw::kLinear);
+  const WorldSet all = WorldSet::Parse("dyna:all", std::nullopt);
+  ASSERT_EQ(all.size(), 60);
+  EXPECT_EQ(all.WorldId(0), "dyna:easy:0:0");
+  EXPECT_EQ(all.WorldId(20), "dyna:medium:0:0");
+  EXPECT_EQ(all.WorldId(59), "dyna:hard:0:19");
+  for (const char* bad : {"dyna:easy:0", "dyna:fast:0:3", "dyna:easy:x:3", "dyna:easy:0:0",
+                          "dyna:easy:0:3:bezier", "dyna:"}) {
+    try {
+      WorldSet::Parse(bad, std::nullopt);
+      FAIL() << bad << " was accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(bad), std::string::npos) << error.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace barn

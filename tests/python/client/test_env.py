@@ -37,6 +37,21 @@ def test_every_registered_id_makes_resets_steps_renders_and_closes(env_id):
 
 
 @pytest.mark.parametrize("env_id", REGISTERED)
+def test_both_faces_run_dynamic_worlds_and_render_their_arena(env_id):
+    env = gym.make(env_id, render_mode="rgb_array", world_set="dyna:medium:4:3")
+    obs, info = env.reset(seed=2)
+    assert info["world"].startswith("dyna:medium:4:")
+    for _ in range(3):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        assert env.observation_space.contains(obs) and np.isfinite(reward)
+        if terminated or truncated:
+            obs, info = env.reset()
+    frame = env.render()
+    assert frame.shape == (440, 470, 3)  # the arena's view, 20 px a metre
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", REGISTERED)
 def test_gymnasium_check_env(env_id):
     env = gym.make(env_id, render_mode="rgb_array", world_set=SMALL_WORLDS)
     with warnings.catch_warnings():

@@ -186,5 +186,29 @@ TEST(LaserScannerTest, BadParametersAreRejected) {
   EXPECT_THROW(LaserScanner(World{}, params), std::invalid_argument);
 }
 
+// The moving obstacles are seen where the scanner was last told they are, as the brute force
+// sees them placed there as static cylinders.
+TEST(LaserScannerTest, MovingObstaclesAreSeenWhereTheyAre) {
+  World world;
+  world.cylinders.push_back({{0.0, 3.0}, 0.2});
+  world.moving.push_back(
+      {0.5, ObstacleTrajectory({0.0, 1.0}, {{0, 0}, {1, 0}}, MotionLaw::kLinear)});
+  LaserParams params;
+  params.noise_stddev = 0;
+  LaserScanner scanner(world, params);
+  const Pose2 pose{-3.0, 0.0, 0.0};
+  for (const Point2 where : {Point2{0.0, 0.0}, Point2{1.5, 1.0}}) {
+    scanner.SetMovingObstacles({where});
+    std::vector<float> ranges;
+    scanner.Scan(pose, ranges);
+    World placed = world;
+    placed.moving.clear();
+    placed.cylinders.push_back({where, 0.5});
+    const std::vector<double> reference = ReferenceScan(placed, params, pose);
+    for (int i = 0; i < params.beams; ++i) ASSERT_NEAR(ranges[i], reference[i], 1e-5) << i;
+  }
+  EXPECT_THROW(scanner.SetMovingObstacles({}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace barn

@@ -106,5 +106,40 @@ TEST(PhysicsWorldTest, SkidSteerPathDepartsFromTheCommandedArc) {
   EXPECT_LT(gap, 1.0);
 }
 
+// A moving obstacle is where its trajectory says at the loop time (origin + simulated time),
+// and one that drives into a robot at rest is a collision: the robot is not the one moving.
+TEST(PhysicsWorldTest, AMovingObstacleFollowsItsTrajectoryAndHitsTheRobot) {
+  World world = EmptyWorld();
+  world.moving.push_back(
+      {0.5, ObstacleTrajectory({0.0, 10.0}, {{-5, 0}, {5, 0}}, MotionLaw::kLinear)});
+  PhysicsWorld physics(world, DefaultJackalParams(), {3.0, 0.0, 0.0}, 2.0);
+  ASSERT_EQ(physics.moving_obstacle_positions().size(), 1u);
+  EXPECT_DOUBLE_EQ(physics.moving_obstacle_positions()[0].x, -3.0);  // 2 s into its 10 s loop
+  EXPECT_DOUBLE_EQ(physics.obstacle_time(), 2.0);
+  physics.Advance(1.0);
+  EXPECT_NEAR(physics.moving_obstacle_positions()[0].x, -2.0, 1e-9);
+  while (!physics.collided() && physics.time() < 8) {
+    physics.SetCommand(0.0, 0.0);
+    physics.Step();
+  }
+  ASSERT_TRUE(physics.collided());
+  // The obstacle (1 m/s) reaches the chassis' back edge at x = 3 - 0.21 with its 0.5 m radius.
+  const double contact = physics.moving_obstacle_positions()[0].x + 0.5;
+  EXPECT_NEAR(contact, 3.0 - DefaultJackalParams().chassis_length / 2, 0.02);
+  EXPECT_NEAR(physics.robot_pose().x, 3.0, 0.01);
+}
+
+TEST(PhysicsWorldTest, AMovingObstacleJumpsBackAtTheEndOfItsLoop) {
+  World world = EmptyWorld();
+  world.moving.push_back(
+      {0.5, ObstacleTrajectory({0.0, 1.0}, {{-5, 5}, {-4, 5}}, MotionLaw::kLinear)});
+  PhysicsWorld physics(world, DefaultJackalParams(), {0.0, 0.0, 0.0}, 0.5);
+  physics.Advance(0.495);
+  EXPECT_NEAR(physics.moving_obstacle_positions()[0].x, -4.005, 1e-9);
+  physics.Advance(0.01);
+  EXPECT_NEAR(physics.moving_obstacle_positions()[0].x, -4.995, 1e-9);
+  EXPECT_FALSE(physics.collided());
+}
+
 }  // namespace
 }  // namespace barn
