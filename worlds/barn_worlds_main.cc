@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
   app.add_option("--worlds", args.worlds,
                  "world set: default (embedded generated worlds), barn:all, barn:test, "
                  "barn:train, barn:val, barn:fit, barn:N[,M...], gen:SEED:COUNT, "
-                 "dyna:LEVEL:SEED:COUNT[:linear], dyna:all")
+                 "dyna:LEVEL:SEED:COUNT[:linear], dyna:all[:SEED:COUNT]")
       ->capture_default_str();
   app.add_option("--data", args.data_dir, "the BARN dataset (default $BARN_DATA_DIR)");
   app.require_subcommand(0, 1);

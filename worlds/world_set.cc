@@ -54,12 +54,19 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
       set.law_ = ParseMotionLaw(parts.back());
       parts.pop_back();
     }
-    if (parts.size() == 1 && parts[0] == "all") {
+    if (!parts.empty() && parts[0] == "all" && (parts.size() == 1 || parts.size() == 3)) {
+      uint64_t seed = 0, count = 20;
+      if (parts.size() == 3) {
+        seed = ParseUnsigned(parts[1], name, "SEED");
+        count = ParseUnsigned(parts[2], name, "COUNT");
+        if (count < 1 || count > 1000000) Invalid(name, "COUNT must be in [1, 1000000]");
+      }
       for (DynaLevel level : {DynaLevel::kEasy, DynaLevel::kMedium, DynaLevel::kHard})
-        set.dyna_.push_back({level, 0, 20});
+        set.dyna_.push_back({level, seed, static_cast<int>(count)});
       return set;
     }
-    if (parts.size() != 3) Invalid(name, "expected dyna:LEVEL:SEED:COUNT[:linear] or dyna:all");
+    if (parts.size() != 3)
+      Invalid(name, "expected dyna:LEVEL:SEED:COUNT[:linear] or dyna:all[:SEED:COUNT][:linear]");
     DynaLevel level;
     try {
       level = ParseDynaLevel(parts[0]);
@@ -118,7 +125,8 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
   Invalid(name,
           "unknown set; expected barn:all, barn:test, barn:train, barn:val, barn:fit, "
           "barn:N[,M...], "
-          "gen:SEED:COUNT, dyna:LEVEL:SEED:COUNT[:linear], dyna:all or default");
+          "gen:SEED:COUNT, dyna:LEVEL:SEED:COUNT[:linear], dyna:all[:SEED:COUNT][:linear] or "
+          "default");
 }
 
 int WorldSet::size() const {

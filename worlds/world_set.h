@@ -7,6 +7,7 @@
 //   dyna:LEVEL:SEED:COUNT[:linear]  COUNT generated dynamic worlds (DynaBARN family, level
 //               easy, medium or hard; obstacles on Gazebo's spline paths, or straight ones)
 //   dyna:all    20 worlds of each level (dyna:easy:0:20, dyna:medium:0:20, dyna:hard:0:20)
+//   dyna:all:SEED:COUNT[:linear]  COUNT worlds of each level with SEED, level by level
 #pragma once
 
 #include <cstdint>

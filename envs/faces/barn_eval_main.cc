@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
   app.add_option("--worlds", options.world_set,
                  "world set: default (embedded generated worlds), barn:test, barn:all, "
                  "barn:train, barn:N[,M...], gen:SEED:COUNT, dyna:LEVEL:SEED:COUNT[:linear], "
-                 "dyna:all")
+                 "dyna:all[:SEED:COUNT]")
       ->capture_default_str();
   app.add_option("--profile", profile,
                  "gazebo (BARN in Gazebo: every mechanism on) or ideal (the clean loop)")

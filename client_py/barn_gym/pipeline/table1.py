@@ -8,7 +8,12 @@ stage's constant setting under it; Oracle+FC, when the headroom stage ran, the p
 of its candidate constants, chosen on the eval runs themselves (an oracle, optimistic by
 construction: the bar above what a constant can give); PT+FC the learned 1 Hz parameter tuner over it; PT+RC
 the tuner with the learned 50 Hz feedback controller (RC) under the planner; 2PT+RC the
-tuner trained again with the RC in the loop."""
+tuner trained again with the RC in the loop.
+
+Every row that ran on the same worlds and seeds as Fixed+FC also carries its paired difference
+to it (score and success, run by run, with the standard error of the mean difference): the
+rows' runs meet the same laser noise, so the pairs cancel most of the noise that separates
+two unpaired means."""
 
 from __future__ import annotations
 
@@ -27,7 +32,41 @@ PAPER = {"TEB+FC": (70.0, 26.7), "PT+FC": (84.0, 13.2), "PT+RC": (90.0, 12.9), "
 # fixed stage's setting (its params) instead of a tuner.
 ROWS = (("TEB+FC", None, None), ("Fixed+FC", "fixed", None), ("Oracle+FC", "oracle", None),
         ("PT+FC", "pt", None), ("PT+RC", "pt", "rc"), ("2PT+RC", "pt2", "rc"))
-METRICS = ("success", "collision", "timeout", "time", "score", "tracking_error", "tracking_error_true")
+METRICS = ("success", "collision", "timeout", "time", "score", "tracking_error", "tracking_error_true",
+           "score_vs_fixed", "score_vs_fixed_se", "success_vs_fixed", "success_vs_fixed_se")
+PAIRED_KEYS = METRICS[-4:]
+
+
+def report_name(method: str) -> str:
+    """The file name of a row's barn-eval report in the eval folder."""
+    return f"{method.replace('+', '_')}.json"
+
+
+def paired_to_fixed(folder: pathlib.Path, methods: list[str]) -> dict[str, dict[str, float]]:
+    """Each row's paired difference to Fixed+FC (run by run on the same worlds and seeds) in
+    score and success, with the standard errors; the rows without a report of their own
+    (the oracle) or without Fixed+FC are left out."""
+    from barn_gym.pipeline.barn_eval import run_table
+    from barn_gym.pipeline.validation import paired_difference
+
+    fixed = folder / report_name("Fixed+FC")
+    if not fixed.is_file():
+        return {}
+    fixed_worlds, fixed_table = run_table(fixed)
+    out: dict[str, dict[str, float]] = {}
+    for method in methods:
+        report = folder / report_name(method)
+        if method == "Oracle+FC" or not report.is_file():
+            continue
+        worlds, table = run_table(report)
+        if worlds != fixed_worlds or table["score"].shape != fixed_table["score"].shape:
+            raise ValueError(f"{report} and {fixed} did not run the same worlds and runs")
+        row: dict[str, float] = {}
+        for metric in ("score", "success"):
+            d, se = paired_difference(table[metric].ravel().tolist(), fixed_table[metric].ravel().tolist())
+            row[f"{metric}_vs_fixed"], row[f"{metric}_vs_fixed_se"] = d, se
+        out[method] = row
+    return out
 
 
 def evaluate_row(method: str, tuning: pathlib.Path | None, compensation: pathlib.Path | None,
@@ -83,16 +122,24 @@ def markdown(table: dict[str, Any]) -> str:
         f"Table I on {table['world_set']} ({table['runs']} runs per world, profile {table['profile']}, "
         f"planner {table['planner']}, seeds {', '.join(map(str, table['seeds']))}); paper: Gazebo, BARN test set.",
         "",
-        "| Method | Success (%) | Collision (%) | Timeout (%) | Time (s) | Score "
+        "| Method | Success (%) | Collision (%) | Timeout (%) | Time (s) | Score | Score vs Fixed+FC (paired) "
         "| Tracking error (m) | Tracking error, true pose (m) | Paper success (%) | Paper time (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
+
+    def paired(m: dict[str, Any]) -> str:
+        d, se = m["score_vs_fixed"], m["score_vs_fixed_se"]
+        if np.isnan(d["mean"]):
+            return ""
+        if len(d["per_seed"]) > 1:  # over seeds: the mean difference ± its std over the seeds
+            return f"{d['mean']:+.3f} ± {d['std']:.3f}"
+        return f"{d['mean']:+.3f} (SE {se['mean']:.3f})"
     for row in table["rows"]:
         m = row["measured"]
         paper = (f"{row['paper']['success']:.0f} | {row['paper']['time']:.1f}" if row["paper"]
                  else "(an oracle, not in the paper) | " if row["method"] == "Oracle+FC" else "(not in the paper) | ")
         lines.append(f"| {row['method']} | {cell(m['success'], 100)} | {cell(m['collision'], 100)} | "
-                     f"{cell(m['timeout'], 100)} | {cell(m['time'])} | {cell(m['score'], 1, 3)} | "
+                     f"{cell(m['timeout'], 100)} | {cell(m['time'])} | {cell(m['score'], 1, 3)} | {paired(m)} | "
                      f"{cell(m['tracking_error'], 1, 4)} | {cell(m['tracking_error_true'], 1, 4)} | {paper} |")
     return "\n".join(lines) + "\n"
 

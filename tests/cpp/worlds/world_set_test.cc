@@ -95,8 +95,11 @@ TEST(WorldSetTest, DynamicSetsNameTheirLevelSeedAndLaw) {
   EXPECT_EQ(all.WorldId(0), "dyna:easy:0:0");
   EXPECT_EQ(all.WorldId(20), "dyna:medium:0:0");
   EXPECT_EQ(all.WorldId(59), "dyna:hard:0:19");
+  const WorldSet mixed = WorldSet::Parse("dyna:all:5:2:linear", std::nullopt);
+  ASSERT_EQ(mixed.size(), 6);
+  EXPECT_EQ(mixed.WorldId(3), "dyna:medium:5:1:linear");
   for (const char* bad : {"dyna:easy:0", "dyna:fast:0:3", "dyna:easy:x:3", "dyna:easy:0:0",
-                          "dyna:easy:0:3:bezier", "dyna:"}) {
+                          "dyna:easy:0:3:bezier", "dyna:", "dyna:all:1", "dyna:all:1:0"}) {
     try {
       WorldSet::Parse(bad, std::nullopt);
       FAIL() << bad << " was accepted";

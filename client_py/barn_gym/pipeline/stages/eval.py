@@ -30,7 +30,7 @@ def oracle_of(candidates: list[dict[str, float]], folder: pathlib.Path, config: 
 
 
 def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool = False) -> dict[str, Any]:
-    from barn_gym.pipeline.table1 import ROWS, combine, evaluate_row, markdown, write_table
+    from barn_gym.pipeline.table1 import ROWS, combine, evaluate_row, markdown, paired_to_fixed, report_name, write_table
 
     folder = root / "eval"
     folder.mkdir(parents=True, exist_ok=True)
@@ -54,10 +54,12 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
             continue
         rows[method] = evaluate_row(method, paths.get(tuning) if tuning else None,
                                     paths[compensation] if compensation else None,
-                                    folder / f"{method.replace('+', '_')}.json", config.run, config.eval, seed,
+                                    folder / report_name(method), config.run, config.eval, seed,
                                     params=fixed if tuning == "fixed" else None)
         progress.update(1)
     progress.close()
+    for method, paired in paired_to_fixed(folder, list(rows)).items():
+        rows[method].update(paired)
     (folder / "rows.json").write_text(json.dumps(rows, indent=2) + "\n")
     table = combine([rows], config.run, config.eval, [seed])
     write_table(table, folder)

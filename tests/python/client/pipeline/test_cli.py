@@ -110,6 +110,9 @@ def test_two_seeds_run_every_stage_and_report_table_i_as_mean_and_std(tiny, tmp_
         assert (root / "fixed" / "search.csv").read_text().count("\n") == 1 + 2
         rows = json.loads((root / "eval" / "rows.json").read_text())
         assert list(rows) == ["TEB+FC", "Fixed+FC", "Oracle+FC", "PT+FC", "PT+RC", "2PT+RC"]
+        # Every row with runs of its own is paired with Fixed+FC's.
+        assert rows["Fixed+FC"]["score_vs_fixed"] == 0.0 and "score_vs_fixed" not in rows["Oracle+FC"]
+        assert rows["PT+FC"]["score_vs_fixed_se"] >= 0 and -1 <= rows["2PT+RC"]["success_vs_fixed"] <= 1
         # The headroom stage ran the fixed stage's settings and the untuned one on the
         # validation worlds, and the oracle row is at least the best of them in each world.
         headroom = json.loads((root / "headroom" / "headroom.json").read_text())

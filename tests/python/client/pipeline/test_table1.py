@@ -53,3 +53,32 @@ def test_the_oracle_takes_each_worlds_best_setting_on_its_own_runs():
     assert row["score"] == pytest.approx((0.4 + 0.25 + 0.2) / 3)
     assert row["time"] == pytest.approx((11 + 8 + 9) / 3)
     assert np.isnan(row["tracking_error"])
+
+
+def write_report(path, scores):
+    """A barn-eval report whose runs have these scores (world x run); success where > 0."""
+    import json
+
+    worlds = [{"world": f"w{i}", "runs": [{"success": s > 0, "collision": False, "timeout": s == 0, "score": s,
+                                           "time": 20.0} for s in runs]} for i, runs in enumerate(scores)]
+    path.write_text(json.dumps({"worlds": worlds}))
+
+
+def test_rows_carry_their_paired_difference_to_the_fixed_row(tmp_path):
+    from barn_gym.pipeline.table1 import paired_to_fixed
+
+    write_report(tmp_path / "Fixed_FC.json", [[0.4, 0.0], [0.5, 0.5]])
+    write_report(tmp_path / "PT_FC.json", [[0.5, 0.0], [0.5, 0.3]])
+    paired = paired_to_fixed(tmp_path, ["Fixed+FC", "Oracle+FC", "PT+FC", "PT+RC"])
+    assert set(paired) == {"Fixed+FC", "PT+FC"}  # no report of its own, or none at all: left out
+    differences = np.array([0.1, 0.0, 0.0, -0.2])
+    assert paired["PT+FC"]["score_vs_fixed"] == pytest.approx(differences.mean())
+    assert paired["PT+FC"]["score_vs_fixed_se"] == pytest.approx(differences.std(ddof=1) / 2)
+    assert paired["PT+FC"]["success_vs_fixed"] == 0.0
+    assert paired["Fixed+FC"]["score_vs_fixed"] == 0.0
+    write_report(tmp_path / "PT_RC.json", [[0.5, 0.0]])
+    with pytest.raises(ValueError, match="same worlds and runs"):
+        paired_to_fixed(tmp_path, ["PT+RC"])
+    rows = {"Fixed+FC": {"success": 0.75, **paired["Fixed+FC"]}, "PT+FC": {"success": 0.75, **paired["PT+FC"]}}
+    text = markdown(combine([rows], RunSettings(), EvalSettings(), [0]))
+    assert "| -0.025 (SE 0.063) |" in text
