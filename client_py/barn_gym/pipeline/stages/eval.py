@@ -30,7 +30,15 @@ def oracle_of(candidates: list[dict[str, float]], folder: pathlib.Path, config: 
 
 
 def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool = False) -> dict[str, Any]:
-    from barn_gym.pipeline.table1 import ROWS, combine, evaluate_row, markdown, paired_to_fixed, report_name, write_table
+    from barn_gym.pipeline.table1 import (
+        ROWS,
+        combine,
+        evaluate_row,
+        markdown,
+        paired_to_fixed,
+        report_name,
+        write_table,
+    )
 
     folder = root / "eval"
     folder.mkdir(parents=True, exist_ok=True)
