@@ -411,7 +411,7 @@ def to_toml(config: Config) -> str:
     return "\n".join(lines)
 
 
-BUILTIN_CONFIGS = ("demo", "paper")
+BUILTIN_CONFIGS = ("demo", "paper", "dyna")
 
 
 def builtin(name: str) -> pathlib.Path:

@@ -31,7 +31,7 @@ def test_settings_are_frozen_and_replaced_by_section():
     assert changed.rc == config.rc
 
 
-@pytest.mark.parametrize("name", ["demo", "paper"])
+@pytest.mark.parametrize("name", cfg.BUILTIN_CONFIGS)
 def test_the_shipped_configs_load(name):
     config = cfg.load(cfg.builtin(name))
     assert config.run.planner == "teb"
