@@ -18,6 +18,7 @@
 #include "server/worker_replies.h"
 #include "worlds/barn_dataset.h"
 #include "worlds/world_render.h"
+#include "worlds/world_set.h"
 
 namespace barn {
 
@@ -71,14 +72,11 @@ size_t ReplyBytesPerEnv(const FaceSpec& spec) {
 }
 constexpr size_t kReplyOverheadBytes = 4096;  // keys, dtypes, shapes of a reply's arrays
 
-// The bytes of one render frame at most (RGB; BARN's view or the dynamic arena's).
-size_t FrameBytes() {
-  size_t bytes = 0;
-  for (const WorldView& view : {WorldView{}, kDynaArenaView}) {
-    bytes = std::max(
-        bytes, static_cast<size_t>(view.width_px()) * static_cast<size_t>(view.height_px()) * 3);
-  }
-  return bytes;
+// The bytes of one render frame (RGB) of a world set's worlds: BARN's view, or the arena's
+// for a set of dynamic worlds.
+size_t FrameBytes(bool dynamic) {
+  const WorldView view = dynamic ? kDynaArenaView : WorldView{};
+  return static_cast<size_t>(view.width_px()) * static_cast<size_t>(view.height_px()) * 3;
 }
 
 // A field holding an array (copied into the reply).
@@ -239,8 +237,9 @@ void RequestHandlers::Make(Call& call) {
   const std::string requested_dir = ConfigString(config, group.spec, "data_dir");
   const std::optional<std::string> data_dir =
       requested_dir.empty() ? BarnDataDirFromEnvironment("") : data_roots_.Resolve(requested_dir);
-  group.world_count =
-      world_sets_.WorldCount(ConfigString(config, group.spec, "world_set"), data_dir);
+  const std::string world_set = ConfigString(config, group.spec, "world_set");
+  group.world_count = world_sets_.WorldCount(world_set, data_dir);
+  group.frame_bytes = FrameBytes(WorldSet::IsDynamic(world_set));
   group.was_reset.assign(static_cast<size_t>(count), false);
   group.ended.assign(static_cast<size_t>(count), false);
   // Env j goes to worker (start + j) % N, start = the least loaded worker, so that small
@@ -523,7 +522,7 @@ void RequestHandlers::Render(Call& call) {
   } else {
     for (int64_t j = 0; j < group.count; ++j) wanted.push_back(j);
   }
-  const size_t reply_bytes = wanted.size() * FrameBytes() + kReplyOverheadBytes;
+  const size_t reply_bytes = wanted.size() * group.frame_bytes + kReplyOverheadBytes;
   if (reply_bytes > limits_.max_reply_bytes) {
     throw RequestError("too_large", "render of " + std::to_string(wanted.size()) +
                                         " frames would be " + std::to_string(reply_bytes) +

@@ -77,6 +77,7 @@ class RequestHandlers {
     FaceSpec spec;
     int count = 0;
     int world_count = 0;
+    size_t frame_bytes = 0;                      // of one render frame of its worlds
     std::vector<std::pair<int, int>> placement;  // env -> (worker slot, local index)
     std::map<int, std::vector<int>> envs_of;     // worker slot -> its envs (global indices)
     std::vector<bool> was_reset;                 // per env: stepping needs a first reset

@@ -69,6 +69,13 @@ def test_render_names_distinct_envs_and_its_reply_size_is_checked_before_work():
         assert time.monotonic() - start < 10
         frames = unarray(client.ok(op="render", group=big, envs=[0, 1, 2, 3])["frames"])
         assert frames.shape[0] == 4
+        # Each group is bounded by its own worlds' frame: the dynamic arena's is 620,400 bytes.
+        arena = client.ok(op="make", face="tuning", count=4,
+                          config={"world_set": "dyna:easy:0:4"})["group"]
+        client.ok(op="reset", group=arena, seed=1)
+        assert client.call(op="render", group=arena)["error"]["code"] == "too_large"
+        assert unarray(client.ok(op="render", group=arena, envs=[0, 1, 2])["frames"]).shape == (
+            3, 440, 470, 3)
         # A group whose step reply alone would pass the cap is refused at make.
         huge = client.call(op="make", face="compensation", count=1000,
                            config={"world_set": "gen:0:4"})
