@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "common/bitmap_font.h"
 
@@ -31,6 +33,28 @@ int Key(Image& image, int x, int y, Rgb color, bool dot, const std::string& labe
   return DrawText(image, x + 16, y, label, kTextColor) + 10;
 }
 
+// `text` broken at spaces into lines no wider than `width_px` (a word wider than that stays
+// whole on its own line), so that the caption's long lines stay inside a narrow picture.
+std::vector<std::string> WrapToWidth(const std::string& text, int width_px) {
+  std::vector<std::string> lines;
+  std::string line;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t space = std::min(text.find(' ', start), text.size());
+    const std::string word = text.substr(start, space - start);
+    const std::string longer = line.empty() ? word : line + " " + word;
+    if (!line.empty() && TextWidth(longer) > width_px) {
+      lines.push_back(line);
+      line = word;
+    } else {
+      line = longer;
+    }
+    start = space + 1;
+  }
+  lines.push_back(line);
+  return lines;
+}
+
 }  // namespace
 
 Rgb RunColor(size_t index) {
@@ -54,9 +78,15 @@ Image RenderRuns(const World& world, const std::vector<RunPicture>& runs, const 
     successes += run.success;
     collisions += run.collision.has_value();
   }
+  char totals[96];
+  std::snprintf(totals, sizeof totals, "%zu run%s: %d success, %d collision, %d timeout",
+                runs.size(), runs.size() == 1 ? "" : "s", successes, collisions,
+                static_cast<int>(runs.size()) - successes - collisions);
+  const std::vector<std::string> totals_lines = WrapToWidth(totals, map.width() - 2 * kMargin);
   const int listed = static_cast<int>(std::min<size_t>(runs.size(), kCaptionRunLines));
   const bool more = static_cast<int>(runs.size()) > listed;
-  const int lines = 2 + listed + (more ? 1 : 0) + 2;  // title, totals, runs, legend
+  // title, totals, runs, legend
+  const int lines = 1 + static_cast<int>(totals_lines.size()) + listed + (more ? 1 : 0) + 2;
   Image image(map.width(), map.height() + 2 * kMargin + lines * kLineHeight, kCaptionBackground);
   for (int y = 0; y < map.height(); ++y) {
     for (int x = 0; x < map.width(); ++x) image.Set(x, y, map_with_runs.At(x, y));
@@ -64,12 +94,10 @@ Image RenderRuns(const World& world, const std::vector<RunPicture>& runs, const 
   int y = map.height() + kMargin;
   DrawText(image, kMargin, y, world.id, kTextColor);
   y += kLineHeight;
-  char totals[96];
-  std::snprintf(totals, sizeof totals, "%zu run%s: %d success, %d collision, %d timeout",
-                runs.size(), runs.size() == 1 ? "" : "s", successes, collisions,
-                static_cast<int>(runs.size()) - successes - collisions);
-  DrawText(image, kMargin, y, totals, kTextColor);
-  y += kLineHeight;
+  for (const std::string& line : totals_lines) {
+    DrawText(image, kMargin, y, line, kTextColor);
+    y += kLineHeight;
+  }
   for (int r = 0; r < listed; ++r) {
     Key(image, kMargin, y, RunColor(r), false,
         "run " + std::to_string(r + 1) + ": " + Outcome(runs[r]));

@@ -62,7 +62,28 @@ TEST_F(RunsPictureTest, ManyRunsAreListedUpToTheCapThenSummed) {
   const std::vector<RunPicture> runs(kCaptionRunLines + 5, Run(true, false));
   const Image picture = RenderRuns(world_, runs);
   const Image map = RenderWorld(world_, {});
-  EXPECT_EQ(picture.height(), map.height() + 12 + (2 + kCaptionRunLines + 1 + 2) * 11);
+  // title, totals on two lines ("15 runs: 15 success, 0 collision, 0 timeout" is wider than
+  // the map), the listed runs, the sum of the others, the legend
+  EXPECT_EQ(picture.height(), map.height() + 12 + (1 + 2 + kCaptionRunLines + 1 + 2) * 11);
+}
+
+// Ten runs' totals ("10 runs: 8 success, 0 collision, 2 timeout") are wider than BARN's
+// 260 px map: they wrap onto a second line instead of running off the picture's edge.
+TEST_F(RunsPictureTest, TotalsWiderThanTheMapWrapOntoAnotherLine) {
+  std::vector<RunPicture> runs(8, Run(true, false));
+  runs.push_back(Run(false, false));
+  runs.push_back(Run(false, false));
+  const Image map = RenderWorld(world_, {});
+  ASSERT_GT(TextWidth("10 runs: 8 success, 0 collision, 2 timeout"), map.width() - 12);
+  const Image picture = RenderRuns(world_, runs);
+  EXPECT_EQ(picture.height(), map.height() + 12 + (1 + 2 + 10 + 2) * 11);
+  // No text touches the right edge: the last 6 px columns of the caption stay background.
+  int dark = 0;
+  for (int y = map.height(); y < picture.height(); ++y) {
+    for (int x = picture.width() - 6; x < picture.width(); ++x)
+      dark += Same(picture.At(x, y), {30, 30, 30});
+  }
+  EXPECT_EQ(dark, 0);
 }
 
 }  // namespace
