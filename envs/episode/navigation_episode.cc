@@ -377,10 +377,11 @@ void NavigationEpisode::RunController(bool new_plan) {
         context.scan = &scan();
         // Asked at every controller tick (the policy keeps its tracking windows by them);
         // without a valid trajectory the stack commands a stop (move_base publishes zero),
-        // and the feedback, with nothing to track, is withheld.
+        // and the feedback, with nothing to track, is withheld, unless the policy acts
+        // there (feedback_without_band: the feedback alone then moves the robot).
         double dv = 0, dw = 0;
         feedback_->Feedback(context, &dv, &dw);
-        if (!has_band_) dv = dw = 0;
+        if (!has_band_ && !feedback_->ActsWithoutTrajectory()) dv = dw = 0;
         BoundedFeedbackCommand(v, w, dv, dw, &v, &w);
       }
       SendCommand(v, w);

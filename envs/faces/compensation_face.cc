@@ -15,6 +15,8 @@ CompensationFace::CompensationFace(const ConfigMap& config) : spec_(Compensation
   w_tracking_ = read.Float("w_tracking");
   r_collision_ = read.Float("r_collision");
   w_effort_ = read.Float("w_effort");
+  w_progress_ = read.Float("w_progress");
+  feedback_without_band_ = read.Bool("feedback_without_band");
   reward_true_pose_ = read.String("reward_pose") == "true";
   nav_ = CompensationNavigation(config);
   if (std::abs(nav_.planner_rate * spec_.step_seconds * kCompensationSteps - 1.0) > 1e-9 ||
@@ -43,14 +45,14 @@ void CompensationFace::LoadPolicy(const std::string& role, std::shared_ptr<const
 // Runs the navigation episode up to its next planning cycle and plans, so that the new
 // band is known before the first action of the tracking episode is chosen. A window without
 // a valid trajectory is skipped (the feedback is withheld there, as under a frozen
-// compensator): the navigation runs on to the next cycle.
+// compensator) unless the feedback acts without one: the navigation runs on to the next cycle.
 void CompensationFace::StartTrackingEpisode() {
   feedback_linear_ = feedback_angular_ = 0;
   while (!episode_->done()) {
     while (!episode_->done() && !episode_->IsPlannerTick()) episode_->Step();
     episode_->BeginStep();
     window_ = StartTrackingWindow(*episode_, kCompensationSteps, spec_.step_seconds);
-    if (window_.active || episode_->done()) return;
+    if (window_.active || feedback_without_band_ || episode_->done()) return;
     episode_->FinishStep();
   }
 }
@@ -92,6 +94,7 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
   feedback_linear_ = a[0] * max_dv_;
   feedback_angular_ = a[1] * max_dw_;
   const long steps = std::lround(spec_.step_seconds / episode_->config().robot.physics_step);
+  const double goal_distance_before = GoalDistance();
   episode_->FinishStep();  // the controller tick that applies this feedback
   for (long i = 1; i < steps && !episode_->done(); ++i) episode_->Step();
   // In the planning frame, as the waypoints (see StartTrackingWindow).
@@ -100,9 +103,11 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
   ++window_.step;
   const EpisodeResult& result = episode_->result();
   StepOutcome out;
-  out.reward = w_tracking_ * (reward_true_pose_ ? true_error : error) +
-               (result.collision ? r_collision_ : 0.0) +
-               w_effort_ * (static_cast<double>(a[0]) * a[0] + static_cast<double>(a[1]) * a[1]);
+  // A window without a trajectory has nothing to track: its steps have no tracking term.
+  const double tracking = window_.active ? (reward_true_pose_ ? true_error : error) : 0.0;
+  out.reward = w_tracking_ * tracking + (result.collision ? r_collision_ : 0.0) +
+               w_effort_ * (static_cast<double>(a[0]) * a[0] + static_cast<double>(a[1]) * a[1]) +
+               w_progress_ * (goal_distance_before - GoalDistance());
   out.terminated = result.collision;
   out.truncated = !out.terminated && (window_.step == kCompensationSteps || episode_->done());
   if (!episode_->done() && window_.step < kCompensationSteps)
@@ -110,6 +115,12 @@ StepOutcome CompensationFace::Step(const std::vector<float>& action, Observation
   Observe(obs);
   Describe(info, error, true_error);
   return out;
+}
+
+double CompensationFace::GoalDistance() const {
+  const Pose2 pose = episode_->robot_pose();
+  const Point2& goal = episode_->world().goal;
+  return std::hypot(goal.x - pose.x, goal.y - pose.y);
 }
 
 void CompensationFace::Observe(Observation* obs) const {

@@ -3,11 +3,14 @@
 // the navigation episode underneath runs on (a reset continues it from the next plan;
 // when it ends by goal, collision or timeout the next reset starts a new world). Planning
 // cycles without a valid trajectory offer no episode: the stack stops the robot there and
-// the feedback is withheld (as under a frozen compensator), and the navigation runs on.
+// the feedback is withheld (as under a frozen compensator), and the navigation runs on;
+// with feedback_without_band they do offer one, in which the feedback alone moves the
+// robot (its waypoints are the window's start pose, and its steps have no tracking term).
 // The action (dv, dw) in [-1, 1]^2 is scaled to max_feedback_* and added to the
 // feedforward command (rc50), within the planner's velocity and acceleration limits.
-// Reward R' = w_tracking ||p_t - p*_t|| + r_collision on a collision (+ w_effort |a|^2,
-// 0 by default), with p*_t the planned pose at the step's end. A collision terminates; the
+// Reward R' = w_tracking ||p_t - p*_t|| + r_collision on a collision (+ w_effort |a|^2 and
+// w_progress times the step's progress toward the goal, both 0 by default), with p*_t the
+// planned pose at the step's end. A collision terminates; the
 // 5th step, or the navigation episode ending otherwise, truncates.
 #pragma once
 
@@ -44,13 +47,17 @@ class CompensationFace : public EnvFace, private FeedbackPolicy {
   void Feedback(const ControlContext& context, double* linear, double* angular) override;
   void StartTrackingEpisode();
   void Observe(Observation* obs) const;
+  // m, from the true pose to the goal (as the tuning face's progress term measures it).
+  double GoalDistance() const;
   void Describe(Info* info, double error, double true_error) const;
   // Navigation episodes a reset may start before one offers a window (see Reset).
   static constexpr int kMaxEpisodesWithoutWindow = 1000;
 
   FaceSpec spec_;
   NavigationConfig nav_;
-  double laser_clip_, max_dv_, max_dw_, w_tracking_, r_collision_, w_effort_;
+  bool ActsWithoutTrajectory() const override { return feedback_without_band_; }
+  double laser_clip_, max_dv_, max_dw_, w_tracking_, r_collision_, w_effort_, w_progress_;
+  bool feedback_without_band_ = false;
   bool reward_true_pose_ = false;  // reward_pose = true: the tracking term on the true poses
   std::unique_ptr<WorldPicker> worlds_;
   Random random_{0};

@@ -30,6 +30,12 @@ std::vector<ConfigFieldSpec> CompensationConfigFields() {
       {"reward_pose", std::string("estimate"), "",
        "the poses the tracking reward measures: estimate (the stack's localisation, as the "
        "paper's robot knows them) or true (the simulator's, a training-only signal)"},
+      {"w_progress", 0.0, "1/m",
+       "weight of the progress toward the goal over the step (>= 0; 0: the paper's reward)"},
+      {"feedback_without_band", false, "",
+       "the feedback also acts while the planner has no valid trajectory (the stack's command "
+       "is then a stop, and the feedback alone moves the robot; such steps have no tracking "
+       "term); false: the paper's stack, which withholds it there"},
       {"laser_clip", 2.0, "m", "scan ranges are clipped to this"},
       {"laser_noise", true, "", "Gaussian laser noise (sigma 1 mm)"},
       {"planner_latency", 0.0, "s", "delay from a plan's state to its command"},
@@ -71,6 +77,8 @@ FaceSpec CompensationSpec(const ConfigMap& config) {
   if (read.Float("w_tracking") > 0)
     throw std::invalid_argument("w_tracking must be <= 0 (a penalty)");
   if (read.Float("w_effort") > 0) throw std::invalid_argument("w_effort must be <= 0 (a penalty)");
+  if (read.Float("w_progress") < 0)
+    throw std::invalid_argument("w_progress must be >= 0 (a reward for progress)");
   const std::string reward_pose = read.String("reward_pose");
   if (reward_pose != "estimate" && reward_pose != "true") {
     throw std::invalid_argument("reward_pose must be estimate or true, got '" + reward_pose + "'");

@@ -57,7 +57,8 @@ ConfigMap Only(const ConfigMap& config, const std::vector<std::string>& keys) {
 FrozenCompensator::FrozenCompensator(std::shared_ptr<const Policy> policy)
     : policy_(std::move(policy)) {
   const ConfigMap config =
-      Only(policy_->face_config(), {"max_feedback_linear", "max_feedback_angular", "laser_clip"});
+      Only(policy_->face_config(),
+           {"max_feedback_linear", "max_feedback_angular", "laser_clip", "feedback_without_band"});
   const FaceSpec spec = CompensationSpec(config);
   CheckInputs(*policy_, spec);
   if (policy_->output_size() != 2)
@@ -67,6 +68,7 @@ FrozenCompensator::FrozenCompensator(std::shared_ptr<const Policy> policy)
   laser_clip_ = read.Float("laser_clip");
   max_dv_ = read.Float("max_feedback_linear");
   max_dw_ = read.Float("max_feedback_angular");
+  acts_without_trajectory_ = read.Bool("feedback_without_band");
 }
 
 void FrozenCompensator::Feedback(const ControlContext&, double* linear, double* angular) {
@@ -81,7 +83,7 @@ void FrozenCompensator::Feedback(const ControlContext&, double* linear, double* 
   }
   window_.step =
       TrackingWindowStep(window_, *episode_, kCompensationSteps, kCompensationStepSeconds);
-  if (!window_.active) {
+  if (!window_.active && !acts_without_trajectory_) {
     *linear = *angular = 0;
     return;
   }

@@ -28,9 +28,11 @@ class FrozenCompensator : public FeedbackPolicy {
     has_window_ = false;  // a new episode starts a new tracking window at its first tick
   }
   // The episode calls it at every controller tick (and uses it only while the stack has a
-  // valid trajectory); a window starts at each planning tick, as the face's episodes do.
-  // Withheld (zero, no inference) in a window that started without a trajectory.
+  // valid trajectory, unless the policy was trained with feedback_without_band); a window
+  // starts at each planning tick, as the face's episodes do. Withheld (zero, no inference)
+  // in a window that started without a trajectory, unless it acts there.
   void Feedback(const ControlContext& context, double* linear, double* angular) override;
+  bool ActsWithoutTrajectory() const override { return acts_without_trajectory_; }
   // Called with the simulated time and every observation the policy acts on (tests and
   // diagnostics: what the policy saw).
   using Observer =
@@ -42,6 +44,7 @@ class FrozenCompensator : public FeedbackPolicy {
   std::shared_ptr<const Policy> policy_;
   const NavigationEpisode* episode_ = nullptr;
   double laser_clip_, max_dv_, max_dw_;
+  bool acts_without_trajectory_ = false;  // the policy's face_config feedback_without_band
   TrackingWindow window_;
   bool has_window_ = false;
 };

@@ -27,6 +27,9 @@ class FeedbackPolicy {
  public:
   virtual ~FeedbackPolicy() = default;
   virtual void Feedback(const ControlContext& context, double* linear, double* angular) = 0;
+  // Whether the feedback also moves the robot while there is no valid trajectory (the
+  // stack's command is then a stop). The paper's stack withholds it there.
+  virtual bool ActsWithoutTrajectory() const { return false; }
 };
 
 // The trajectory's velocity at time `t` after its start: the segment containing t gives

@@ -194,6 +194,12 @@ class CompensationStageSettings(Td3Settings):
     init: str = setting("random", "the actor's start: random (TD3's initialisation) or zero (its output layer set "
                         "to give no feedback in every state, and to vary little with the state at first: the "
                         "residual starts as the feedforward alone)", choices=("random", "zero"))
+    w_progress: float = setting(0.0, "the compensation face's weight of the step's progress toward the goal, per m "
+                                "(0: the paper's reward)", low=0.0, high=1000.0)
+    feedback_without_band: bool = setting(False, "the feedback also acts while the planner has no valid "
+                                          "trajectory (the stack then commands a stop; the feedback alone moves "
+                                          "the robot, with no tracking term): in training and, recorded in the "
+                                          "policy, wherever it runs; false: the paper's stack")
 
 
 @dataclasses.dataclass(frozen=True)

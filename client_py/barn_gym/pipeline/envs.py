@@ -60,4 +60,4 @@ def face_config(venv: BarnSB3VecEnv, keys: tuple[str, ...]) -> dict[str, Any]:
 
 
 TUNING_POLICY_KEYS = ("planner", "tuned_params", "param_low", "param_high", "observe", "laser_clip")
-COMPENSATION_POLICY_KEYS = ("max_feedback_linear", "max_feedback_angular", "laser_clip")
+COMPENSATION_POLICY_KEYS = ("max_feedback_linear", "max_feedback_angular", "laser_clip", "feedback_without_band")

@@ -59,7 +59,7 @@ class Td3Variant:
 
 TUNING_FACE_KEYS = ("observe", "stuck_seconds", "timeout_terminates", "r_arrival", "r_collision", "w_progress",
                     "step_penalty")
-COMPENSATION_FACE_KEYS = ("w_effort", "reward_pose")
+COMPENSATION_FACE_KEYS = ("w_effort", "reward_pose", "w_progress", "feedback_without_band")
 VARIANTS = {
     "pt": Td3Variant("tuning", "fc10", {}, None, TUNING_FACE_KEYS),
     "rc": Td3Variant("compensation", None, {"tuning": "pt"}, None, COMPENSATION_FACE_KEYS),

@@ -161,6 +161,74 @@ TEST(CompensationFaceTest, WindowsWithoutATrajectoryAreSkipped) {
   EXPECT_GT(skipped, 0.5);  // s: at least five planning cycles had no trajectory
 }
 
+// feedback_without_band: the cycles without a trajectory offer windows too (none is
+// skipped), their steps carry no tracking term, and there the feedback alone moves the
+// robot, which the stack would hold still.
+TEST(CompensationFaceTest, WithFeedbackWithoutBandTheFeedbackActsWhereThereIsNoTrajectory) {
+  CompensationFace face({{"world_set", std::string("gen:2:3")},
+                         {"param_names", std::vector<std::string>{"max_vel_x", "weight_obstacle",
+                                                                  "inflation_radius"}},
+                         {"param_values", std::vector<double>{2.0, 1.0, 0.1}},
+                         {"feedback_without_band", true}});
+  Observation obs;
+  Info info;
+  face.Reset(5, {ResetOptions{1}}, &obs, &info);
+  int without_band = 0;
+  double turned_without_band = 0;
+  for (int window = 0; window < 400 && without_band < 5; ++window) {
+    const double start = face.episode()->time();
+    const bool has_band = face.episode()->band() != nullptr;
+    const double yaw = face.episode()->robot_pose().yaw;
+    bool ended = false;
+    for (int s = 0; s < 5 && !ended; ++s) {
+      const StepOutcome out = face.Step({0.0f, 1.0f}, &obs, &info);
+      if (!has_band && !out.terminated) {
+        EXPECT_EQ(out.reward, 0.0);  // no tracking term
+      }
+      ended = out.terminated || out.truncated;
+    }
+    if (!has_band && !face.episode()->done()) {
+      ++without_band;
+      turned_without_band +=
+          std::abs(std::remainder(face.episode()->robot_pose().yaw - yaw, 2 * M_PI));
+    }
+    face.Reset(std::nullopt, {}, &obs, &info);
+    if (face.episode()->time() < start) continue;  // a new navigation episode began
+    EXPECT_NEAR(face.episode()->time() - start, 0.1, 1e-9) << "window " << window << " skipped";
+  }
+  ASSERT_EQ(without_band, 5) << "no window without a trajectory: the test shows nothing";
+  EXPECT_GT(turned_without_band, 0.01);  // rad: the feedback turned a robot told to stop
+  EXPECT_THROW(CompensationSpec({{"w_progress", -1.0}}), std::invalid_argument);
+}
+
+// w_progress adds the step's progress toward the goal (the true pose's distance), so two
+// runs that differ only in it differ by w_progress times that progress.
+TEST(CompensationFaceTest, TheProgressTermPaysForTheDistanceGained) {
+  auto rewards = [](double w_progress) {
+    CompensationFace face({{"world_set", std::string("gen:2:3")},
+                           {"profile", std::string("ideal")},
+                           {"w_progress", w_progress}});
+    Observation obs;
+    Info info;
+    face.Reset(3, {}, &obs, &info);
+    std::vector<double> out;
+    for (int s = 0; s < 40; ++s) {
+      const StepOutcome step = face.Step({0.2f, 0.0f}, &obs, &info);
+      out.push_back(step.reward);
+      if (step.terminated || step.truncated) face.Reset(std::nullopt, {}, &obs, &info);
+    }
+    return out;
+  };
+  const std::vector<double> paper = rewards(0.0), paid = rewards(5.0);
+  double progress = 0;
+  for (size_t s = 0; s < paper.size(); ++s) {
+    const double gained = (paid[s] - paper[s]) / 5.0;                // m in one 0.02 s step
+    EXPECT_LT(std::abs(gained), 0.02 * 2.0 + 1e-9) << "step " << s;  // within 2 m/s
+    progress += gained;
+  }
+  EXPECT_GT(progress, 0.05);  // m: the robot drove toward the goal
+}
+
 // w_effort adds a penalty on the squared normalised feedback; the true-pose error is the
 // estimated one in the ideal profile (no estimator).
 TEST(CompensationFaceTest, TheEffortTermAndTheTruePoseError) {

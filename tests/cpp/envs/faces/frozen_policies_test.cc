@@ -43,6 +43,40 @@ TEST(FrozenPoliciesTest, CompensationPolicyDrivesRc50UnderTheTuningFace) {
   EXPECT_GT(yaw_after("rc50") - yaw_after("fc50"), 0.01);
 }
 
+// A compensation policy trained with feedback_without_band (its face_config says so) acts
+// while the planner has no trajectory, where one without it is withheld: under settings
+// that make most plans infeasible, the robot told to stop is turned only by the former.
+TEST(FrozenPoliciesTest, ACompensatorTrainedToActWithoutATrajectoryActsThere) {
+  const ConfigMap config = {
+      {"param_names", std::vector<std::string>{"max_vel_x", "weight_obstacle", "inflation_radius"}},
+      {"param_values", std::vector<double>{2.0, 1.0, 0.1}}};
+  // Of the physics steps without a trajectory in the first 30 s: (those with a turn
+  // command, all of them).
+  auto turning_without_band = [&](bool acts) {
+    const auto policy = Load(BuildPolicy("compensation", {{"obs:step", 1}}, 2, {}, {0.0f, 1.0f}, {},
+                                         {}, {}, {{"feedback_without_band", acts}}));
+    NavigationEpisode episode(WorldSet::Parse("gen:2:3", std::nullopt).Load(1),
+                              CompensationNavigation(config), 5);
+    FrozenCompensator compensator(policy);
+    compensator.Attach(&episode);
+    episode.SetFeedbackPolicy(&compensator);
+    std::pair<int, int> counts{0, 0};
+    while (!episode.done() && episode.time() < 30) {
+      episode.Step();
+      if (episode.band() != nullptr) continue;
+      ++counts.second;
+      counts.first += std::abs(episode.last_angular_command()) > 0.01;
+    }
+    return counts;
+  };
+  const auto [withheld_turns, withheld_steps] = turning_without_band(false);
+  const auto [acting_turns, acting_steps] = turning_without_band(true);
+  ASSERT_GT(withheld_steps, 40) << "the plans were feasible: the test shows nothing";
+  EXPECT_EQ(withheld_turns, 0);  // the stack's stop, the feedback withheld
+  ASSERT_GT(acting_steps, 40);
+  EXPECT_GT(acting_turns, acting_steps / 2);  // the feedback turns the robot told to stop
+}
+
 TEST(FrozenPoliciesTest, Rc50WithoutAPolicyAndMisfitsAreRejected) {
   TuningFace face({{"controller", std::string("rc50")}});
   Observation obs;

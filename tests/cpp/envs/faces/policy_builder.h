@@ -36,9 +36,11 @@ inline std::string BuildPolicy(
     const std::vector<float>& weight, const std::vector<float>& bias,
     const std::vector<std::pair<std::string, std::vector<std::string>>>& string_lists = {},
     const std::vector<std::pair<std::string, std::vector<double>>>& number_lists = {},
-    const std::vector<std::pair<std::string, std::string>>& strings = {}) {
+    const std::vector<std::pair<std::string, std::string>>& strings = {},
+    const std::vector<std::pair<std::string, bool>>& bools = {}) {
   MsgpackMap face_config;
   for (const auto& [key, value] : strings) face_config.AddValue(key, value);
+  for (const auto& [key, value] : bools) face_config.AddValue(key, value);
   for (const auto& [key, values] : string_lists) face_config.AddValue(key, values);
   for (const auto& [key, values] : number_lists) {
     face_config.Add(key, [values = values](MsgpackPacker& p) {

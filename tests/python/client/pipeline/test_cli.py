@@ -4,6 +4,7 @@ forcing, missing earlier stages, bad configs, seeds, and the torchrl pt stage.""
 import csv
 import json
 
+import msgpack
 import pytest
 from client_helpers import SMALL_WORLDS
 
@@ -45,6 +46,8 @@ learning_starts = 40
 batch_size = 16
 net = [16]
 w_effort = -0.1
+w_progress = 1.0
+feedback_without_band = true
 init = "zero"
 validate_every = 40
 [pt2]
@@ -104,6 +107,11 @@ def test_two_seeds_run_every_stage_and_report_table_i_as_mean_and_std(tiny, tmp_
             assert (root / stage / "validation.png").read_bytes()[:4] == b"\x89PNG"
             assert (root / stage / "best_policy.msgpack").read_bytes() == (root / stage / "policy.msgpack").read_bytes()
         assert stage_record(root, "pt2")["validations"] == 0
+        # The rc's face options reached its face, and the one that changes how the policy
+        # runs is recorded in it (so the engine's frozen compensator acts as it was trained).
+        rc_policy = msgpack.unpackb((root / "rc" / "policy.msgpack").read_bytes())
+        assert rc_policy["face_config"]["feedback_without_band"] is True
+        assert "w_progress" not in rc_policy["face_config"]  # a training signal only
         fixed = stage_record(root, "fixed")
         assert fixed["evaluations"] == 2 + 2 and set(fixed["params"]) == {
             "max_vel_x", "max_vel_theta", "weight_obstacle", "inflation_radius"}
