@@ -2,6 +2,7 @@
 // All lengths are metres and all angles radians, in the Gazebo world frame of BARN.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 namespace barn {
@@ -27,6 +28,19 @@ struct WallSegment {
   Point2 a;
   Point2 b;
 };
+
+// The four faces of a box of size_x by size_y (m) centred at `pose`, turned by its yaw
+// (Gazebo's <box> with its model <pose>): corners (-,-), (+,-), (+,+), (-,+) in the box's frame.
+inline std::array<WallSegment, 4> BoxFaces(const Pose2& pose, double size_x, double size_y) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double hx[4] = {-size_x / 2, size_x / 2, size_x / 2, -size_x / 2};
+  const double hy[4] = {-size_y / 2, -size_y / 2, size_y / 2, size_y / 2};
+  Point2 corners[4];
+  for (int i = 0; i < 4; ++i)
+    corners[i] = {pose.x + c * hx[i] - s * hy[i], pose.y + s * hx[i] + c * hy[i]};
+  return {WallSegment{corners[0], corners[1]}, WallSegment{corners[1], corners[2]},
+          WallSegment{corners[2], corners[3]}, WallSegment{corners[3], corners[0]}};
+}
 
 inline double Distance(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 

@@ -18,7 +18,6 @@
 #include "server/worker_replies.h"
 #include "worlds/barn_dataset.h"
 #include "worlds/world_render.h"
-#include "worlds/world_set.h"
 
 namespace barn {
 
@@ -237,9 +236,10 @@ void RequestHandlers::Make(Call& call) {
   const std::string requested_dir = ConfigString(config, group.spec, "data_dir");
   const std::optional<std::string> data_dir =
       requested_dir.empty() ? BarnDataDirFromEnvironment("") : data_roots_.Resolve(requested_dir);
-  const std::string world_set = ConfigString(config, group.spec, "world_set");
-  group.world_count = world_sets_.WorldCount(world_set, data_dir);
-  group.frame_bytes = FrameBytes(WorldSet::IsDynamic(world_set));
+  const CheckedWorldSet world_set =
+      world_sets_.Check(ConfigString(config, group.spec, "world_set"), data_dir);
+  group.world_count = world_set.count;
+  group.frame_bytes = FrameBytes(world_set.dynamic);
   group.was_reset.assign(static_cast<size_t>(count), false);
   group.ended.assign(static_cast<size_t>(count), false);
   // Env j goes to worker (start + j) % N, start = the least loaded worker, so that small

@@ -7,8 +7,8 @@
 
 namespace barn {
 
-int WorldSetCheck::WorldCount(const std::string& world_set,
-                              const std::optional<std::string>& data_dir) {
+CheckedWorldSet WorldSetCheck::Check(const std::string& world_set,
+                                     const std::optional<std::string>& data_dir) {
   if (world_set.size() > kMaxWorldSetName) {
     throw wire::RequestError("bad_config", "world_set of " + std::to_string(world_set.size()) +
                                                " characters: at most " +
@@ -16,7 +16,7 @@ int WorldSetCheck::WorldCount(const std::string& world_set,
   }
   const std::string folder = data_dir.value_or("");
   const auto key = std::make_pair(world_set, folder);
-  if (auto it = counts_.find(key); it != counts_.end()) return it->second;
+  if (auto it = checked_.find(key); it != checked_.end()) return it->second;
   WorldSet set;
   try {
     set = WorldSet::Parse(world_set, data_dir);
@@ -37,9 +37,8 @@ int WorldSetCheck::WorldCount(const std::string& world_set,
       }
     }
   }
-  if (counts_.size() >= 1024) counts_.clear();  // a bound; recounting is cheap
-  counts_[key] = set.size();
-  return set.size();
+  if (checked_.size() >= 1024) checked_.clear();  // a bound; checking again is cheap
+  return checked_[key] = {set.size(), set.dynamic()};
 }
 
 }  // namespace barn

@@ -15,15 +15,20 @@ namespace barn {
 
 inline constexpr size_t kMaxWorldSetName = 4096;  // "barn:0,1,...,299" is 1,190
 
+// What a make needs to know of its set.
+struct CheckedWorldSet {
+  int count = 0;         // worlds
+  bool dynamic = false;  // moving obstacles (the renders are the arena's view)
+};
+
 class WorldSetCheck {
  public:
-  // The number of worlds in the set; throws wire::RequestError("bad_config") naming the set
-  // and the world that does not load.
-  int WorldCount(const std::string& world_set, const std::optional<std::string>& data_dir);
+  // Throws wire::RequestError("bad_config") naming the set and the world that does not load.
+  CheckedWorldSet Check(const std::string& world_set, const std::optional<std::string>& data_dir);
 
  private:
-  std::set<std::pair<std::string, std::string>> loaded_;       // (folder, world id) that load
-  std::map<std::pair<std::string, std::string>, int> counts_;  // (set, folder) -> worlds
+  std::set<std::pair<std::string, std::string>> loaded_;  // (folder, world id) that load
+  std::map<std::pair<std::string, std::string>, CheckedWorldSet> checked_;  // (set, folder)
 };
 
 }  // namespace barn

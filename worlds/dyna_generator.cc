@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include "common/random.h"
@@ -174,15 +175,6 @@ ObstacleTrajectory TimedTrajectory(Random& random, const Motion& motion, MotionL
   return ObstacleTrajectory(std::move(times), std::move(kept), law);
 }
 
-void AddBoxWalls(World& world, double cx, double cy, double half_x, double half_y) {
-  const Point2 a{cx - half_x, cy - half_y}, b{cx + half_x, cy - half_y};
-  const Point2 c{cx + half_x, cy + half_y}, d{cx - half_x, cy + half_y};
-  world.walls.push_back({a, b});
-  world.walls.push_back({b, c});
-  world.walls.push_back({c, d});
-  world.walls.push_back({d, a});
-}
-
 }  // namespace
 
 const char* DynaLevelName(DynaLevel level) {
@@ -204,6 +196,11 @@ DynaLevel ParseDynaLevel(const std::string& name) {
   throw std::invalid_argument("unknown DynaBARN level '" + name + "' (easy, medium, hard)");
 }
 
+std::string DynaWorldId(DynaLevel level, uint64_t seed, int index, MotionLaw law) {
+  return std::string("dyna:") + DynaLevelName(level) + ":" + std::to_string(seed) + ":" +
+         std::to_string(index) + (law == MotionLaw::kLinear ? ":linear" : "");
+}
+
 World GenerateDynaWorld(DynaLevel level, uint64_t seed, int index, MotionLaw law) {
   // Levels get streams of their own: dyna:easy:S and dyna:hard:S are unrelated.
   Random random(
@@ -220,11 +217,13 @@ World GenerateDynaWorld(DynaLevel level, uint64_t seed, int index, MotionLaw law
     }
   }
   World world;
-  world.id = std::string("dyna:") + DynaLevelName(level) + ":" + std::to_string(seed) + ":" +
-             std::to_string(index) + (law == MotionLaw::kLinear ? ":linear" : "");
-  AddBoxWalls(world, -10.0, 0.0, 0.25, 10.0);  // back_wall
-  AddBoxWalls(world, 0.0, 10.0, 10.0, 0.25);   // top_wall
-  AddBoxWalls(world, 0.0, -10.0, 10.0, 0.25);  // bottom_wall
+  world.id = DynaWorldId(level, seed, index, law);
+  // The harness's walls: back_wall 0.5 x 20 m at (-10, 0), top and bottom 20 x 0.5 m at y = +-10.
+  for (const auto& [pose, size_x, size_y] :
+       {std::tuple{Pose2{-10.0, 0.0}, 0.5, 20.0}, std::tuple{Pose2{0.0, 10.0}, 20.0, 0.5},
+        std::tuple{Pose2{0.0, -10.0}, 20.0, 0.5}}) {
+    for (const WallSegment& face : BoxFaces(pose, size_x, size_y)) world.walls.push_back(face);
+  }
   world.start = kDynaStartPose;
   world.goal = kDynaGoal;
   world.goal_radius = kBarnGoalRadius;

@@ -46,7 +46,9 @@ inline constexpr Point2 kDynaGoal{-9.0, 0.0};
 inline constexpr double kDynaObstacleRadius = 0.5;  // m
 
 // World `index` of the set (level, seed): the arena and its moving obstacles, id
-// "dyna:LEVEL:SEED:INDEX" (with ":linear" for the linear motion law).
+// DynaWorldId(level, seed, index, law).
 World GenerateDynaWorld(DynaLevel level, uint64_t seed, int index, MotionLaw law);
+// "dyna:LEVEL:SEED:INDEX" (with ":linear" for the linear motion law).
+std::string DynaWorldId(DynaLevel level, uint64_t seed, int index, MotionLaw law);
 
 }  // namespace barn

@@ -70,12 +70,4 @@ Point2 ObstacleTrajectory::At(double t) const {
           h00 * a.y + h10 * ta.y + h01 * b.y + h11 * tb.y};
 }
 
-std::vector<Point2> MovingObstaclePositions(const std::vector<MovingObstacle>& obstacles,
-                                            double t) {
-  std::vector<Point2> positions;
-  positions.reserve(obstacles.size());
-  for (const MovingObstacle& obstacle : obstacles) positions.push_back(obstacle.trajectory.At(t));
-  return positions;
-}
-
 }  // namespace barn

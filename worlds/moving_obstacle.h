@@ -48,7 +48,4 @@ struct MovingObstacle {
   ObstacleTrajectory trajectory;
 };
 
-// The obstacles' positions at time `t` (s) of their loops.
-std::vector<Point2> MovingObstaclePositions(const std::vector<MovingObstacle>& obstacles, double t);
-
 }  // namespace barn

@@ -109,14 +109,7 @@ SdfObstacles ParseSdfWorld(const std::string& xml, const std::string& source) {
           !std::isfinite(sy)) {
         Fail(source, "model '" + name + "' has a malformed box <size>");
       }
-      const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-      const double hx[4] = {-sx / 2, sx / 2, sx / 2, -sx / 2};
-      const double hy[4] = {-sy / 2, -sy / 2, sy / 2, sy / 2};
-      Point2 corners[4];
-      for (int i = 0; i < 4; ++i) {
-        corners[i] = {pose.x + c * hx[i] - s * hy[i], pose.y + s * hx[i] + c * hy[i]};
-      }
-      for (int i = 0; i < 4; ++i) obstacles.walls.push_back({corners[i], corners[(i + 1) % 4]});
+      for (const WallSegment& face : BoxFaces(pose, sx, sy)) obstacles.walls.push_back(face);
     } else {
       Fail(source,
            "model '" + name + "' has a collision geometry other than cylinder, box or plane");

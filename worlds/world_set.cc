@@ -20,6 +20,13 @@ uint64_t ParseUnsigned(const std::string& text, const std::string& name, const s
   return std::stoull(text);
 }
 
+// A set's COUNT: a number of worlds in [1, 1000000].
+int ParseCount(const std::string& text, const std::string& name) {
+  const uint64_t count = ParseUnsigned(text, name, "COUNT");
+  if (count < 1 || count > 1000000) Invalid(name, "COUNT must be in [1, 1000000]");
+  return static_cast<int>(count);
+}
+
 }  // namespace
 
 WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::string>& data_dir) {
@@ -35,9 +42,7 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
     const size_t colon = rest.find(':');
     if (colon == std::string::npos) Invalid(name, "expected gen:SEED:COUNT");
     set.gen_seed_ = ParseUnsigned(rest.substr(0, colon), name, "SEED");
-    const uint64_t count = ParseUnsigned(rest.substr(colon + 1), name, "COUNT");
-    if (count < 1 || count > 1000000) Invalid(name, "COUNT must be in [1, 1000000]");
-    set.gen_count_ = static_cast<int>(count);
+    set.gen_count_ = ParseCount(rest.substr(colon + 1), name);
     return set;
   }
   if (name.rfind("dyna:", 0) == 0) {
@@ -55,14 +60,14 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
       parts.pop_back();
     }
     if (!parts.empty() && parts[0] == "all" && (parts.size() == 1 || parts.size() == 3)) {
-      uint64_t seed = 0, count = 20;
+      uint64_t seed = 0;
+      int count = 20;
       if (parts.size() == 3) {
         seed = ParseUnsigned(parts[1], name, "SEED");
-        count = ParseUnsigned(parts[2], name, "COUNT");
-        if (count < 1 || count > 1000000) Invalid(name, "COUNT must be in [1, 1000000]");
+        count = ParseCount(parts[2], name);
       }
       for (DynaLevel level : {DynaLevel::kEasy, DynaLevel::kMedium, DynaLevel::kHard})
-        set.dyna_.push_back({level, seed, static_cast<int>(count)});
+        set.dyna_.push_back({level, seed, count});
       return set;
     }
     if (parts.size() != 3)
@@ -73,10 +78,7 @@ WorldSet WorldSet::Parse(const std::string& name, const std::optional<std::strin
     } catch (const std::invalid_argument& error) {
       Invalid(name, error.what());
     }
-    const uint64_t seed = ParseUnsigned(parts[1], name, "SEED");
-    const uint64_t count = ParseUnsigned(parts[2], name, "COUNT");
-    if (count < 1 || count > 1000000) Invalid(name, "COUNT must be in [1, 1000000]");
-    set.dyna_.push_back({level, seed, static_cast<int>(count)});
+    set.dyna_.push_back({level, ParseUnsigned(parts[1], name, "SEED"), ParseCount(parts[2], name)});
     return set;
   }
   if (name.rfind("barn:", 0) == 0) {
@@ -155,8 +157,7 @@ std::string WorldSet::WorldId(int position) const {
   if (is_barn_) return "barn:" + std::to_string(barn_indices_[position]);
   if (!dyna_.empty()) {
     const auto [part, index] = DynaAt(position);
-    return std::string("dyna:") + DynaLevelName(part->level) + ":" + std::to_string(part->seed) +
-           ":" + std::to_string(index) + (law_ == MotionLaw::kLinear ? ":linear" : "");
+    return DynaWorldId(part->level, part->seed, index, law_);
   }
   return "gen:" + std::to_string(gen_seed_) + ":" + std::to_string(position);
 }

@@ -31,8 +31,8 @@ class WorldSet {
   static WorldSet Parse(const std::string& name, const std::optional<std::string>& data_dir);
 
   const std::string& name() const { return name_; }
-  // Whether a set name names dynamic worlds (moving obstacles), without parsing it whole.
-  static bool IsDynamic(const std::string& name) { return name.rfind("dyna:", 0) == 0; }
+  // Whether its worlds are dynamic (moving obstacles: drawn in the arena's view).
+  bool dynamic() const { return !dyna_.empty(); }
   int size() const;
   // The world's id without loading it, e.g. "barn:6" or "gen:0:3".
   std::string WorldId(int position) const;

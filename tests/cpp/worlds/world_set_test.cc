@@ -98,6 +98,9 @@ TEST(WorldSetTest, DynamicSetsNameTheirLevelSeedAndLaw) {
   const WorldSet mixed = WorldSet::Parse("dyna:all:5:2:linear", std::nullopt);
   ASSERT_EQ(mixed.size(), 6);
   EXPECT_EQ(mixed.WorldId(3), "dyna:medium:5:1:linear");
+  EXPECT_EQ(mixed.Load(3).id, mixed.WorldId(3));
+  EXPECT_TRUE(mixed.dynamic());
+  EXPECT_FALSE(WorldSet::Parse("gen:0:3", std::nullopt).dynamic());
   for (const char* bad : {"dyna:easy:0", "dyna:fast:0:3", "dyna:easy:x:3", "dyna:easy:0:0",
                           "dyna:easy:0:3:bezier", "dyna:", "dyna:all:1", "dyna:all:1:0"}) {
     try {
