@@ -34,7 +34,6 @@ ROWS = (("TEB+FC", None, None), ("Fixed+FC", "fixed", None), ("Oracle+FC", "orac
         ("PT+FC", "pt", None), ("PT+RC", "pt", "rc"), ("2PT+RC", "pt2", "rc"))
 METRICS = ("success", "collision", "timeout", "time", "score", "tracking_error", "tracking_error_true",
            "score_vs_fixed", "score_vs_fixed_se", "success_vs_fixed", "success_vs_fixed_se")
-PAIRED_KEYS = METRICS[-4:]
 
 
 def report_name(method: str) -> str:
@@ -131,8 +130,11 @@ def markdown(table: dict[str, Any]) -> str:
         d, se = m["score_vs_fixed"], m["score_vs_fixed_se"]
         if np.isnan(d["mean"]):
             return ""
-        if len(d["per_seed"]) > 1:  # over seeds: the mean difference ± its std over the seeds
-            return f"{d['mean']:+.3f} ± {d['std']:.3f}"
+        if len(d["per_seed"]) > 1:
+            # Over seeds: the mean difference ± its std over the seeds, and the standard error
+            # of that mean from each seed's own (the seeds' runs are independent).
+            pooled = float(np.sqrt(np.sum(np.square(se["per_seed"])))) / len(se["per_seed"])
+            return f"{d['mean']:+.3f} ± {d['std']:.3f} (SE {pooled:.3f})"
         return f"{d['mean']:+.3f} (SE {se['mean']:.3f})"
     for row in table["rows"]:
         m = row["measured"]

@@ -82,3 +82,11 @@ def test_rows_carry_their_paired_difference_to_the_fixed_row(tmp_path):
     rows = {"Fixed+FC": {"success": 0.75, **paired["Fixed+FC"]}, "PT+FC": {"success": 0.75, **paired["PT+FC"]}}
     text = markdown(combine([rows], RunSettings(), EvalSettings(), [0]))
     assert "| -0.025 (SE 0.063) |" in text
+    # Over seeds: the mean ± its spread over the seeds, and the mean's standard error pooled
+    # from each seed's (sqrt(0.03^2 + 0.04^2) / 2 = 0.025).
+    second = {method: {**values} for method, values in rows.items()}
+    second["PT+FC"].update(score_vs_fixed=0.035, score_vs_fixed_se=0.04)
+    first = {method: {**values} for method, values in rows.items()}
+    first["PT+FC"].update(score_vs_fixed=-0.025, score_vs_fixed_se=0.03)
+    text = markdown(combine([first, second], RunSettings(), EvalSettings(), [0, 1]))
+    assert "| +0.005 ± 0.030 (SE 0.025) |" in text
