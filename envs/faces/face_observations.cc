@@ -109,6 +109,10 @@ std::map<std::string, std::vector<float>> TuningObservation(const NavigationEpis
         normalised.push_back(
             static_cast<float>(std::clamp(2.0 * (value - action.low[i]) / span - 1.0, -1.0, 1.0)));
       }
+    } else if (key == "stuck_for") {
+      obs["obs:stuck_for"] = {static_cast<float>(episode.infeasible_for())};
+    } else if (key == "time") {
+      obs["obs:time"] = {static_cast<float>(episode.clock_time())};
     }
   }
   return obs;

@@ -51,7 +51,8 @@ std::map<std::string, std::vector<float>> CompensationObservation(const Navigati
                                                                   const TrackingWindow& window,
                                                                   double laser_clip);
 
-// "obs:scan" plus the optional keys in `observe` ("goal", "velocity", "params").
+// "obs:scan" plus the optional keys in `observe` ("goal", "velocity", "params", "stuck_for",
+// "time").
 std::map<std::string, std::vector<float>> TuningObservation(const NavigationEpisode& episode,
                                                             const std::vector<std::string>& observe,
                                                             const TuningAction& action,

@@ -56,7 +56,8 @@ std::vector<ConfigFieldSpec> TuningConfigFields(LocalPlannerKind planner) {
       {"timeout_terminates", true, "",
        "the time limit ends the episode as terminated (a failed run, as BARN scores it); "
        "false: truncated (bootstrapped by learners)"},
-      {"observe", std::vector<std::string>{}, "", "extra observation keys: goal, velocity, params"},
+      {"observe", std::vector<std::string>{}, "",
+       "extra observation keys: goal, velocity, params, stuck_for, time"},
       {"laser_noise", true, "", "Gaussian laser noise (sigma 1 mm)"},
       {"planner_latency", 0.0, "s", "delay from a plan's state to its command"},
   };
@@ -180,9 +181,28 @@ FaceSpec TuningSpec(const ConfigMap& config) {
                                   1,
                                   "1",
                                   "current tuned parameters, normalised to the action range"});
+    } else if (key == "stuck_for") {
+      spec.observation.push_back(
+          {"obs:stuck_for",
+           DType::kFloat32,
+           {1},
+           0,
+           1e3,
+           "s",
+           "how long every local plan has been infeasible (0 while one is feasible)"});
+    } else if (key == "time") {
+      spec.observation.push_back(
+          {"obs:time",
+           DType::kFloat32,
+           {1},
+           0,
+           1e3,
+           "s",
+           "BARN's challenge clock (0 until the robot first moves 0.1 m; the run "
+           "fails at 100 s)"});
     } else {
       throw std::invalid_argument("observe: unknown key '" + key +
-                                  "' (expected goal, velocity, params)");
+                                  "' (expected goal, velocity, params, stuck_for, time)");
     }
   }
   spec.action = {"action",

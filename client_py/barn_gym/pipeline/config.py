@@ -159,7 +159,10 @@ class TuningStageSettings(Td3Settings):
     """[pt] and [pt2]: TD3 on the tuning face, with the face's options the stage sets."""
 
     observe: list[str] = setting([], "extra observation keys besides the scan latent (tuning face: goal, "
-                                 "velocity, params)")
+                                 "velocity, params, stuck_for, time)")
+    critic_observe: list[str] = setting([], "observation keys only the critics see, after the actor's state (the "
+                                        "same keys as observe; sb3 only): the exported actor reads the scan latent "
+                                        "and observe alone")
     stuck_seconds: float = setting(0.0, "the tuning face's stuck ending: every plan infeasible this long with "
                                    "the robot at rest ends the episode (terminated, with the step penalties left "
                                    "until the time limit); 0: off", low=0.0, high=100.0)
@@ -250,7 +253,7 @@ SECTIONS: dict[str, type] = {"run": RunSettings, "vae": VaeSettings, "fixed": Fi
                              "headroom": HeadroomSettings, "pt": TuningStageSettings, "rc": CompensationStageSettings,
                              "pt2": TuningStageSettings, "validate": ValidateSettings, "eval": EvalSettings}
 TD3_STAGES = ("pt", "rc", "pt2")
-OBSERVE_KEYS = ("goal", "velocity", "params")
+OBSERVE_KEYS = ("goal", "velocity", "params", "stuck_for", "time")
 
 
 def keys(section_type: type) -> dict[str, Key]:
@@ -328,9 +331,21 @@ def from_dict(raw: dict[str, Any], source: str = "config") -> Config:
         raise ConfigError(f"{source}: unknown section [{unknown[0]}] (known: {', '.join(SECTIONS)})")
     config = Config(**{name: _section(kind, name, raw.get(name, {}), source) for name, kind in SECTIONS.items()})
     for stage in ("pt", "pt2"):
-        for name in config.section(stage).observe:
-            if name not in OBSERVE_KEYS:
-                raise ConfigError(f"{source}: {stage}.observe: unknown key {name!r} (known: {', '.join(OBSERVE_KEYS)})")
+        settings = config.section(stage)
+        for key in ("observe", "critic_observe"):
+            names = getattr(settings, key)
+            for name in names:
+                if name not in OBSERVE_KEYS:
+                    raise ConfigError(f"{source}: {stage}.{key}: unknown key {name!r} (known: "
+                                      f"{', '.join(OBSERVE_KEYS)})")
+            if len(set(names)) != len(names):
+                raise ConfigError(f"{source}: {stage}.{key}: a key is named twice in {names!r}")
+        both = sorted(set(settings.observe) & set(settings.critic_observe))
+        if both:
+            raise ConfigError(f"{source}: {stage}.critic_observe: {both[0]!r} is in observe already (the actor's "
+                              "inputs reach the critics anyway)")
+        if settings.critic_observe and settings.algo == "torchrl":
+            raise ConfigError(f"{source}: {stage}.critic_observe: an asymmetric critic trains with sb3 only")
     for stage in TD3_STAGES:
         settings = config.td3(stage)
         if settings.algo == "torchrl" and stage != "pt":
@@ -347,8 +362,9 @@ def from_dict(raw: dict[str, Any], source: str = "config") -> Config:
             raise ConfigError(f"{source}: pt2.{key} must equal pt.{key} (pt2 starts from the pt weights)")
     if config.pt2.init != "random":
         raise ConfigError(f"{source}: pt2.init: pt2 starts from pt's weights (init applies to pt)")
-    if config.pt2.observe != config.pt.observe:
-        raise ConfigError(f"{source}: pt2.observe must equal pt.observe (pt2 starts from the pt weights)")
+    for key in ("observe", "critic_observe"):
+        if getattr(config.pt2, key) != getattr(config.pt, key):
+            raise ConfigError(f"{source}: pt2.{key} must equal pt.{key} (pt2 starts from the pt weights)")
     if config.pt2.net != config.pt.net:
         raise ConfigError(f"{source}: pt2.net must equal pt.net (pt2 starts from the pt weights)")
     if not config.vae.world_sets:

@@ -49,11 +49,14 @@ def scan_input(laser_clip: float, beams: int) -> InputSpec:
 # Scales of the non-scan inputs: each brings its typical magnitude near 1 (units in the
 # face specs: velocity m/s and rad/s with the Jackal's 2 m/s and 3.14 rad/s limits; the
 # tracking window's poses and waypoints are metres and radians a few tenths in size; goal
-# distance up to ~10 m in BARN; step counts 0..5).
+# distance up to ~10 m in BARN; step counts 0..5; the infeasible span a few to tens of
+# seconds; the challenge clock 0..100 s).
 TUNING_EXTRAS = {
     "goal": InputSpec("obs:goal", 2, 0.0, 0.1),
     "velocity": InputSpec("obs:velocity", 2, 0.0, 0.5),
     "params": InputSpec("obs:params", -1, 0.0, 1.0),  # size: the tuned parameter count
+    "stuck_for": InputSpec("obs:stuck_for", 1, 0.0, 0.1),
+    "time": InputSpec("obs:time", 1, 0.0, 0.01),
 }
 COMPENSATION_INPUTS = (
     InputSpec("obs:waypoints", 15, 0.0, 1.0),
@@ -64,12 +67,16 @@ COMPENSATION_INPUTS = (
 )
 
 
+def tuning_extras(observe: list[str], tuned_count: int) -> list[InputSpec]:
+    """The tuning face's optional inputs named in `observe`, in that order."""
+    extras = [TUNING_EXTRAS[k] for k in observe]
+    return [dataclasses.replace(e, size=tuned_count) if e.size < 0 else e for e in extras]
+
+
 def tuning_inputs(laser_clip: float, beams: int, observe: list[str], tuned_count: int) -> list[InputSpec]:
     """The paper's tuning state (the scan's latent) plus the configured extras, in the
     tuning face's observation order."""
-    extras = [TUNING_EXTRAS[k] for k in observe]
-    extras = [dataclasses.replace(e, size=tuned_count) if e.size < 0 else e for e in extras]
-    return [scan_input(laser_clip, beams), *extras]
+    return [scan_input(laser_clip, beams), *tuning_extras(observe, tuned_count)]
 
 
 def compensation_inputs(laser_clip: float, beams: int) -> list[InputSpec]:

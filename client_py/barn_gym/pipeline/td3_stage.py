@@ -28,6 +28,7 @@ import torch
 from stable_baselines3.common.callbacks import BaseCallback
 
 from barn_gym._types import Array
+from barn_gym.pipeline.asymmetric_policy import AsymmetricTD3Policy
 from barn_gym.pipeline.config import RunSettings, Td3Settings
 from barn_gym.pipeline.features import FeatureVecEnv
 from barn_gym.pipeline.learner import OverlappedTD3, ScheduledNoise, StagedReplayBuffer
@@ -106,20 +107,28 @@ def log_episode(board: TensorBoard, name: str, row: dict[str, Any]) -> None:
         board.scalar(f"{name}/success", row["success"], row["env_steps"])
 
 
-def build_model(venv: FeatureVecEnv, settings: Td3Settings, run: RunSettings, seed: int) -> OverlappedTD3:
+def build_model(venv: FeatureVecEnv, settings: Td3Settings, run: RunSettings, seed: int,
+                actor_features: int | None = None) -> OverlappedTD3:
+    """The stage's TD3; with `actor_features` below the feature vector's width, the actor
+    reads that leading part and the critics all of it (AsymmetricTD3Policy)."""
     width = int(np.prod(venv.action_space.shape or (1,)))
+    policy: Any = "MlpPolicy"
+    policy_kwargs: dict[str, Any] = {"net_arch": list(settings.net)}
+    if actor_features is not None and actor_features < venv.features.size:
+        policy = AsymmetricTD3Policy
+        policy_kwargs["actor_features"] = actor_features
     train_freq, gradient_steps = train_schedule(venv.num_envs, settings.gradient_steps_ratio)
     final = settings.action_noise_final
     noise = ScheduledNoise(settings.action_noise, settings.action_noise if final < 0 else final, width,
                            venv.num_envs, seed, settings.noise_hold)
     return OverlappedTD3(
-        "MlpPolicy", venv, learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
+        policy, venv, learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
         learning_starts=settings.learning_starts, batch_size=settings.batch_size, tau=settings.tau,
         gamma=settings.gamma, train_freq=(train_freq, "step"), gradient_steps=gradient_steps,
         action_noise=noise, replay_buffer_class=StagedReplayBuffer,
         replay_buffer_kwargs={"n_steps": settings.n_steps, "gamma": settings.gamma, "seed": seed},
         policy_delay=settings.policy_delay, target_policy_noise=settings.target_noise,
-        target_noise_clip=settings.target_noise_clip, policy_kwargs={"net_arch": list(settings.net)},
+        target_noise_clip=settings.target_noise_clip, policy_kwargs=policy_kwargs,
         overlap=run.overlap, warmup=settings.warmup, actor_starts=settings.actor_starts, seed=seed,
         verbose=0, device="cpu")
 
@@ -226,14 +235,15 @@ def start_actor_at(model: OverlappedTD3, action: list[float]) -> None:
 def train_td3(name: str, venv: FeatureVecEnv, settings: Td3Settings, run: RunSettings, seed: int,
               out: pathlib.Path, init_from: pathlib.Path | None = None, validator: Validator | None = None,
               export: Callable[[torch.nn.Sequential], bytes] | None = None, resume: bool = False,
-              init_action: list[float] | None = None,
+              init_action: list[float] | None = None, actor_features: int | None = None,
               ) -> tuple[OverlappedTD3, dict[str, Any], dict[str, Array], bytes | None]:
     """Trains TD3 for settings.steps env steps; writes model.zip (the last weights),
     curve.csv, validation.csv and, with validation and select = best, best_model.zip.
     Returns the model, the throughput report, the recorded raw check inputs and the best
-    validated policy's bytes (None without validation or with select = last)."""
+    validated policy's bytes (None without validation or with select = last).
+    `actor_features`: the leading part of the features the actor reads (build_model)."""
     total = settings.steps
-    model = build_model(venv, settings, run, seed)
+    model = build_model(venv, settings, run, seed, actor_features)
     if init_from is not None:
         model.set_parameters(str(init_from), exact_match=True, device="cpu")
         model.sync_behaviour()

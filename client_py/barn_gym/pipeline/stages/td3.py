@@ -106,10 +106,13 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     init_from = need(root, variant.starts_from, SELECTED_MODEL) if variant.starts_from else None
     policies = {role: path.read_bytes() for role, path in frozen_paths.items()}
     extra: dict[str, Any] = {"controller": variant.controller} if variant.controller else {}
+    critic_only: list[str] = list(getattr(settings, "critic_observe", []))
     for key in variant.face_keys:
         value = getattr(settings, key)
-        if key == "observe" and not value:
-            continue  # (an empty list would carry no element type)
+        if key == "observe":
+            value = list(value) + critic_only  # the face sends both; the actor reads its own
+            if not value:
+                continue  # (an empty list would carry no element type)
         extra[key] = value
     start = time.perf_counter()
     raw_env = make_env(variant.env_id, settings.envs, run_settings, policies, **extra)
@@ -118,18 +121,26 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
         if variant.face == "tuning":
             fc = face_config(raw_env, TUNING_POLICY_KEYS)
             assert isinstance(settings, TuningStageSettings)
+            # The exported policy records the actor's observation keys, not the critics'.
+            fc.pop("observe", None)
+            if settings.observe:
+                fc["observe"] = list(settings.observe)
             inputs = feat.tuning_inputs(laser_clip, beams, settings.observe, len(fc["tuned_params"]))
+            critic_inputs = feat.tuning_extras(critic_only, len(fc["tuned_params"]))
         else:
             fc = face_config(raw_env, COMPENSATION_POLICY_KEYS)
             inputs = feat.compensation_inputs(laser_clip, beams)
+            critic_inputs = []
         if abs(face_clip - laser_clip) > 1e-9 or face_beams != beams:
             raise ValueError(f"the face's scan ({face_beams} beams clipped at {face_clip} m) is not the one the VAE "
                              f"was trained on ({beams} beams at {laser_clip} m)")
-        features = feat.FeatureEncoder(inputs, encoder)
+        features = feat.FeatureEncoder(inputs, encoder)  # the actor's (and the exported policy's)
+        # What the learner sees: the actor's features, then the critics' own (critic_observe).
+        learner_features = feat.FeatureEncoder(inputs + critic_inputs, encoder) if critic_inputs else features
         action_map = action_map_of(root, settings)
         # The controller's 0.1 s windows are the paper's fixed-length episodes (see
         # FeatureVecEnv); the tuning face's ends are the judge's (and the stuck ending).
-        venv = feat.FeatureVecEnv(raw_env, features, fixed_length_episodes=variant.face == "compensation",
+        venv = feat.FeatureVecEnv(raw_env, learner_features, fixed_length_episodes=variant.face == "compensation",
                                   action_map=action_map)
 
         def export(actor: torch.nn.Sequential) -> bytes:
@@ -149,7 +160,8 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
             assert shape is not None  # both faces' actions are Boxes
             init_action = initial_action(root, settings, int(np.prod(shape)))
             model, report, check_inputs, best = train_td3(stage, venv, settings, run_settings, seed, folder,
-                                                          init_from, validator, export, resume, init_action)
+                                                          init_from, validator, export, resume, init_action,
+                                                          actor_features=features.size)
             if best is not None:
                 # The stage exports its best validated checkpoint: its weights are checked below.
                 model.set_parameters(str(folder / "best_model.zip"), exact_match=True, device="cpu")
@@ -164,6 +176,9 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     if best is not None and data != best:
         raise RuntimeError(f"{stage}: the best checkpoint's weights do not export to the validated policy")
 
+    # The check runs the actor's inputs alone (the critics' extras were recorded beside them).
+    actor_keys = {feat.obs_name(spec.key) for spec in inputs}
+    check_inputs = {key: value for key, value in check_inputs.items() if key in actor_keys}
     exact_features, exact_actor = features.exact(), copy.deepcopy(actor).double()
 
     def mapped(outputs: np.ndarray) -> np.ndarray:

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/cpp/envs/faces/info_at.h"
@@ -268,6 +269,38 @@ TEST(TuningFaceTest, AStuckRobotEndsTheEpisodeWithTheRestOfItsPenalties) {
     return;
   }
   FAIL() << "no episode got stuck in the corner setting";
+}
+
+// obs:stuck_for and obs:time (a critic's extra state) are the episode's own figures, the
+// ones info reports: seen growing in the corner setting that gets stuck.
+TEST(TuningFaceTest, StuckForAndTimeObservationsReadTheEpisode) {
+  TuningFace face({{"world_set", std::string("gen:3:6")},
+                   {"observe", std::vector<std::string>{"stuck_for", "time"}}});
+  ASSERT_EQ(face.spec().observation.size(), 3u);
+  EXPECT_EQ(face.spec().observation[1].key, "obs:stuck_for");
+  EXPECT_EQ(face.spec().observation[2].key, "obs:time");
+  double most_stuck = 0, last_time = 0;
+  for (uint64_t seed = 1; seed <= 6 && most_stuck <= 1.0; ++seed) {
+    Observation obs;
+    Info info;
+    face.Reset(seed, {}, &obs, &info);
+    EXPECT_EQ(obs[1], std::vector<float>{0.0f});
+    EXPECT_EQ(obs[2], std::vector<float>{0.0f});
+    StepOutcome out;
+    do {
+      out = face.Step({1.0f, 1.0f, -1.0f, -1.0f}, &obs, &info);
+      ASSERT_EQ(obs[1].size(), 1u);
+      ASSERT_EQ(obs[2].size(), 1u);
+      if (out.terminated || out.truncated) break;
+      EXPECT_EQ(obs[1][0], static_cast<float>(InfoAt<double>(info, "stuck_for")));
+      EXPECT_EQ(obs[2][0], static_cast<float>(InfoAt<double>(info, "time")));
+      EXPECT_GE(obs[2][0], last_time);
+      last_time = obs[2][0];
+      most_stuck = std::max(most_stuck, static_cast<double>(obs[1][0]));
+    } while (true);
+    last_time = 0;
+  }
+  EXPECT_GT(most_stuck, 1.0) << "no episode's plans were infeasible for a second";
 }
 
 TEST(TuningFaceTest, SameSeedSameEpisode) {

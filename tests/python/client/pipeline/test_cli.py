@@ -286,3 +286,25 @@ def test_a_residual_tuner_acts_around_the_fixed_setting_and_exports_its_map(tiny
     with open(out / "pt" / "validation.csv", newline="") as f:
         assert len(list(csv.DictReader(f))) >= 2
     assert "step_penalty = -0.1" in (out / "config.toml").read_text()
+
+
+def test_an_asymmetric_critic_sees_more_and_the_exported_actor_reads_its_own_state(tiny, tmp_path):
+    import numpy as np
+    from stable_baselines3 import TD3
+
+    path = tmp_path / "asymmetric.toml"
+    critics = '\ncritic_observe = ["goal", "stuck_for", "time"]\n'
+    path.write_text(TINY.replace("[pt]\n", '[pt]\nobserve = ["velocity"]' + critics)
+                    .replace("[pt2]\n", '[pt2]\nobserve = ["velocity"]' + critics))
+    out = tmp_path / "run"
+    cli.main([str(path), "--out", str(out), "--stages", "vae,fixed,pt,rc,pt2"])
+    latent = 4
+    for stage in ("pt", "pt2"):
+        assert stage_record(out, stage)["policy_check_max_abs_difference"] <= 1e-5
+        document = msgpack.unpackb((out / stage / "policy.msgpack").read_bytes(), raw=False)
+        assert document["face_config"]["observe"] == ["velocity"]
+        assert [i["key"] for i in document["inputs"]] == ["obs:scan", "obs:velocity"]
+        model = TD3.load(out / stage / "policy_model.zip", device="cpu")
+        assert model.actor.mu[0].in_features == latent + 2
+        assert model.critic.qf0[0].in_features == latent + 2 + 2 + 1 + 1 + 4  # + goal, stuck_for, time; action
+        assert set(dict(np.load(out / stage / "check_inputs.npz"))) == {"scan", "velocity"}
