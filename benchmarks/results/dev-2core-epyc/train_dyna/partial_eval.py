@@ -1,5 +1,5 @@
 """Table I's TEB+FC, Fixed+FC and PT+FC rows (and Oracle+FC with a 4th argument `oracle`)
-for a barn-train run that stopped after pt (the eval stage needs rc and pt2 too), with the
+for a barn-train run that stopped after pt (the eval stage then needed rc and pt2 too), with the
 eval stage's own functions; how seed-0/eval_table1.md was made:
 
   .venv/bin/python partial_eval.py RUN_FOLDER RUN_FOLDER/config.toml SEED [oracle]"""

@@ -1,5 +1,8 @@
 """The eval stage: Table I through barn-eval with the frozen policies of the TD3 stages (and
-the fixed stage's setting when that stage ran) on the eval worlds."""
+the fixed stage's setting when that stage ran) on the eval worlds. It needs the pt stage; the
+rows of the rc and pt2 stages are run when those stages are done (a run that stops after pt,
+as APPLR's method and the dynamic-world runs do, gets the rows it has, and is told which it
+lacks)."""
 
 from __future__ import annotations
 
@@ -9,7 +12,7 @@ import time
 from typing import Any
 
 from barn_gym.pipeline.config import Config
-from barn_gym.pipeline.progress import bar
+from barn_gym.pipeline.progress import bar, log_line
 from barn_gym.pipeline.stages.common import finish, need, stage_done
 
 
@@ -42,7 +45,8 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
 
     folder = root / "eval"
     folder.mkdir(parents=True, exist_ok=True)
-    paths = {name: need(root, name, "policy.msgpack") for name in ("pt", "rc", "pt2")}
+    paths = {"pt": need(root, "pt", "policy.msgpack")}
+    paths.update({name: need(root, name, "policy.msgpack") for name in ("rc", "pt2") if stage_done(root / name)})
     # The fixed row when the fixed stage ran (it is not one of the paper's).
     fixed = (json.loads(need(root, "fixed", "setting.json").read_text())["params"]
              if stage_done(root / "fixed") else None)
@@ -50,6 +54,13 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     oracle = (json.loads(need(root, "headroom", "candidates.json").read_text())
               if stage_done(root / "headroom") and config.headroom.eval_oracle else None)
     rows_to_run = [r for r in ROWS if (r[1] != "fixed" or fixed is not None) and (r[1] != "oracle" or oracle)]
+    lacking = [(method, [s for s in (tuning, compensation) if s in ("rc", "pt2") and s not in paths])
+               for method, tuning, compensation in rows_to_run]
+    for method, missing in lacking:
+        if missing:
+            verb = "stages have" if len(missing) > 1 else "stage has"
+            log_line(f"eval: row {method} left out: the {' and '.join(missing)} {verb} not run")
+    rows_to_run = [r for r, (_, missing) in zip(rows_to_run, lacking) if not missing]
     start = time.perf_counter()
     rows: dict[str, dict[str, float]] = {}
     progress = bar(len(rows_to_run), f"eval: Table I on {config.eval.world_set}", "row")

@@ -288,7 +288,7 @@ def test_a_residual_tuner_acts_around_the_fixed_setting_and_exports_its_map(tiny
     assert "step_penalty = -0.1" in (out / "config.toml").read_text()
 
 
-def test_an_asymmetric_critic_sees_more_and_the_exported_actor_reads_its_own_state(tiny, tmp_path):
+def test_an_asymmetric_critic_sees_more_and_the_exported_actor_reads_its_own_state(tiny, tmp_path, capsys):
     import numpy as np
     from stable_baselines3 import TD3
 
@@ -297,7 +297,14 @@ def test_an_asymmetric_critic_sees_more_and_the_exported_actor_reads_its_own_sta
     path.write_text(TINY.replace("[pt]\n", '[pt]\nobserve = ["velocity"]' + critics)
                     .replace("[pt2]\n", '[pt2]\nobserve = ["velocity"]' + critics))
     out = tmp_path / "run"
-    cli.main([str(path), "--out", str(out), "--stages", "vae,fixed,pt,rc,pt2"])
+    # A run that stops after pt gets the Table I rows it has, and is told which it lacks.
+    cli.main([str(path), "--out", str(out), "--stages", "vae,fixed,pt,eval"])
+    rows = json.loads((out / "eval" / "rows.json").read_text())
+    assert set(rows) == {"TEB+FC", "Fixed+FC", "PT+FC"}
+    err = capsys.readouterr().err
+    assert "row PT+RC left out: the rc stage has not run" in err
+    assert "row 2PT+RC left out: the pt2 and rc stages have not run" in err
+    cli.main([str(path), "--out", str(out), "--stages", "rc,pt2", "--resume"])
     latent = 4
     for stage in ("pt", "pt2"):
         assert stage_record(out, stage)["policy_check_max_abs_difference"] <= 1e-5
