@@ -26,14 +26,16 @@ namespace {
 // Every parameter of the stack with `planner`, with its default in both profiles, its range
 // and where it lands.
 void ListParams(LocalPlannerKind planner) {
-  std::printf("%-36s %-8s %9s %9s %9s %9s %-15s %s\n", "name", "unit", "gazebo", "ideal", "min",
-              "max", "applies to", "meaning");
+  std::printf("%-36s %-8s %9s %9s %9s %9s %-6s %-15s %s\n", "name", "unit", "gazebo", "ideal",
+              "min", "max", "values", "applies to", "meaning");
   const NavigationConfig gazebo = ProfileConfig(Profile::kGazebo, planner);
   const NavigationConfig ideal = ProfileConfig(Profile::kIdeal, planner);
   for (const ParameterInfo& p : NavigationParameters(planner)) {
-    std::printf("%-36s %-8s %9.4g %9.4g %9.4g %9.4g %-15s %s\n", p.name.c_str(), p.unit.c_str(),
-                GetNavigationParameter(gazebo, p.name), GetNavigationParameter(ideal, p.name),
-                p.min, p.max, ParameterTargetName(p.target), p.help.c_str());
+    // "whole": --param and the tuning face take whole values only (the face rounds its action's).
+    std::printf("%-36s %-8s %9.4g %9.4g %9.4g %9.4g %-6s %-15s %s\n", p.name.c_str(),
+                p.unit.c_str(), GetNavigationParameter(gazebo, p.name),
+                GetNavigationParameter(ideal, p.name), p.min, p.max, p.integer ? "whole" : "real",
+                ParameterTargetName(p.target), p.help.c_str());
   }
 }
 

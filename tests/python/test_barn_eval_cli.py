@@ -106,6 +106,10 @@ def test_teb_defaults_replace_the_profiles_teb(barn_eval, tmp_path):
 def test_list_params_names_ranges(barn_eval):
     listing = run(barn_eval, "--list-params").stdout
     assert "max_vel_x" in listing and "inflation_radius" in listing and "weight_obstacle" in listing
+    assert listing.split()[:7] == ["name", "unit", "gazebo", "ideal", "min", "max", "values"]
+    rows = {line.split()[0]: line.split() for line in run(barn_eval, "--list-params", "--planner", "dwa")
+            .stdout.splitlines()[1:]}
+    assert rows["vx_samples"][6] == "whole" and rows["max_vel_x"][6] == "real"
 
 
 @pytest.mark.parametrize("args, needle", [

@@ -124,7 +124,7 @@ def missing_training_packages() -> list[str]:
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="barn-train", description=__doc__.split("\n\n")[0])
     parser.add_argument("config", help="the TOML config (e.g. the package's configs/demo.toml or paper.toml, "
-                        "or 'demo' / 'paper' / 'dyna' for those)")
+                        "or 'demo' / 'paper' / 'dyna' / 'applr' for those)")
     parser.add_argument("--out", default="out/train", help="the run folder (default: out/train)")
     parser.add_argument("--stages", default=",".join(stage_table.NAMES), help="comma-separated subset of "
                         f"{','.join(stage_table.NAMES)} (run in that order)")

@@ -50,7 +50,8 @@ class RunSettings:
 
     profile: str = setting("gazebo", "simulator profile (gazebo: BARN-in-Gazebo fidelity; ideal)",
                            choices=("gazebo", "ideal"))
-    planner: str = setting("teb", "the local planner the paper tunes", choices=("teb",))
+    planner: str = setting("teb", "the local planner tuned: teb (the seed paper's) or dwa (BARN's baseline, the one "
+                           "APPLR tunes; the tuned set follows it)", choices=("teb", "dwa"))
     world_set: str = setting("barn:fit", "worlds the policies train on (see barn-worlds)")
     data_dir: str = setting("", "the BARN dataset (default $BARN_DATA_DIR)")
     workers: int = setting(2, "barn-server worker processes", low=1, high=256)
@@ -433,7 +434,7 @@ def to_toml(config: Config) -> str:
     return "\n".join(lines)
 
 
-BUILTIN_CONFIGS = ("demo", "paper", "dyna")
+BUILTIN_CONFIGS = ("demo", "paper", "dyna", "applr")
 
 
 def builtin(name: str) -> pathlib.Path:

@@ -81,12 +81,12 @@ def cma_es(evaluate: Callable[[np.ndarray, int], tuple[float, dict[str, float]]]
 
 
 def write_search(candidates: list[Candidate], names: Sequence[str], low: Sequence[float],
-                 high: Sequence[float], path: pathlib.Path) -> None:
+                 high: Sequence[float], path: pathlib.Path, whole: Sequence[bool] | None = None) -> None:
     keys = sorted({k for c in candidates for k in c.details})
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["generation", *[f"action_{n}" for n in names], *names, "fitness", *keys])
         for c in candidates:
             writer.writerow([c.generation, *[f"{a:.6f}" for a in c.x],
-                             *[f"{v:.6g}" for v in parameter_values(c.x, low, high)], f"{c.fitness:.6g}",
+                             *[f"{v:.6g}" for v in parameter_values(c.x, low, high, whole)], f"{c.fitness:.6g}",
                              *[f"{c.details.get(k, float('nan')):.6g}" for k in keys]])

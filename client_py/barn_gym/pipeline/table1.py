@@ -3,7 +3,9 @@ over the eval world set, beside the paper's figures, and the best constant setti
 fixed stage (the floor a learned tuner must beat; not in the paper); written as markdown,
 JSON and a PNG chart. Several seeds: every cell as mean ± std over them.
 
-The rows: TEB+FC the untuned stack (TEB, 10 Hz feedforward controller); Fixed+FC the fixed
+The rows: TEB+FC the untuned stack (TEB, 10 Hz feedforward controller; DWA+FC with
+run.planner = dwa, whose command the same controller passes on, and then no paper figures
+beside: the paper tunes TEB); Fixed+FC the fixed
 stage's constant setting under it; Oracle+FC, when the headroom stage ran, the per-world best
 of its candidate constants, chosen on the eval runs themselves (an oracle, optimistic by
 construction: the bar above what a constant can give); PT+FC the learned 1 Hz parameter tuner over it; PT+RC
@@ -32,6 +34,11 @@ PAPER = {"TEB+FC": (70.0, 26.7), "PT+FC": (84.0, 13.2), "PT+RC": (90.0, 12.9), "
 # fixed stage's setting (its params) instead of a tuner.
 ROWS = (("TEB+FC", None, None), ("Fixed+FC", "fixed", None), ("Oracle+FC", "oracle", None),
         ("PT+FC", "pt", None), ("PT+RC", "pt", "rc"), ("2PT+RC", "pt2", "rc"))
+
+
+def rows_for(planner: str) -> tuple[tuple[str, str | None, str | None], ...]:
+    """Table I's rows for a run's planner: the untuned row is named after it."""
+    return ((f"{planner.upper()}+FC", None, None),) + ROWS[1:]
 METRICS = ("success", "collision", "timeout", "time", "score", "tracking_error", "tracking_error_true",
            "score_vs_fixed", "score_vs_fixed_se", "success_vs_fixed", "success_vs_fixed_se")
 
@@ -97,7 +104,7 @@ def combine(per_seed: list[dict[str, dict[str, float]]], run: RunSettings, setti
             seeds: list[int]) -> dict[str, Any]:
     """Rows of mean and std (population, over seeds) of every metric."""
     rows = []
-    for method, _, _ in ROWS:
+    for method, _, _ in rows_for(run.planner):
         if not all(method in s for s in per_seed):
             continue  # a row some seed did not evaluate (e.g. without the fixed stage)
         measured = {}
@@ -105,7 +112,7 @@ def combine(per_seed: list[dict[str, dict[str, float]]], run: RunSettings, setti
             values = np.array([s[method].get(metric, np.nan) for s in per_seed], float)
             measured[metric] = {"mean": float(values.mean()), "std": float(values.std()),
                                 "per_seed": values.tolist()}
-        paper = PAPER.get(method)
+        paper = PAPER.get(method) if run.planner == "teb" else None  # the paper's figures are TEB's
         rows.append({"method": method, "measured": measured,
                      "paper": {"success": paper[0], "time": paper[1]} if paper else None})
     return {"world_set": settings.world_set, "runs": settings.runs, "profile": run.profile,
@@ -139,6 +146,7 @@ def markdown(table: dict[str, Any]) -> str:
     for row in table["rows"]:
         m = row["measured"]
         paper = (f"{row['paper']['success']:.0f} | {row['paper']['time']:.1f}" if row["paper"]
+                 else "(the paper tunes TEB) | " if table["planner"] != "teb"
                  else "(an oracle, not in the paper) | " if row["method"] == "Oracle+FC" else "(not in the paper) | ")
         lines.append(f"| {row['method']} | {cell(m['success'], 100)} | {cell(m['collision'], 100)} | "
                      f"{cell(m['timeout'], 100)} | {cell(m['time'])} | {cell(m['score'], 1, 3)} | {paired(m)} | "

@@ -8,6 +8,7 @@ from __future__ import annotations
 import os
 import pathlib
 import shutil
+import subprocess
 
 from barn_gym.errors import ServerNotFound
 from barn_gym.local_server import find_server_executable
@@ -27,3 +28,18 @@ def find_tool(name: str) -> pathlib.Path:
         return pathlib.Path(on_path)
     looked.append(f"{name} on PATH")
     raise ServerNotFound(f"cannot find {name}; build it (`make build`). Looked at: {', '.join(looked)}")
+
+
+def whole_parameters(planner: str) -> set[str]:
+    """The navigation parameters that take whole values only (vx_samples, ...), as
+    `barn-eval --list-params` lists them: the tuning face rounds an action's value for them,
+    and barn-eval's --param refuses a fraction."""
+    command = [str(find_tool("barn-eval")), "--list-params", "--planner", planner]
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:
+        raise RuntimeError(f"{' '.join(command)} failed: {result.stderr.strip()}")
+    lines = result.stdout.splitlines()
+    header = lines[0].split() if lines else []
+    if header[:7] != ["name", "unit", "gazebo", "ideal", "min", "max", "values"]:
+        raise RuntimeError(f"{' '.join(command)}: unexpected listing header {lines[:1]!r}")
+    return {fields[0] for fields in (line.split() for line in lines[1:]) if len(fields) > 6 and fields[6] == "whole"}

@@ -34,12 +34,12 @@ def oracle_of(candidates: list[dict[str, float]], folder: pathlib.Path, config: 
 
 def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool = False) -> dict[str, Any]:
     from barn_gym.pipeline.table1 import (
-        ROWS,
         combine,
         evaluate_row,
         markdown,
         paired_to_fixed,
         report_name,
+        rows_for,
         write_table,
     )
 
@@ -53,14 +53,15 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     # The per-world best constant when the headroom stage ran and the config asks for it.
     oracle = (json.loads(need(root, "headroom", "candidates.json").read_text())
               if stage_done(root / "headroom") and config.headroom.eval_oracle else None)
-    rows_to_run = [r for r in ROWS if (r[1] != "fixed" or fixed is not None) and (r[1] != "oracle" or oracle)]
+    rows_to_run = [r for r in rows_for(config.run.planner)
+                   if (r[1] != "fixed" or fixed is not None) and (r[1] != "oracle" or oracle)]
     lacking = [(method, [s for s in (tuning, compensation) if s in ("rc", "pt2") and s not in paths])
                for method, tuning, compensation in rows_to_run]
     for method, missing in lacking:
         if missing:
             verb = "stages have" if len(missing) > 1 else "stage has"
             log_line(f"eval: row {method} left out: the {' and '.join(missing)} {verb} not run")
-    rows_to_run = [r for r, (_, missing) in zip(rows_to_run, lacking) if not missing]
+    rows_to_run = [r for r, (_, missing) in zip(rows_to_run, lacking, strict=True) if not missing]
     start = time.perf_counter()
     rows: dict[str, dict[str, float]] = {}
     progress = bar(len(rows_to_run), f"eval: Table I on {config.eval.world_set}", "row")

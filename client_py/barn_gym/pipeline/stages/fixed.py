@@ -22,10 +22,12 @@ from barn_gym.pipeline.stages.common import finish
 FRESH_SEED_OFFSET = 1_000_003
 
 
-def tuned_ranges(run: RunSettings) -> tuple[list[str], list[float], list[float], list[float]]:
-    """The tuning face's tuned parameters, their ranges and the untuned stack's values (from
-    the server's spec and a reset of the face), so that the search covers the box the
-    tuner's actions cover."""
+def tuned_ranges(run: RunSettings) -> tuple[list[str], list[float], list[float], list[float], list[bool]]:
+    """The tuning face's tuned parameters, their ranges, the untuned stack's values (from
+    the server's spec and a reset of the face) and which take whole values (rounded, as the
+    face rounds them), so that the search covers the box the tuner's actions cover."""
+    from barn_gym.pipeline.tools import whole_parameters
+
     venv = make_env(TUNING_ID, 1, run, None, world_set="default")
     try:
         fc = face_config(venv, TUNING_POLICY_KEYS)
@@ -33,7 +35,9 @@ def tuned_ranges(run: RunSettings) -> tuple[list[str], list[float], list[float],
         defaults = [float(v) for v in venv.reset_infos[0]["params"]]
     finally:
         venv.close()
-    return list(fc["tuned_params"]), list(fc["param_low"]), list(fc["param_high"]), defaults
+    whole = whole_parameters(run.planner)
+    names = list(fc["tuned_params"])
+    return names, list(fc["param_low"]), list(fc["param_high"]), defaults, [n in whole for n in names]
 
 
 def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool = False) -> dict[str, Any]:
@@ -45,14 +49,14 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
     folder.mkdir(parents=True, exist_ok=True)
     run_settings, settings, validate = config.run, config.fixed, config.validate
     start = time.perf_counter()
-    names, low, high, defaults = tuned_ranges(run_settings)
+    names, low, high, defaults, whole = tuned_ranges(run_settings)
     total = settings.population * settings.generations
     progress = bar(total + settings.finalists, f"fixed: CMA-ES on {settings.world_set}", "setting")
     best_score = -1.0
 
     def evaluate(x: np.ndarray, generation: int) -> tuple[float, dict[str, float]]:
         nonlocal best_score
-        params = list(zip(names, parameter_values(x, low, high), strict=True))
+        params = list(zip(names, parameter_values(x, low, high, whole), strict=True))
         summary = run_barn_eval(folder / "candidate.json", run_settings, settings.world_set, settings.runs,
                                 settings.jobs, seed, params=params, what="fixed-stage candidate")
         best_score = max(best_score, summary["score"])
@@ -62,17 +66,17 @@ def run(stage: str, root: pathlib.Path, config: Config, seed: int, resume: bool 
 
     start_action = action_for(defaults, low, high)
     candidates = cma_es(evaluate, start_action, settings.sigma, settings.population, settings.generations, seed)
-    write_search(candidates, names, low, high, folder / "search.csv")
+    write_search(candidates, names, low, high, folder / "search.csv", whole)
     # The candidates' exact settings (the CSV rounds them), for the headroom stage.
     (folder / "search.json").write_text(json.dumps(
-        [{"params": dict(zip(names, parameter_values(c.x, low, high), strict=True)), "fitness": c.fitness}
+        [{"params": dict(zip(names, parameter_values(c.x, low, high, whole), strict=True)), "fitness": c.fitness}
          for c in candidates], indent=2) + "\n")
     # The finalists on the validation worlds (fewer chances to pick a lucky candidate).
     ranked = sorted(candidates, key=lambda c: -c.fitness)[:settings.finalists]
     finalists = []
     chosen: dict[str, Any] | None = None
     for c in ranked:
-        params = list(zip(names, parameter_values(c.x, low, high), strict=True))
+        params = list(zip(names, parameter_values(c.x, low, high, whole), strict=True))
         summary = run_barn_eval(folder / "finalist.json", run_settings, validate.world_set, validate.runs,
                                 validate.jobs, seed, params=params, what="fixed-stage finalist")
         progress.update(1)

@@ -315,3 +315,24 @@ def test_an_asymmetric_critic_sees_more_and_the_exported_actor_reads_its_own_sta
         assert model.actor.mu[0].in_features == latent + 2
         assert model.critic.qf0[0].in_features == latent + 2 + 2 + 1 + 1 + 4  # + goal, stuck_for, time; action
         assert set(dict(np.load(out / stage / "check_inputs.npz"))) == {"scan", "velocity"}
+
+
+def test_a_dwa_tuner_runs_every_stage_and_names_its_rows_after_the_planner(tiny, tmp_path):
+    path = tmp_path / "dwa.toml"
+    observe = '\nobserve = ["goal", "params"]\n'
+    path.write_text(TINY.replace("[run]\n", '[run]\nplanner = "dwa"\n').replace("[pt]\n", "[pt]" + observe)
+                    .replace("[pt2]\n", "[pt2]" + observe))
+    out = tmp_path / "run"
+    cli.main([str(path), "--out", str(out), "--stages", "vae,fixed,pt,eval"])  # APPLR's stages (DWA is slow)
+    setting = json.loads((out / "fixed" / "setting.json").read_text())["params"]
+    assert list(setting) == ["max_vel_x", "max_vel_theta", "vx_samples", "vtheta_samples", "path_distance_bias",
+                             "goal_distance_bias", "inflation_radius"]
+    assert all(setting[name] == round(setting[name]) for name in ("vx_samples", "vtheta_samples"))  # whole
+    document = msgpack.unpackb((out / "pt" / "policy.msgpack").read_bytes(), raw=False)
+    assert document["face_config"]["planner"] == "dwa"
+    assert len(document["face_config"]["tuned_params"]) == 7
+    rows = json.loads((out / "eval" / "rows.json").read_text())
+    assert set(rows) == {"DWA+FC", "Fixed+FC", "PT+FC"}
+    table = (out / "eval" / "table1.md").read_text()
+    assert "| DWA+FC |" in table and "planner dwa" in table
+    assert "(the paper tunes TEB)" in table and "| 70 |" not in table

@@ -34,7 +34,7 @@ def test_settings_are_frozen_and_replaced_by_section():
 @pytest.mark.parametrize("name", cfg.BUILTIN_CONFIGS)
 def test_the_shipped_configs_load(name):
     config = cfg.load(cfg.builtin(name))
-    assert config.run.planner == "teb"
+    assert config.run.planner == ("dwa" if name == "applr" else "teb")
     assert config.pt2.net == config.pt.net
 
 
