@@ -101,6 +101,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     if not args.timeout > 0:
         parser.error(f"--timeout must be a positive number of seconds, got {args.timeout}")
     from stable_baselines3 import TD3
+    from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.noise import NormalActionNoise
 
     from barn_gym.sb3 import LostEpisodes, make_sb3_vec_env
@@ -115,6 +116,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         model = TD3("MultiInputPolicy", venv, learning_starts=args.learning_starts, batch_size=256,
                     train_freq=1, gradient_steps=1, seed=args.seed, verbose=0,
                     action_noise=NormalActionNoise(np.zeros(width), 0.1 * np.ones(width)))
+        model.set_logger(Logger(folder=None, output_formats=[]))  # else learn() leaves an empty temp folder
         print(f"train: TD3 on {env_id} ({args.planner}), {args.envs} envs of {args.world_set}, "
               f"{args.steps} steps", flush=True)
         t = time.perf_counter()

@@ -34,6 +34,7 @@ import torch
 from gymnasium import spaces
 from stable_baselines3 import TD3
 from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.noise import VectorizedActionNoise
 from stable_baselines3.common.type_aliases import ReplayBufferSamples
 from stable_baselines3.common.vec_env import VecNormalize
@@ -192,6 +193,10 @@ class OverlappedTD3(TD3):
         self._behaviour: torch.nn.Module | None = None
         self.rounds = 0
         super().__init__(*args, **kwargs)
+        if self.tensorboard_log is None:
+            # Without a logger of its own, every learn() makes an empty SB3-<date> folder in the
+            # temp dir (SB3's configure_logger); the stages write their own TensorBoard events.
+            self.set_logger(Logger(folder=None, output_formats=[]))
 
     def _setup_model(self) -> None:
         super()._setup_model()

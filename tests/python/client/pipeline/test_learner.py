@@ -148,6 +148,20 @@ def test_an_overlapped_run_is_the_same_for_a_seed_and_trains():
     assert not all(torch.equal(p, q) for p, q in zip(a.actor.parameters(), c.actor.parameters(), strict=True))
 
 
+def test_learning_leaves_nothing_in_the_temp_dir(tmp_path, monkeypatch):
+    # SB3 without a logger of its own makes an empty SB3-<date> folder there at every learn().
+    import tempfile
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    monkeypatch.delenv("SB3_LOGDIR", raising=False)
+    env = DummyVecEnv([lambda: gym.make("Pendulum-v1")])
+    model = OverlappedTD3("MlpPolicy", env, learning_starts=8, batch_size=4, replay_buffer_class=StagedReplayBuffer,
+                          policy_kwargs={"net_arch": [8]}, seed=1, device="cpu")
+    model.learn(16)
+    model.learn(8, reset_num_timesteps=False)
+    assert model._n_updates > 0
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_the_actor_waits_for_actor_starts_gradient_steps():
     env = DummyVecEnv([lambda: gym.make("Pendulum-v1")])
     model = OverlappedTD3("MlpPolicy", env, learning_starts=32, batch_size=16, train_freq=(1, "step"),
