@@ -50,6 +50,7 @@ void InfeasibleSpans::Feasible(double now, const StackMarks& marks) {
 }
 
 void InfeasibleSpans::RunEnded(double now) {
+  at_run_end_ = current(now);
   if (!since_) return;
   Close(now, at_loop_ ? std::optional(LoopEnd::kRunEnd) : std::nullopt);
 }

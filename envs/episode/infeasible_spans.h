@@ -49,8 +49,13 @@ class InfeasibleSpans {
   // The episode ended at `now`: an open span closes (a loop in it ended with the run).
   void RunEnded(double now);
 
-  // s since the current span began; 0 without one.
-  double current(double now) const { return since_ ? now - *since_ : 0.0; }
+  // s since the current span began; 0 without one. Once the run has ended, the span it
+  // ended in as it stood then (the faces' last info:stuck_for of a run that ends stuck
+  // reads how long it had been stuck, not 0).
+  double current(double now) const {
+    if (at_run_end_) return *at_run_end_;
+    return since_ ? now - *since_ : 0.0;
+  }
   double longest() const { return longest_; }  // s
   const LoopStats& loops() const { return loops_; }
 
@@ -58,6 +63,7 @@ class InfeasibleSpans {
   void Close(double now, std::optional<LoopEnd> end);
 
   std::optional<double> since_;
+  std::optional<double> at_run_end_;  // s: current() when the run ended
   long recoveries_at_start_ = 0;
   std::optional<StackMarks> at_loop_;  // taken once the span has lasted kLoopSeconds
   double longest_ = 0;

@@ -69,10 +69,17 @@ TEST(InfeasibleSpansTest, ALoopOpenAtTheEndEndedWithTheRun) {
   spans.RunEnded(100.0);
   EXPECT_EQ(Ends(spans, LoopEnd::kRunEnd), 1);
   EXPECT_NEAR(spans.longest(), 90.0, 1e-9);
+  EXPECT_NEAR(spans.current(100.0), 90.0, 1e-9);  // how long the run had been stuck at its end
+  EXPECT_NEAR(spans.current(101.0), 90.0, 1e-9);
   InfeasibleSpans short_one;
   FailFrom(short_one, 99.5, 100.0, {});
   short_one.RunEnded(100.0);
   EXPECT_EQ(short_one.loops().loops, 0);
+  InfeasibleSpans feasible_at_end;
+  FailFrom(feasible_at_end, 10.0, 20.0, {});
+  feasible_at_end.Feasible(20.0, {});
+  feasible_at_end.RunEnded(30.0);
+  EXPECT_EQ(feasible_at_end.current(30.0), 0.0);
   EXPECT_NEAR(short_one.longest(), 0.5, 1e-9);
   EXPECT_STREQ(LoopEndName(LoopEnd::kRunEnd), "run_end");
   EXPECT_STREQ(LoopEndName(LoopEnd::kGlobalPlan), "global_plan");

@@ -280,7 +280,8 @@ TEST(TuningFaceTest, StuckForAndTimeObservationsReadTheEpisode) {
   EXPECT_EQ(face.spec().observation[1].key, "obs:stuck_for");
   EXPECT_EQ(face.spec().observation[2].key, "obs:time");
   double most_stuck = 0, last_time = 0;
-  for (uint64_t seed = 1; seed <= 6 && most_stuck <= 1.0; ++seed) {
+  float ended_stuck = 0;
+  for (uint64_t seed = 1; seed <= 6 && (most_stuck <= 1.0 || ended_stuck <= 1.0f); ++seed) {
     Observation obs;
     Info info;
     face.Reset(seed, {}, &obs, &info);
@@ -291,8 +292,12 @@ TEST(TuningFaceTest, StuckForAndTimeObservationsReadTheEpisode) {
       out = face.Step({1.0f, 1.0f, -1.0f, -1.0f}, &obs, &info);
       ASSERT_EQ(obs[1].size(), 1u);
       ASSERT_EQ(obs[2].size(), 1u);
-      if (out.terminated || out.truncated) break;
       EXPECT_EQ(obs[1][0], static_cast<float>(InfoAt<double>(info, "stuck_for")));
+      if (out.terminated || out.truncated) {
+        // A run that ended stuck reads how long it had been, not 0 (its span closed with it).
+        if (!InfoAt<bool>(info, "success")) ended_stuck = std::max(ended_stuck, obs[1][0]);
+        break;
+      }
       EXPECT_EQ(obs[2][0], static_cast<float>(InfoAt<double>(info, "time")));
       EXPECT_GE(obs[2][0], last_time);
       last_time = obs[2][0];
@@ -301,6 +306,7 @@ TEST(TuningFaceTest, StuckForAndTimeObservationsReadTheEpisode) {
     last_time = 0;
   }
   EXPECT_GT(most_stuck, 1.0) << "no episode's plans were infeasible for a second";
+  EXPECT_GT(ended_stuck, 1.0f) << "no failed episode ended with its plans infeasible";
 }
 
 TEST(TuningFaceTest, SameSeedSameEpisode) {
