@@ -25,8 +25,11 @@ If the candidates rescue no more failures than the control, the setting at that 
 does not decide the outcome and chance does: nothing a tuner of these parameters sees can
 be turned into success there. The rescued fractions are over failures (each failure's mean
 over its tries, then the mean over failures, ± the standard error over failures, and the
-paired difference candidates - control); "any" is whether at least one try succeeded,
-with as many control tries as candidates so that the two maxima are comparable.
+paired difference candidates - control): the rate a tuner choosing that setting would get.
+"any" is whether at least one try succeeded (over as many control tries as candidates): a
+choice after the fact, larger the more independent the tries are, and nudges of one
+setting are less independent of each other than different settings; it is no rate a tuner
+can take.
 
   BARN_DATA_DIR=... .venv/bin/python benchmarks/switch_rescue.py \\
       --setting RUN/fixed/setting.json --candidates RUN/headroom/candidates.json \\
