@@ -25,6 +25,19 @@ def barn_data_dir():
     pytest.skip("BARN dataset not found (set BARN_DATA_DIR)")
 
 
+@pytest.fixture(scope="session", autouse=True)
+def sb3_log_folder(tmp_path_factory):
+    """SB3 models the tests make with its default logger put an empty SB3-<date> folder in the
+    temp dir at every learn(); $SB3_LOGDIR keeps them in the session's own temp folder."""
+    previous = os.environ.get("SB3_LOGDIR")
+    os.environ["SB3_LOGDIR"] = str(tmp_path_factory.mktemp("sb3"))
+    yield
+    if previous is None:
+        os.environ.pop("SB3_LOGDIR", None)
+    else:
+        os.environ["SB3_LOGDIR"] = previous
+
+
 def pytest_sessionfinish(session, exitstatus):
     """Tests kill servers on purpose (SIGKILL leaves no time to clean up): remove the private
     folders of those no longer running, as a starting barn-server would."""
