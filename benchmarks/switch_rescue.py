@@ -168,11 +168,13 @@ def _scalar(value: Any) -> Any:
 
 def to_action(params: dict[str, float], names: Sequence[str], low: Sequence[float],
               high: Sequence[float]) -> tuple[float, ...]:
-    """The tuning face's action for a setting: its linear map from [-1, 1] inverted."""
+    """The tuning face's action for a setting (barn_gym.actions' inverse map), its names
+    checked against the face's."""
+    from barn_gym.actions import action_for
+
     if set(params) != set(names):
         raise ValueError(f"the setting names {sorted(params)}, the face tunes {list(names)}")
-    action = [2.0 * (params[n] - lo) / (hi - lo) - 1.0 for n, lo, hi in zip(names, low, high, strict=True)]
-    return tuple(float(np.clip(a, -1.0, 1.0)) for a in action)
+    return tuple(action_for([params[n] for n in names], low, high))
 
 
 def world_count(world_set: str, data_dir: str | None) -> int:
@@ -284,6 +286,7 @@ def main() -> int:
     import gymnasium as gym
 
     import barn_gym  # (registers the face)
+    from barn_gym.actions import parameter_values
 
     worlds = world_count(args.worlds, args.data_dir or None)
     kwargs: dict[str, Any] = {"world_set": args.worlds, "profile": args.profile, "planner": args.planner,
@@ -360,7 +363,7 @@ def main() -> int:
               "| candidate | " + " | ".join(names) + " | " + " | ".join(offset_names) + " |",
               "|---|" + "---|" * (len(names) + len(offset_names))]
     for k, (label, action) in enumerate(zip(labels, others, strict=False)):
-        values = [lo + (a + 1) / 2 * (hi - lo) for a, lo, hi in zip(action, low, high, strict=True)]
+        values = parameter_values(action, low, high)
         lines.append(f"| {k} | " + " | ".join(f"{v:.3g}" for v in values) + " | "
                      + " | ".join(fmt(per[label][o], True) for o in offset_names) + " |")
     text = "\n".join(lines) + "\n"

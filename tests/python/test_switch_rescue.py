@@ -73,7 +73,7 @@ def run_script(tmp_path, *args):
 
 
 def test_the_command_replays_every_failure_and_writes_its_table(tmp_path):
-    # A setting that fails on the default worlds (every plan infeasible with no obstacle cost).
+    # A setting that times out on the default worlds (barn-eval: on all 12 of gen:0:0..11).
     failing = {"max_vel_x": 2.0, "max_vel_theta": 3.14, "weight_obstacle": 1.0, "inflation_radius": 0.1}
     (tmp_path / "setting.json").write_text(json.dumps({"params": failing}))
     default = {"max_vel_x": 0.5, "max_vel_theta": 1.8, "weight_obstacle": 30.0, "inflation_radius": 0.5}
