@@ -33,7 +33,8 @@ can take.
 
   BARN_DATA_DIR=... .venv/bin/python benchmarks/switch_rescue.py \\
       --setting RUN/fixed/setting.json --candidates RUN/headroom/candidates.json \\
-      [--worlds barn:val] [--runs 10] [--offsets 1,2,4,8] [--out FILE.md]
+      [--worlds barn:val] [--runs 10] [--offsets 1,2,4,8] [--out FILE.md] [--json FILE.json]
+  .venv/bin/python benchmarks/switch_rescue.py --pool A.json B.json.gz ...   # several runs' failures
 
 Choose nothing on barn:test with it."""
 
@@ -237,6 +238,55 @@ def per_candidate(failures: Sequence[Result], replays: dict[tuple[int, str], lis
     return out
 
 
+def pooled(records: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per moment, over the failures of several runs' --json records (their own seeds or
+    settings): each failure's candidate and control rates, then the means and the paired
+    difference over all the failures."""
+    rates: dict[str, list[tuple[float, float]]] = {}
+    for record in records:
+        tries: dict[tuple[int, str], tuple[list[bool], list[bool]]] = {}
+        for replay in record["replays"]:
+            candidates, controls = tries.setdefault((replay["failure"], replay["offset"]), ([], []))
+            (candidates if replay["label"].startswith("candidate") else controls).append(bool(replay["success"]))
+        for (_, offset), (candidates, controls) in tries.items():
+            if candidates and controls:
+                rates.setdefault(offset, []).append((float(np.mean(candidates)), float(np.mean(controls))))
+    order = ["start"] + sorted((o for o in rates if o != "start"), key=lambda o: int(o.split()[0]))
+    return [{"offset": o, "failures": len(rates[o]), "candidates": mean_se([c for c, _ in rates[o]]),
+             "control": mean_se([e for _, e in rates[o]]), "difference": mean_se([c - e for c, e in rates[o]])}
+            for o in order if o in rates]
+
+
+def pooled_per_candidate(records: Sequence[dict[str, Any]]) -> dict[str, dict[str, tuple[float, float]]]:
+    """Each candidate's rate minus the control's, per moment, over the failures of records
+    that share their candidates (the labels then name the same settings)."""
+    diffs: dict[str, dict[str, list[float]]] = {}
+    for record in records:
+        controls: dict[tuple[int, str], list[bool]] = {}
+        for replay in record["replays"]:
+            if replay["label"].startswith("control"):
+                controls.setdefault((replay["failure"], replay["offset"]), []).append(bool(replay["success"]))
+        for replay in record["replays"]:
+            key = (replay["failure"], replay["offset"])
+            if replay["label"].startswith("candidate") and controls.get(key):
+                diffs.setdefault(replay["label"], {}).setdefault(replay["offset"], []).append(
+                    float(replay["success"]) - float(np.mean(controls[key])))
+    return {label: {o: mean_se(v) for o, v in by.items()} for label, by in diffs.items()}
+
+
+def read_record(path: pathlib.Path) -> dict[str, Any]:
+    import gzip
+
+    opener = gzip.open if path.suffix == ".gz" else open
+    try:
+        with opener(path, "rt") as file:
+            record = json.load(file)
+        record["replays"], record["base"]  # noqa: B018  (what a --json record holds)
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        raise SystemExit(f"switch_rescue: --pool {path}: not a --json record of this script ({error})") from None
+    return record
+
+
 def fmt(pair: tuple[float, float], signed: bool = False) -> str:
     m, s = pair
     return f"{m:+.3f} ± {s:.3f}" if signed else f"{m:.3f} ± {s:.3f}"
@@ -244,7 +294,7 @@ def fmt(pair: tuple[float, float], signed: bool = False) -> str:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--setting", type=pathlib.Path, required=True, help="a fixed stage's setting.json")
+    parser.add_argument("--setting", type=pathlib.Path, help="a fixed stage's setting.json")
     parser.add_argument("--candidates", type=pathlib.Path, help="a headroom stage's candidates.json")
     parser.add_argument("--extremes", action="store_true", help="candidates also: the constant with one "
                         "parameter at a time at the low or the high end of its range")
@@ -262,7 +312,34 @@ def main() -> int:
     parser.add_argument("--data-dir", default=None)
     parser.add_argument("--out", type=pathlib.Path, help="write the table here (markdown)")
     parser.add_argument("--json", type=pathlib.Path, help="write every episode here")
+    parser.add_argument("--pool", type=pathlib.Path, nargs="+", help="run nothing: pool these --json records' "
+                        "failures, per moment")
     args = parser.parse_args()
+    if args.pool:
+        records = [read_record(path) for path in args.pool]
+        failures = sum(1 for r in records for b in r["base"] if not b["success"])
+        runs = sum(len(r["base"]) for r in records)
+        lines = [f"switch test, pooled: {failures} failures in {runs} runs of {len(records)} records "
+                 f"({', '.join(str(p) for p in args.pool)})", "",
+                 "| switch | failures | rescued, candidates | rescued, control | candidates - control (paired) |",
+                 "|---|---|---|---|---|"]
+        lines += [f"| {row['offset']} | {row['failures']} | {fmt(row['candidates'])} | {fmt(row['control'])} | "
+                  f"{fmt(row['difference'], True)} |" for row in pooled(records)]
+        if all(r["candidates"] == records[0]["candidates"] for r in records):
+            per = pooled_per_candidate(records)
+            moments = [row["offset"] for row in pooled(records)]
+            lines += ["", "each candidate's rescued fraction minus the control's (the records share their candidates):",
+                      "", "| candidate | " + " | ".join(moments) + " |", "|---|" + "---|" * len(moments)]
+            lines += [f"| {label.split()[1]} | " + " | ".join(fmt(per[label][o], True) if o in per[label] else "–"
+                                                             for o in moments) + " |"
+                      for label in sorted(per, key=lambda s: int(s.split()[1]))]
+        text = "\n".join(lines) + "\n"
+        print(text)
+        if args.out:
+            args.out.write_text(text)
+        return 0
+    if args.setting is None:
+        parser.error("--setting is required (or --pool)")
     if args.runs < 1 or args.envs < 1 or args.workers < 1:
         parser.error("--runs, --envs and --workers must be positive")
     if not 0 < args.epsilon < 0.1:

@@ -98,6 +98,14 @@ def test_the_command_replays_every_failure_and_writes_its_table(tmp_path):
     assert sorted((r["failure"], r["offset"], r["switch_step"], r["label"]) for r in record["replays"]) == \
         sorted(expected)
     assert any(offset == "1 s" for _, offset, _, _ in expected)
+    # Pooling one record gives its own summary back.
+    for row, pooled in zip(record["summary"], switch_rescue.pooled([record]), strict=True):
+        assert row["offset"] == pooled["offset"] and row["failures"] == pooled["failures"]
+        for key in ("candidates", "control", "difference"):
+            assert row[key] == pytest.approx(list(pooled[key]), nan_ok=True)
+    done = run_script(tmp_path, "--pool", "episodes.json", "episodes.json", "--out", "pooled.md")
+    assert done.returncode == 0, done.stderr
+    assert "4 failures in 4 runs of 2 records" in (tmp_path / "pooled.md").read_text()
 
 
 def test_the_extremes_are_the_constant_with_one_parameter_at_an_end(tmp_path):
@@ -115,6 +123,9 @@ def test_the_extremes_are_the_constant_with_one_parameter_at_an_end(tmp_path):
 
 @pytest.mark.parametrize(("args", "message"), [
     (["--setting", "s.json"], "no candidates: give --candidates, --extremes or both"),
+    (["--candidates", "c.json"], "--setting is required (or --pool)"),
+    (["--pool", "c.json"], "--pool c.json: not a --json record of this script"),
+    (["--pool", "missing.json"], "--pool missing.json: not a --json record of this script"),
     (["--setting", "missing.json", "--candidates", "c.json"], "reading --setting / --candidates"),
     (["--setting", "s.json", "--candidates", "s.json"], "candidates.json must be a list"),
     (["--setting", "s.json", "--candidates", "c.json", "--offsets", "1,x"], "--offsets must be whole seconds"),
