@@ -274,6 +274,24 @@ def pooled_per_candidate(records: Sequence[dict[str, Any]]) -> dict[str, dict[st
     return {label: {o: mean_se(v) for o, v in by.items()} for label, by in diffs.items()}
 
 
+def base_lines(path: pathlib.Path, record: dict[str, Any]) -> list[str]:
+    """What a record's runs of the constant say: where its failures fall, how the failing
+    worlds do in their other runs, how many successes already score BARN's maximum."""
+    base = record["base"]
+    failures = [b for b in base if not b["success"]]
+    per_world: dict[int, int] = {}
+    for b in failures:
+        per_world[b["world_index"]] = per_world.get(b["world_index"], 0) + 1
+    others = [float(np.mean([o["success"] for o in base if o["world_index"] == b["world_index"]
+                             and o["seed"] != b["seed"]] or [np.nan])) for b in failures]
+    top = [b["score"] >= 0.5 - 1e-6 for b in base if b["success"]]
+    return [f"- {path.name}: success {np.mean([b['success'] for b in base]):.3f} ({len(base)} runs); "
+            f"{len(failures)} failures on {len(per_world)} worlds "
+            f"({', '.join(str(n) for n in sorted(per_world.values(), reverse=True))}); those worlds' other runs "
+            f"succeed in {np.nanmean(others) if others else float('nan'):.3f} (mean over the failures); "
+            f"{np.mean(top) if top else float('nan'):.3f} of the successes score BARN's maximum 0.5"]
+
+
 def read_record(path: pathlib.Path) -> dict[str, Any]:
     import gzip
 
@@ -320,7 +338,10 @@ def main() -> int:
         failures = sum(1 for r in records for b in r["base"] if not b["success"])
         runs = sum(len(r["base"]) for r in records)
         lines = [f"switch test, pooled: {failures} failures in {runs} runs of {len(records)} records "
-                 f"({', '.join(str(p) for p in args.pool)})", "",
+                 f"({', '.join(str(p) for p in args.pool)})", ""]
+        for path, record in zip(args.pool, records, strict=True):
+            lines += base_lines(path, record)
+        lines += ["",
                  "| switch | failures | rescued, candidates | rescued, control | candidates - control (paired) |",
                  "|---|---|---|---|---|"]
         lines += [f"| {row['offset']} | {row['failures']} | {fmt(row['candidates'])} | {fmt(row['control'])} | "
